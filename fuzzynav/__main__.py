@@ -1,0 +1,5 @@
+"""``python -m fuzzynav`` runs the command line."""
+
+from fuzzynav.cli import main
+
+main()

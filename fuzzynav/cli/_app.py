@@ -1,0 +1,48 @@
+"""The click group and the mapping from our exceptions to exit codes."""
+
+from __future__ import annotations
+
+import sys
+from typing import IO, Any
+
+import click
+
+from fuzzynav.errors import FuzzyNavError, InputFileError
+
+
+class UserError(click.ClickException):
+    """A FuzzyNavError on its way out: printed without traceback, exit status 1."""
+
+    exit_code = 1
+
+    def __init__(self, error: FuzzyNavError) -> None:
+        super().__init__(str(error))
+        self.error = error
+
+    def show(self, file: IO[Any] | None = None) -> None:
+        err: IO[Any] = sys.stderr if file is None else file
+        if isinstance(self.error, InputFileError):
+            for problem in self.error.problems:
+                click.echo(str(problem), file=err)
+            files = sorted({p.file for p in self.error.problems})
+            n = len(self.error.problems)
+            click.echo(f"Error: {n} problem{'s' if n != 1 else ''} in {', '.join(files)}",
+                       file=err)
+        else:
+            click.echo(f"Error: {self.format_message()}", file=err)
+
+
+class FuzzyNavGroup(click.Group):
+    """A group whose commands turn FuzzyNavError into a clean exit 1."""
+
+    def invoke(self, ctx: click.Context) -> Any:
+        try:
+            return super().invoke(ctx)
+        except FuzzyNavError as exc:
+            raise UserError(exc) from exc
+
+
+@click.group(cls=FuzzyNavGroup, context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(package_name="fuzzynav")
+def main() -> None:
+    """Fuzzy-logic navigation for omnidirectional platforms (after Pin & Killough, 1994)."""

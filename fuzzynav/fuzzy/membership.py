@@ -1,0 +1,152 @@
+"""Membership functions: immutable parameters, a vectorised and a scalar evaluation.
+
+Shapes follow scikit-fuzzy's ``trimf``/``trapmf``/``gaussmf`` (cross-checked in the tests);
+shoulders come from repeated points (``trapezoid: [0, 0, 0.4, 1]`` is 1 from 0 to 0.4).
+``Points`` is piecewise linear with numpy.interp semantics: constant beyond the end points,
+which is what the chip's membership memory holds.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from fuzzynav._types import ArrayLike, FloatArray
+from fuzzynav.errors import ParameterError
+
+__all__ = ["Gaussian", "MembershipFunction", "Points", "Trapezoid", "Triangle"]
+
+
+def _check_finite(kind: str, values: tuple[float, ...]) -> None:
+    if not all(math.isfinite(v) for v in values):
+        raise ParameterError(f"{kind}: expected finite numbers, but got {list(values)}")
+
+
+def _check_ordered(kind: str, values: tuple[float, ...]) -> None:
+    _check_finite(kind, values)
+    if any(b < a for a, b in itertools.pairwise(values)):
+        raise ParameterError(f"{kind}: expected non-decreasing points, but got {list(values)}")
+
+
+@dataclass(frozen=True)
+class Trapezoid:
+    """0 below a, rising to 1 at b, 1 up to c, falling to 0 at d (a <= b <= c <= d)."""
+
+    a: float
+    b: float
+    c: float
+    d: float
+
+    def __post_init__(self) -> None:
+        _check_ordered("trapezoid", (self.a, self.b, self.c, self.d))
+
+    def __call__(self, x: ArrayLike) -> FloatArray:
+        xs = np.asarray(x, dtype=np.float64)
+        mu = np.zeros_like(xs)
+        if self.b > self.a:
+            rise = (xs > self.a) & (xs < self.b)
+            mu[rise] = (xs[rise] - self.a) / (self.b - self.a)
+        mu[(xs >= self.b) & (xs <= self.c)] = 1.0
+        if self.d > self.c:
+            fall = (xs > self.c) & (xs < self.d)
+            mu[fall] = (self.d - xs[fall]) / (self.d - self.c)
+        return mu
+
+    def scalar(self, x: float) -> float:
+        if x < self.b:
+            return (x - self.a) / (self.b - self.a) if x > self.a else 0.0
+        if x <= self.c:
+            return 1.0
+        return (self.d - x) / (self.d - self.c) if x < self.d else 0.0
+
+    @property
+    def support(self) -> tuple[float, float]:
+        return (self.a, self.d)
+
+
+@dataclass(frozen=True)
+class Triangle:
+    """0 below a, rising to 1 at b, falling to 0 at c (a <= b <= c)."""
+
+    a: float
+    b: float
+    c: float
+
+    def __post_init__(self) -> None:
+        _check_ordered("triangle", (self.a, self.b, self.c))
+
+    def _as_trapezoid(self) -> Trapezoid:
+        return Trapezoid(self.a, self.b, self.b, self.c)
+
+    def __call__(self, x: ArrayLike) -> FloatArray:
+        return self._as_trapezoid()(x)
+
+    def scalar(self, x: float) -> float:
+        if x < self.b:
+            return (x - self.a) / (self.b - self.a) if x > self.a else 0.0
+        if x == self.b:
+            return 1.0
+        return (self.c - x) / (self.c - self.b) if x < self.c else 0.0
+
+    @property
+    def support(self) -> tuple[float, float]:
+        return (self.a, self.c)
+
+
+@dataclass(frozen=True)
+class Gaussian:
+    """exp(-(x - mean)^2 / (2 sigma^2)), sigma > 0."""
+
+    mean: float
+    sigma: float
+
+    def __post_init__(self) -> None:
+        _check_finite("gaussian", (self.mean, self.sigma))
+        if self.sigma <= 0:
+            raise ParameterError(f"gaussian: expected sigma > 0, but got {self.sigma}")
+
+    def __call__(self, x: ArrayLike) -> FloatArray:
+        xs = np.asarray(x, dtype=np.float64)
+        return np.asarray(np.exp(-((xs - self.mean) ** 2) / (2.0 * self.sigma**2)))
+
+    def scalar(self, x: float) -> float:
+        return math.exp(-((x - self.mean) ** 2) / (2.0 * self.sigma**2))
+
+    @property
+    def support(self) -> tuple[float, float]:
+        return (-math.inf, math.inf)
+
+
+@dataclass(frozen=True)
+class Points:
+    """Piecewise linear through (xs[k], mus[k]); constant beyond the end points."""
+
+    xs: tuple[float, ...]
+    mus: tuple[float, ...]
+
+    def __post_init__(self) -> None:
+        if len(self.xs) != len(self.mus) or len(self.xs) < 1:
+            raise ParameterError(
+                f"points: expected at least one [x, mu] pair, but got {len(self.xs)} x and "
+                f"{len(self.mus)} mu values")
+        _check_ordered("points (x values)", self.xs)
+        _check_finite("points (mu values)", self.mus)
+        if any(m < 0.0 or m > 1.0 for m in self.mus):
+            raise ParameterError(f"points: expected mu values in [0, 1], but got {list(self.mus)}")
+
+    def __call__(self, x: ArrayLike) -> FloatArray:
+        xs = np.asarray(x, dtype=np.float64)
+        return np.asarray(np.interp(xs, self.xs, self.mus), dtype=np.float64)
+
+    def scalar(self, x: float) -> float:
+        return float(np.interp(x, self.xs, self.mus))
+
+    @property
+    def support(self) -> tuple[float, float]:
+        return (self.xs[0], self.xs[-1])
+
+
+MembershipFunction = Triangle | Trapezoid | Gaussian | Points
