@@ -10,4 +10,6 @@ from __future__ import annotations
 
 from fuzzynav.cli._app import main
 
+# One import and one add_command per command module, alphabetically.
+
 __all__ = ["main"]
