@@ -1,28 +1,41 @@
 """Safe YAML loading with positions, and schema validation that reports every problem.
 
-A user file is read once into plain Python data (dict, list, str, int, float, bool, None)
-plus a table of where each key and value stands, so that any later check can say
-``FILE:LINE:COL: key.path: message``. Loading is safe: any tag outside YAML's core
-schema (``!!python/object``, ``!foo``...) is refused before anything is constructed;
-duplicate keys are errors. Structure is checked against a JSON Schema (the same schema
-editors use), and jsonschema's errors are rewritten into our template:
-"expected X, but got Y", with the valid names and a did-you-mean.
+A user file is read once, by libyaml's parser with YAML 1.2 core scalars, into plain Python
+data (dict, list, str, int, float, bool, None) plus a table of where each key and value
+stands, so that any later check can say ``FILE:LINE:COL: key.path: message``. Loading is
+safe: a tag outside YAML's core schema (``!!python/object``, ``!foo``...) is refused and
+nothing is ever constructed from a tag; duplicate keys are errors. Structure is checked
+against a JSON Schema (the same schema editors use), and jsonschema's errors are rewritten
+into our template: "expected X, but got Y", with the valid names and a did-you-mean.
 """
 
 from __future__ import annotations
 
-import io
 import json
-from collections.abc import Iterator, Mapping, Sequence
+import math
+import re
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import jsonschema
-from ruamel.yaml import YAML
-from ruamel.yaml.comments import CommentedMap, CommentedSeq
-from ruamel.yaml.error import MarkedYAMLError
-from ruamel.yaml.nodes import MappingNode, Node, SequenceNode
+import yaml
+
+try:  # libyaml's C parser: ~100x faster than a pure-Python one on a 250-rule file
+    from yaml.cyaml import CParser as _CParser  # type: ignore[attr-defined]
+except ImportError:  # pragma: no cover - wheels ship it; a source build may not
+    from yaml.composer import Composer as _Composer
+    from yaml.parser import Parser as _PyParser
+    from yaml.reader import Reader as _Reader
+    from yaml.scanner import Scanner as _Scanner
+
+    class _CParser(_Reader, _Scanner, _PyParser, _Composer):  # type: ignore[no-redef]
+        def __init__(self, stream: str) -> None:
+            _Reader.__init__(self, stream)
+            _Scanner.__init__(self)
+            _PyParser.__init__(self)
+            _Composer.__init__(self)
 
 from fuzzynav.errors import Problem, did_you_mean
 
@@ -82,81 +95,119 @@ def load_document(path: str | Path) -> Document | list[Problem]:
 
 
 def parse_document(text: str, file: str = "<string>") -> Document | list[Problem]:
-    """Parse YAML text safely; a list of problems on syntax errors or forbidden tags."""
-    yaml = YAML(typ="rt")
+    """Parse YAML text safely; a list of problems on syntax errors, forbidden tags or
+    duplicate keys. Plain data is built straight from the composed node tree, in one pass."""
     try:
-        root = yaml.compose(io.StringIO(text))
-        tag_problems = [
-            Problem(file, n.start_mark.line + 1, n.start_mark.column + 1, "",
-                    f"tag '{_short_tag(n.tag)}' is not allowed: rule-base and world files "
-                    "hold plain data only")
-            for n in _walk_nodes(root)
-            if str(n.tag) not in _CORE_TAGS
-        ]
-        if tag_problems:
-            return tag_problems
-        loaded = yaml.load(io.StringIO(text))
-    except MarkedYAMLError as exc:
+        loader = _Loader(text)
+        try:
+            root = loader.get_single_node()
+        finally:
+            loader.dispose()
+    except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         line, col = (mark.line + 1, mark.column + 1) if mark is not None else (None, None)
         what = " ".join(str(s) for s in (exc.context, exc.problem) if s)
-        if "duplicate key" in str(exc.problem or ""):
-            what = str(exc.problem).split(" with value")[0]
         return [Problem(file, line, col, "", f"invalid YAML: {what}")]
+    except yaml.YAMLError as exc:
+        return [Problem(file, None, None, "", f"invalid YAML: {exc}")]
     doc = Document(file, None)
-    doc.data = _plain(loaded, (), doc)
-    if doc.data is not None and () not in doc.value_pos:
-        doc.value_pos[()] = (1, 1)
-    return doc
+    if root is None:
+        return doc
+    problems: list[Problem] = []
+    doc.value_pos[()] = _pos(root)
+    doc.data = _build(root, (), doc, problems)
+    return problems or doc
+
+
+class _Loader(_CParser, yaml.resolver.BaseResolver):
+    """libyaml's parser with YAML 1.2 core-schema scalars (``yes`` stays text, ``1e-3``
+    is a number), and no constructor at all: we only compose nodes."""
+
+    def __init__(self, stream: str) -> None:
+        _CParser.__init__(self, stream)
+        yaml.resolver.BaseResolver.__init__(self)
+
+
+def _add_core_resolvers() -> None:
+    core = {
+        "null": r"^(?:~|null|Null|NULL|)$",
+        "bool": r"^(?:true|True|TRUE|false|False|FALSE)$",
+        "int": r"^(?:[-+]?[0-9]+|0o[0-7]+|0x[0-9a-fA-F]+)$",
+        "float": r"^(?:[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?"
+                 r"|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN))$",
+    }
+    first = {"null": [*"~nN", ""], "bool": list("tTfF"),
+             "int": list("-+0123456789"), "float": list("-+.0123456789")}
+    for name, pattern in core.items():
+        _Loader.add_implicit_resolver(f"tag:yaml.org,2002:{name}", re.compile(pattern),
+                                      first[name])
+
+
+_add_core_resolvers()
+
+
+def _pos(node: yaml.Node) -> tuple[int, int]:
+    return (node.start_mark.line + 1, node.start_mark.column + 1)
+
+
+def _build(node: yaml.Node, path: KeyPath, doc: Document, problems: list[Problem]) -> Any:
+    if node.tag not in _CORE_TAGS:
+        problems.append(Problem(doc.file, *_pos(node), dotted(path),
+                                f"tag '{_short_tag(node.tag)}' is not allowed: these files hold "
+                                "plain data only"))
+        return None
+    if isinstance(node, yaml.MappingNode):
+        return _build_mapping(node, path, doc, problems)
+    if isinstance(node, yaml.SequenceNode):
+        items = []
+        for i, item in enumerate(node.value):
+            sub = (*path, i)
+            doc.value_pos[sub] = doc.key_pos[sub] = _pos(item)
+            items.append(_build(item, sub, doc, problems))
+        return items
+    return _scalar(cast(yaml.ScalarNode, node))  # the composer makes only these three kinds
+
+
+def _build_mapping(node: yaml.MappingNode, path: KeyPath, doc: Document,
+                   problems: list[Problem]) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for key_node, value_node in node.value:
+        if not isinstance(key_node, yaml.ScalarNode):
+            problems.append(Problem(doc.file, *_pos(key_node), dotted(path),
+                                    "expected a plain key, but got a mapping or list as key"))
+            continue
+        key = str(key_node.value)
+        sub = (*path, key)
+        if key in out:
+            line, _ = doc.key_pos[sub]
+            problems.append(Problem(doc.file, *_pos(key_node), dotted(sub),
+                                    f"duplicate key '{key}' (first given on line {line})"))
+            continue
+        doc.key_pos[sub] = _pos(key_node)
+        doc.value_pos[sub] = _pos(value_node)
+        out[key] = _build(value_node, sub, doc, problems)
+    return out
+
+
+def _scalar(node: yaml.ScalarNode) -> Any:
+    text = str(node.value)
+    tag = str(node.tag).rsplit(":", 1)[-1]
+    if tag == "null":
+        return None
+    if tag == "bool":
+        return text.lower() == "true"
+    if tag == "int":
+        return int(text, 0) if text[:2] in ("0o", "0x") else int(text)
+    if tag == "float":
+        lowered = text.lower()
+        if lowered.endswith(".inf"):
+            return -math.inf if lowered.startswith("-") else math.inf
+        return math.nan if lowered == ".nan" else float(text)
+    return text
 
 
 def _short_tag(tag: object) -> str:
-    text = str(tag)
-    return text.replace("tag:yaml.org,2002:", "!!")
-
-
-def _walk_nodes(node: Node | None) -> Iterator[Node]:
-    if node is None:
-        return
-    yield node
-    if isinstance(node, MappingNode):
-        for key, value in node.value:
-            yield from _walk_nodes(key)
-            yield from _walk_nodes(value)
-    elif isinstance(node, SequenceNode):
-        for item in node.value:
-            yield from _walk_nodes(item)
-
-
-def _plain(value: Any, path: KeyPath, doc: Document) -> Any:
-    """Convert ruamel containers to dict/list, recording positions as we go."""
-    if isinstance(value, CommentedMap):
-        if path == ():
-            doc.value_pos[()] = (value.lc.line + 1, value.lc.col + 1)
-        out: dict[str, Any] = {}
-        for key in value:
-            sub = (*path, str(key))
-            kl, kc = value.lc.key(key)
-            doc.key_pos[sub] = (kl + 1, kc + 1)
-            vl, vc = value.lc.value(key)
-            doc.value_pos[sub] = (vl + 1, vc + 1)
-            out[str(key)] = _plain(value[key], sub, doc)
-        return out
-    if isinstance(value, CommentedSeq):
-        items = []
-        for i, item in enumerate(value):
-            sub = (*path, i)
-            il, ic = value.lc.item(i)
-            doc.value_pos[sub] = doc.key_pos[sub] = (il + 1, ic + 1)
-            items.append(_plain(item, sub, doc))
-        return items
-    if isinstance(value, bool) or value is None:
-        return value
-    if isinstance(value, int):
-        return int(value)
-    if isinstance(value, float):
-        return float(value)
-    return str(value)
+    return str(tag).replace("tag:yaml.org,2002:", "!!")
 
 
 # ---------------------------------------------------------------- schema validation
