@@ -1,0 +1,187 @@
+"""Platform parameters as frozen dataclasses: nominal vs true geometry, drives, sensors.
+
+Systematic error enters through the difference between ``PlatformParams.nominal`` (what the
+controller and the dead reckoning believe) and ``PlatformParams.true`` (the real platform the
+simulator moves), and through the tachometer scale bias. Random error enters through the
+tachometer noise and the photosensor contact detection at loop instants. Every default is an
+assumption with no source unless SPEC section 2/3 gives it:
+
+==========================  =============  ===============================================
+parameter                   default        source
+==========================  =============  ===============================================
+wheel radius R              0.10 m         SPEC default
+centre distance Lc          0.35 m         SPEC default
+wheel spacing d             0.22 m         SPEC default (L = Lc ∓ d/2, longitudinal)
+direction error δ_i         0 rad          mounting misalignment of assembly i (true only)
+w_max                       10 rad/s       SPEC default
+tau                         20 ms          SPEC default (first-order velocity loop)
+loop period                 10 ms          paper (100 Hz)
+tachometer scale bias       +0.5 % each    SPEC default (systematic)
+tachometer noise            0.01 rad/s     assumption (random, per reading)
+shaft encoders              off            paper's "next platform"; counts per revolution
+V_max, psidot_max           0.5, 1.0       SPEC defaults (for followers and joysticks)
+==========================  =============  ===============================================
+
+Longitudinal contact: wheel A is the *inner* wheel (L = Lc - d/2), wheel B the outer one
+(L = Lc + d/2); wheel A touches while (φ mod π) ∈ [π/4, 3π/4), so at φ = 0 the outer wheel
+touches. Which wheel is inner is a labelling choice with no consequence beyond the phase.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from enum import Enum
+
+from fuzzynav.errors import ParameterError
+
+__all__ = [
+    "AssemblyKind",
+    "DriveParams",
+    "OdometryScheme",
+    "PlatformGeometry",
+    "PlatformParams",
+    "SensorParams",
+    "Wheel",
+]
+
+Triple = tuple[float, float, float]
+
+
+class AssemblyKind(Enum):
+    """The two orthogonal-wheel assemblies of the paper."""
+
+    LATERAL = "lateral"  # both wheels on the constrained line: constant L_i
+    LONGITUDINAL = "longitudinal"  # two wheels on one radial shaft: L_i = Lc ∓ d/2
+
+
+class Wheel(Enum):
+    """Which wheel of a longitudinal assembly touches the ground."""
+
+    A = "A"  # inner wheel, L = Lc - d/2, while (φ mod π) ∈ [π/4, 3π/4)
+    B = "B"  # outer wheel, L = Lc + d/2
+
+
+class OdometryScheme(Enum):
+    """How dead reckoning turns one cycle's body displacement into world coordinates."""
+
+    MIDPOINT = "midpoint"  # the paper: rotate by the mid-loop heading ψ + Δψ/2
+    ARC = "arc"  # midpoint direction with the exact chord length (exact for a constant arc)
+
+
+def _triple(value: object, name: str, *, positive: bool) -> Triple:
+    items = value if isinstance(value, tuple | list) else (value, value, value)
+    if len(items) != 3:
+        raise ParameterError(f"{name}: expected 3 values (one per assembly), but got {value!r}")
+    try:
+        out = (float(items[0]), float(items[1]), float(items[2]))
+    except (TypeError, ValueError):
+        raise ParameterError(f"{name}: expected numbers, but got {value!r}") from None
+    for item in out:
+        if not math.isfinite(item) or (positive and item <= 0.0):
+            kind = "positive finite" if positive else "finite"
+            raise ParameterError(f"{name}: expected {kind} numbers, but got {value!r}")
+    return out
+
+
+@dataclass(frozen=True)
+class PlatformGeometry:
+    """Dimensions of one platform, per assembly (1, 2, 3); a scalar applies to all three.
+
+    ``direction_error_rad`` turns assembly i about its mount, so its constrained direction is
+    ĉ_i + δ_i and its lever arm Lc_i cos δ_i ∓ d_i/2 (0 on the nominal platform).
+    """
+
+    wheel_radius_m: Triple = (0.10, 0.10, 0.10)
+    centre_distance_m: Triple = (0.35, 0.35, 0.35)
+    wheel_spacing_m: Triple = (0.22, 0.22, 0.22)
+    direction_error_rad: Triple = (0.0, 0.0, 0.0)
+
+    def __post_init__(self) -> None:
+        for name in ("wheel_radius_m", "centre_distance_m", "wheel_spacing_m"):
+            object.__setattr__(self, name, _triple(getattr(self, name), name, positive=True))
+        errors = _triple(self.direction_error_rad, "direction_error_rad", positive=False)
+        object.__setattr__(self, "direction_error_rad", errors)
+        for lc, d in zip(self.centre_distance_m, self.wheel_spacing_m, strict=True):
+            if d / 2.0 >= lc:
+                raise ParameterError(
+                    f"wheel_spacing_m: expected d/2 < centre_distance_m (inner lever arm > 0), "
+                    f"but got d = {d} m with Lc = {lc} m"
+                )
+
+
+@dataclass(frozen=True)
+class DriveParams:
+    """One DC motor in a first-order velocity loop: time constant and hard speed limit."""
+
+    w_max_rad_s: float = 10.0  # [rad/s]
+    tau_s: float = 0.020  # [s]; 0 gives an ideal drive that follows the command at once
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.w_max_rad_s) and self.w_max_rad_s > 0.0):
+            raise ParameterError(f"w_max_rad_s: expected > 0, but got {self.w_max_rad_s}")
+        if not (math.isfinite(self.tau_s) and self.tau_s >= 0.0):
+            raise ParameterError(f"tau_s: expected >= 0, but got {self.tau_s}")
+
+
+@dataclass(frozen=True)
+class SensorParams:
+    """Tachometers (feedback of the velocity loops and of the dead reckoning), or encoders.
+
+    The analog velocity loop regulates the *tachometer reading*, so a scale bias b makes the
+    shaft run at w_cmd / (1 + b) while the reading says w_cmd: the dead reckoning overestimates.
+    With ``encoder_counts_per_rev`` set, the dead reckoning uses encoder count differences
+    (exact shaft angles, quantised) instead of integrating the tachometer reading.
+    """
+
+    tach_scale_bias: Triple = (0.005, 0.005, 0.005)  # [-], systematic
+    tach_noise_std_rad_s: float = 0.01  # [rad/s], random, per reading
+    encoder_counts_per_rev: int | None = None
+
+    def __post_init__(self) -> None:
+        bias = _triple(self.tach_scale_bias, "tach_scale_bias", positive=False)
+        if min(bias) <= -1.0:
+            raise ParameterError(f"tach_scale_bias: expected > -1, but got {bias}")
+        object.__setattr__(self, "tach_scale_bias", bias)
+        if not (math.isfinite(self.tach_noise_std_rad_s) and self.tach_noise_std_rad_s >= 0.0):
+            raise ParameterError(
+                f"tach_noise_std_rad_s: expected >= 0, but got {self.tach_noise_std_rad_s}"
+            )
+        cpr = self.encoder_counts_per_rev
+        if cpr is not None and (isinstance(cpr, bool) or not isinstance(cpr, int) or cpr < 1):
+            raise ParameterError(f"encoder_counts_per_rev: expected an integer >= 1, but got {cpr}")
+
+    @classmethod
+    def ideal(cls) -> SensorParams:
+        """No bias, no noise, tachometer integration: the dead reckoning's best case."""
+        return cls(tach_scale_bias=(0.0, 0.0, 0.0), tach_noise_std_rad_s=0.0)
+
+
+@dataclass(frozen=True)
+class PlatformParams:
+    """Everything that defines a simulated platform; ``true=None`` means true == nominal."""
+
+    kind: AssemblyKind = AssemblyKind.LONGITUDINAL
+    nominal: PlatformGeometry = field(default_factory=PlatformGeometry)
+    true: PlatformGeometry | None = None
+    drives: DriveParams = field(default_factory=DriveParams)
+    sensors: SensorParams = field(default_factory=SensorParams)
+    loop_period_s: float = 0.01  # [s], 100 Hz
+    odometry: OdometryScheme = OdometryScheme.MIDPOINT
+    v_max_m_s: float = 0.5  # [m/s], preset maximum for followers and joysticks
+    psidot_max_rad_s: float = 1.0  # [rad/s]
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.kind, AssemblyKind):
+            raise ParameterError(f"kind: expected an AssemblyKind, but got {self.kind!r}")
+        if not isinstance(self.odometry, OdometryScheme):
+            raise ParameterError(f"odometry: expected an OdometryScheme, but got {self.odometry!r}")
+        for name in ("loop_period_s", "v_max_m_s", "psidot_max_rad_s"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0.0):
+                raise ParameterError(f"{name}: expected > 0, but got {value}")
+
+    @property
+    def true_geometry(self) -> PlatformGeometry:
+        """The real platform's geometry (the nominal one when ``true`` is None)."""
+        return self.nominal if self.true is None else self.true

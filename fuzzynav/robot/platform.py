@@ -1,0 +1,390 @@
+"""One simulated platform: drives, true motion, contact model, sensors and dead reckoning.
+
+Each call to a ``step*`` method is one 100 Hz control cycle [t_k, t_k + h]:
+
+1. At t_k the controller turns the body command into shaft speeds with the *nominal*
+   geometry and the contacts the photosensors reported at t_k, scaled by the paper's
+   saturation (`kinematics.saturate`).
+2. The drives follow their first-order response exactly; the shaft angles, and so the true
+   contact switch instants, are known in closed form. The cycle is split at every true switch
+   and each piece moves the true pose along its exact arc with the *true* geometry.
+3. At t_k + h the tachometers (or encoders) and the photosensors are read, and the dead
+   reckoning advances the estimate with the nominal geometry.
+
+The truth (`TrueState`) and the estimate (`odometry.Estimate`) are separate objects: hand a
+controller ``platform.estimate`` only. Per-step code is plain floats and ``math``: a numpy call
+costs more than the whole 3x3 product for one platform.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from fuzzynav.errors import ParameterError
+from fuzzynav.robot import drives
+from fuzzynav.robot.contacts import (
+    SWITCH_TOLERANCE_RAD,
+    contact_sector_scalar,
+    contact_tables,
+    first_exit,
+    wheels_of_state,
+)
+from fuzzynav.robot.odometry import Estimate, chord_factor
+from fuzzynav.robot.params import AssemblyKind, OdometryScheme, PlatformParams, Wheel
+
+__all__ = ["Platform", "TrueState"]
+
+_NOISE_BLOCK = 3 * 2048  # tachometer noise drawn in blocks: one Generator call per 2048 cycles
+_Q = math.pi / 4.0
+_S = math.pi / 2.0
+_TOL = SWITCH_TOLERANCE_RAD
+_SPAN = _S + 2.0 * _TOL
+_INV_S = 2.0 / math.pi
+Triple = tuple[float, float, float]
+Flat9 = tuple[float, float, float, float, float, float, float, float, float]
+
+
+def _flat(table: np.ndarray) -> tuple[Flat9, ...]:
+    return tuple(tuple(float(v) for v in m.ravel()) for m in table)  # type: ignore[misc]
+
+
+def _state_of(sectors: list[int]) -> int:
+    """Contact state of three sectors: bit i set when wheel A (an even sector) touches."""
+    return (0 if sectors[0] & 1 else 1) | (0 if sectors[1] & 1 else 2) | (
+        0 if sectors[2] & 1 else 4)
+
+
+def _arc(v: list[float], m: Flat9, d0: float, d1: float, d2: float) -> None:
+    """Move pose v[0:3] along the exact arc for shaft increments Δφ (d0, d1, d2) [rad]."""
+    dxb = m[0] * d0 + m[1] * d1 + m[2] * d2
+    dyb = m[3] * d0 + m[4] * d1 + m[5] * d2
+    dpsi = m[6] * d0 + m[7] * d1 + m[8] * d2
+    half = 0.5 * dpsi
+    f = 1.0 - half * half / 6.0 if -1e-4 < half < 1e-4 else math.sin(half) / half
+    mid = v[2] + half
+    c = math.cos(mid)
+    s = math.sin(mid)
+    v[0] += f * (dxb * c - dyb * s)
+    v[1] += f * (dxb * s + dyb * c)
+    v[2] += dpsi
+
+
+class TrueState:
+    """What only the simulator knows: true pose, shaft angles and speeds, true contacts.
+
+    The platform writes the values into one list (fast per-step code); read them through
+    the properties. ``sectors`` are the contact sectors of the shafts (contacts.py).
+    """
+
+    __slots__ = ("_v", "sectors", "state")
+
+    def __init__(self, pose: Triple, phi_rad: Triple, w_rad_s: Triple) -> None:
+        # x, y, psi, t, phi1, phi2, phi3, w1, w2, w3
+        self._v: list[float] = [*pose, 0.0, *phi_rad, *w_rad_s]
+        self.sectors = [contact_sector_scalar(p) for p in phi_rad]
+        self.state = _state_of(self.sectors)
+
+    @property
+    def x_m(self) -> float:
+        """True x [m]."""
+        return self._v[0]
+
+    @property
+    def y_m(self) -> float:
+        """True y [m]."""
+        return self._v[1]
+
+    @property
+    def psi_rad(self) -> float:
+        """True heading [rad], unwrapped."""
+        return self._v[2]
+
+    @property
+    def pose(self) -> Triple:
+        """(x [m], y [m], ψ [rad]) of the real platform (ψ unwrapped)."""
+        v = self._v
+        return (v[0], v[1], v[2])
+
+    @property
+    def t_s(self) -> float:
+        """Simulated time [s]."""
+        return self._v[3]
+
+    @property
+    def phi_rad(self) -> Triple:
+        """Shaft angles [rad]."""
+        v = self._v
+        return (v[4], v[5], v[6])
+
+    @property
+    def w_rad_s(self) -> Triple:
+        """Actual shaft speeds [rad/s]."""
+        v = self._v
+        return (v[7], v[8], v[9])
+
+    @property
+    def contacts(self) -> tuple[Wheel, Wheel, Wheel]:
+        """The wheels over the ground (a lateral assembly has both on its constrained line)."""
+        return wheels_of_state(_state_of([contact_sector_scalar(p) for p in self.phi_rad]))
+
+
+class Platform:
+    """A simulated orthogonal-wheel platform, stepped at the control rate.
+
+    ``rng`` feeds the tachometer noise; it may be None only when the noise is 0. ``pose`` is
+    the start pose (known to the dead reckoning), ``shaft_speeds_rad_s`` the start speeds (a
+    steady-state start), ``shaft_angles_rad`` the start shaft angles (they set the contacts).
+    """
+
+    __slots__ = (
+        "_counts", "_cpr_scale", "_detected", "_drive", "_ev", "_fwd_nom", "_h", "_inv_cpr",
+        "_inv_nom", "_inv_true", "_longitudinal", "_noise", "_noise_at", "_rng", "_sense",
+        "_tau", "_tv", "_w_max", "command", "estimate", "params", "truth",
+    )  # fmt: skip
+
+    def __init__(
+        self,
+        params: PlatformParams | None = None,
+        rng: np.random.Generator | None = None,
+        *,
+        pose: Triple = (0.0, 0.0, 0.0),
+        shaft_speeds_rad_s: Triple = (0.0, 0.0, 0.0),
+        shaft_angles_rad: Triple = (0.0, 0.0, 0.0),
+    ) -> None:
+        self.params = p = PlatformParams() if params is None else params
+        sensors = p.sensors
+        if sensors.tach_noise_std_rad_s > 0.0 and not isinstance(rng, np.random.Generator):
+            raise ParameterError(
+                f"rng: expected a numpy.random.Generator for the tachometer noise, but got {rng!r}"
+            )
+        self._rng = rng
+        self._longitudinal = p.kind is AssemblyKind.LONGITUDINAL
+        forward, inverse = contact_tables(p.nominal, p.kind)
+        self._fwd_nom = _flat(forward)  # w = F v: commands, nominal geometry
+        self._inv_nom = _flat(inverse)  # v = F⁻¹ w: dead reckoning, nominal geometry
+        self._inv_true = _flat(contact_tables(p.true_geometry, p.kind)[1])  # the truth
+        bias = sensors.tach_scale_bias
+        self._w_max = p.drives.w_max_rad_s
+        self._tau = p.drives.tau_s
+        self._h = h = p.loop_period_s
+        self._drive = (
+            self._w_max, 1.0 / (1.0 + bias[0]), 1.0 / (1.0 + bias[1]), 1.0 / (1.0 + bias[2]),
+            h, drives.decay(h, self._tau), drives.lag_integral(h, self._tau),
+        )
+        self._sense = (
+            1.0 + bias[0], 1.0 + bias[1], 1.0 + bias[2], sensors.tach_noise_std_rad_s, h,
+            p.odometry is OdometryScheme.ARC,
+        )
+        self._noise: list[float] = []
+        self._noise_at = 0
+        cpr = sensors.encoder_counts_per_rev
+        self._cpr_scale = 0.0 if cpr is None else 2.0 * math.pi / cpr  # [rad/count]
+        self._inv_cpr = 0.0 if cpr is None else cpr / (2.0 * math.pi)  # [count/rad]
+        self.truth = TrueState(pose, shaft_angles_rad, shaft_speeds_rad_s)
+        self._counts = [self._count(v) for v in self.truth.phi_rad]
+        reading = tuple((1.0 + b) * w for b, w in zip(bias, shaft_speeds_rad_s, strict=True))
+        self.estimate = Estimate(pose, reading, self.truth.state)  # type: ignore[arg-type]
+        # direct references to the state lists for the per-step code
+        self._tv = self.truth._v
+        self._ev = self.estimate._v
+        self._detected = self.estimate._c
+        self.command: Triple = tuple(shaft_speeds_rad_s)  # type: ignore[assignment]
+
+    # -- properties for callers (not used in the per-step code) --------------------------------
+    @property
+    def true_pose(self) -> Triple:
+        """The real pose (simulator only)."""
+        return self.truth.pose
+
+    @property
+    def shaft_speeds(self) -> Triple:
+        """The measured shaft speeds [rad/s] (tachometer readings at the last loop instant)."""
+        return self.estimate.shaft_speeds_rad_s
+
+    @property
+    def contacts(self) -> tuple[Wheel, Wheel, Wheel]:
+        """The contacts the photosensors reported at the last loop instant."""
+        return self.estimate.contacts
+
+    # -- commands ---------------------------------------------------------------------------
+    def step(self, vx_m_s: float, vy_m_s: float, psidot_rad_s: float) -> None:
+        """One control cycle with body command (Vx, Vy [m/s], ψ̇ [rad/s]) (teleoperation)."""
+        f = self._fwd_nom[self._detected[0]]
+        c0 = f[0] * vx_m_s + f[1] * vy_m_s + f[2] * psidot_rad_s
+        c1 = f[3] * vx_m_s + f[4] * vy_m_s + f[5] * psidot_rad_s
+        c2 = f[6] * vx_m_s + f[7] * vy_m_s + f[8] * psidot_rad_s
+        lim = self._w_max
+        if c0 > lim or c0 < -lim or c1 > lim or c1 < -lim or c2 > lim or c2 < -lim:
+            k = lim / max(abs(c0), abs(c1), abs(c2))  # the paper's saturation: |V|, ψ̇ together
+            c0 *= k
+            c1 *= k
+            c2 *= k
+        self._advance(c0, c1, c2)
+
+    def step_polar(self, speed_m_s: float, theta_rad: float, psidot_rad_s: float) -> None:
+        """One control cycle with target speeds (|V| [m/s], θ [rad], ψ̇ [rad/s]), eqs. 8-9."""
+        self.step(speed_m_s * math.cos(theta_rad), speed_m_s * math.sin(theta_rad), psidot_rad_s)
+
+    def step_shaft_speeds(self, w1: float, w2: float, w3: float) -> None:
+        """One control cycle with raw shaft-speed commands [rad/s] (clipped by the drives)."""
+        self._advance(w1, w2, w3)
+
+    # -- the cycle ---------------------------------------------------------------------------
+    # One flat function per half of the cycle with the constants unpacked from one tuple: at
+    # ~40 ns per attribute access, splitting further would cost more than the arithmetic.
+    def _advance(self, c0: float, c1: float, c2: float) -> None:
+        self.command = (c0, c1, c2)
+        lim, g0, g1, g2, h, e, lag = self._drive
+        s0 = c0 * g0
+        s0 = lim if s0 > lim else (-lim if s0 < -lim else s0)
+        s1 = c1 * g1
+        s1 = lim if s1 > lim else (-lim if s1 < -lim else s1)
+        s2 = c2 * g2
+        s2 = lim if s2 > lim else (-lim if s2 < -lim else s2)
+        tr = self.truth
+        v = self._tv
+        p0, p1, p2, w0, w1, w2 = v[4:10]
+        d0 = s0 * h + (w0 - s0) * lag
+        d1 = s1 * h + (w1 - s1) * lag
+        d2 = s2 * h + (w2 - s2) * lag
+        we0 = s0 + (w0 - s0) * e
+        we1 = s1 + (w1 - s1) * e
+        we2 = s2 + (w2 - s2) * e
+        if self._longitudinal:
+            k = tr.sectors
+            lo0 = _Q + k[0] * _S - _TOL
+            lo1 = _Q + k[1] * _S - _TOL
+            lo2 = _Q + k[2] * _S - _TOL
+            if (
+                w0 * we0 < 0.0 or w1 * we1 < 0.0 or w2 * we2 < 0.0  # a shaft reverses
+                or not lo0 <= p0 + d0 <= lo0 + _SPAN
+                or not lo1 <= p1 + d1 <= lo1 + _SPAN
+                or not lo2 <= p2 + d2 <= lo2 + _SPAN
+            ):
+                self._advance_switching(
+                    (w0, w1, w2), (s0, s1, s2), w_end=(we0, we1, we2),
+                    phi_end=(p0 + d0, p1 + d1, p2 + d2),
+                )
+                v[3:10] = (v[3] + h, p0 + d0, p1 + d1, p2 + d2, we0, we1, we2)
+                self._sense_and_reckon(we0, we1, we2)
+                return
+            m = self._inv_true[tr.state]
+        else:  # lateral: contacts leave the kinematics alone, but are kept for the record
+            m = self._inv_true[0]
+            k = tr.sectors
+            k[0] = math.floor((p0 + d0 - _Q) * _INV_S)
+            k[1] = math.floor((p1 + d1 - _Q) * _INV_S)
+            k[2] = math.floor((p2 + d2 - _Q) * _INV_S)
+            tr.state = _state_of(k)
+        # the exact arc (as _arc, inlined for the common case)
+        dxb = m[0] * d0 + m[1] * d1 + m[2] * d2
+        dyb = m[3] * d0 + m[4] * d1 + m[5] * d2
+        dpsi = m[6] * d0 + m[7] * d1 + m[8] * d2
+        x, y, psi, t = v[0:4]
+        half = 0.5 * dpsi
+        f = 1.0 - half * half / 6.0 if -1e-4 < half < 1e-4 else math.sin(half) / half
+        mid = psi + half
+        c = math.cos(mid)
+        sn = math.sin(mid)
+        v[0:10] = (x + f * (dxb * c - dyb * sn), y + f * (dxb * sn + dyb * c), psi + dpsi,
+                   t + h, p0 + d0, p1 + d1, p2 + d2, we0, we1, we2)
+        self._sense_and_reckon(we0, we1, we2)
+
+    def _advance_switching(
+        self, w_start: Triple, target: Triple, *, w_end: Triple, phi_end: Triple
+    ) -> None:
+        """Move the truth over a cycle with contact switches, split at their exact instants.
+
+        The shafts run independently of the contacts, so each shaft's next switch is found
+        once and looked for again only after it switched and can still switch back or on.
+        """
+        tr = self.truth
+        tau = self._tau
+        h = self._h
+        phi0 = tr.phi_rad
+        sectors = tr.sectors
+        exits: dict[int, tuple[float, int]] = {}
+        for i in range(3):
+            if self._may_switch(i, w_start[i], w_end[i], phi_end[i]):
+                exits[i] = first_exit(phi0[i], w_start[i], target[i], tau, sector=sectors[i],
+                                      t_from=0.0, t_to=h)
+        t = lag_at = 0.0  # start of the current piece and its lag integral
+        while True:
+            t_next, i = min([(te, i) for i, (te, _) in exits.items()], default=(h, -1))
+            if t_next >= h:  # an exit exactly at the end is left to the next cycle
+                t_next, i = h, -1
+            lag_next = drives.lag_integral(t_next, tau) if i >= 0 else self._drive[6]
+            d = [target[k] * (t_next - t) + (w_start[k] - target[k]) * (lag_next - lag_at)
+                 for k in range(3)]
+            _arc(tr._v, self._inv_true[tr.state], d[0], d[1], d[2])
+            if i < 0:
+                return
+            sectors[i] += exits[i][1]
+            tr.state = _state_of(sectors)
+            w_now = target[i] + (w_start[i] - target[i]) * drives.decay(t_next, tau)
+            if self._may_switch(i, w_now, w_end[i], phi_end[i]):
+                exits[i] = first_exit(phi0[i], w_start[i], target[i], tau, sector=sectors[i],
+                                      t_from=t_next, t_to=h)
+            else:
+                del exits[i]
+            t, lag_at = t_next, lag_next
+
+    def _may_switch(self, i: int, w_from: float, w_end: float, phi_end: float) -> bool:
+        """Whether shaft i can leave its sector before the cycle ends: it reverses, or it
+        ends the cycle outside the sector."""
+        low = _Q + self.truth.sectors[i] * _S
+        return w_from * w_end < 0.0 or not low - _TOL <= phi_end <= low + _S + _TOL
+
+    def _count(self, phi_rad: float) -> int:
+        return math.floor(phi_rad * self._inv_cpr) if self._cpr_scale else 0
+
+    def _sense_and_reckon(self, we0: float, we1: float, we2: float) -> None:
+        """Read the sensors at the loop instant and advance the dead reckoning."""
+        b0, b1, b2, sigma, h, chord = self._sense
+        m0 = b0 * we0
+        m1 = b1 * we1
+        m2 = b2 * we2
+        if sigma > 0.0:
+            at = self._noise_at
+            n = self._noise
+            if at >= len(n):
+                rng: np.random.Generator = self._rng  # type: ignore[assignment]
+                self._noise = n = (rng.standard_normal(_NOISE_BLOCK) * sigma).tolist()
+                at = 0
+            m0 += n[at]
+            m1 += n[at + 1]
+            m2 += n[at + 2]
+            self._noise_at = at + 3
+        ev = self._ev
+        self._detected[0] = state = self.truth.state  # the photosensors, at the loop instant
+        if self._cpr_scale:  # encoders: count differences of the true shaft angles
+            inv = self._inv_cpr
+            v = self._tv
+            counts = self._counts
+            n0 = math.floor(v[4] * inv)
+            n1 = math.floor(v[5] * inv)
+            n2 = math.floor(v[6] * inv)
+            scale = self._cpr_scale
+            d0 = (n0 - counts[0]) * scale
+            d1 = (n1 - counts[1]) * scale
+            d2 = (n2 - counts[2]) * scale
+            counts[0] = n0
+            counts[1] = n1
+            counts[2] = n2
+        else:
+            d0 = m0 * h
+            d1 = m1 * h
+            d2 = m2 * h
+        m = self._inv_nom[state]
+        dxb = m[0] * d0 + m[1] * d1 + m[2] * d2
+        dyb = m[3] * d0 + m[4] * d1 + m[5] * d2
+        dpsi = m[6] * d0 + m[7] * d1 + m[8] * d2
+        x, y, psi, t = ev[0:4]
+        f = chord_factor(dpsi) if chord else 1.0
+        mid = psi + 0.5 * dpsi
+        c = math.cos(mid)
+        s = math.sin(mid)
+        ev[0:7] = (x + f * (dxb * c - dyb * s), y + f * (dxb * s + dyb * c), psi + dpsi,
+                   t + h, m0, m1, m2)
