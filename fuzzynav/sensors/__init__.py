@@ -1,0 +1,22 @@
+"""Sensors (L2): the ring of 24 sonars cast against a `World`.
+
+`SonarRing` is the description (geometry, beam, range, noise, specular loss, blanking,
+dropouts, crosstalk, firing groups); `SonarRing.scan`, ``scan_batch`` and ``scan_group``
+read it at poses. The kernels under it (`cast_fan`, `cast_segments`) are pure functions on
+arrays.
+"""
+
+from __future__ import annotations
+
+from fuzzynav.sensors.raycast import RayFan, cast_fan, cast_segments
+from fuzzynav.sensors.sonar import Blanking, Firing, FiringSchedule, SonarRing
+
+__all__ = [
+    "Blanking",
+    "Firing",
+    "FiringSchedule",
+    "RayFan",
+    "SonarRing",
+    "cast_fan",
+    "cast_segments",
+]

@@ -1,0 +1,326 @@
+"""The ring of 24 Polaroid-class sonars (SPEC section 8), cast against a `World`.
+
+Geometry: transducer i sits on a ring of radius ``ring_radius_m`` at angle i * 360/n deg
+from the platform's +x, counting counter-clockwise, facing outwards. Its beam is a cone of
+``beam_width_deg`` (30 deg: +-15 deg) cast as ``rays_per_beam`` rays spread evenly across
+the cone, all leaving the transducer's own position (rays of one cone share that origin;
+neighbouring cones do not share rays, their origins differ).
+
+Reading of one transducer (in this order):
+
+1. each ray's first hit; none within ``max_range_m`` is no echo;
+2. specular reflection (``specular``): a ray meeting its first surface at more than
+   ``critical_angle_deg`` from the normal is reflected away: no echo from that ray;
+3. blanking: an echo nearer than ``min_range_m`` (the receiver is blanked while the
+   transducer rings) reads ``min_range_m`` (``Blanking.CLAMP``, default: a very near
+   obstacle must not vanish) or is lost (``Blanking.LOST``);
+4. the reading is the nearest echo of the cone; no echo at all reads ``max_range_m``;
+5. with a Generator: noise, uniform in +-``noise`` of the reading (the datasheet's +-1 %),
+   clipped to the range; ``dropout``: the echo is missed, reads max range; ``crosstalk``:
+   the transducer hears a co-fired neighbour's echo, reading the shorter of the two.
+
+Firing: the ring fires in ``n_groups`` groups of transducers spread evenly round the ring
+(6 groups of 4, 90 deg apart, by default); a group's ping lasts 2 * max_range / 343 s
+(62.4 ms at 10.7 m), the time for the farthest echo to return, so a full ring takes
+6 * 62.4 = 374 ms. `SonarRing.scan_group` reads one group at the pose of its firing time.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from fuzzynav._types import ArrayLike, FloatArray, IntArray
+from fuzzynav.errors import ParameterError
+from fuzzynav.geometry import check_pose
+from fuzzynav.sensors.raycast import RayFan, cast_fan
+from fuzzynav.world.model import World
+
+__all__ = ["Blanking", "Firing", "FiringSchedule", "SonarRing"]
+
+SPEED_OF_SOUND_M_S = 343.0  # in air at 20 C
+
+
+class Blanking(enum.Enum):
+    """What an echo nearer than the minimum range reads."""
+
+    CLAMP = "clamp"  # the minimum range
+    LOST = "lost"    # nothing: that ray gives no echo
+
+
+@dataclass(frozen=True)
+class Firing:
+    """One ping of a group: its running number, time [s] and group index."""
+
+    index: int
+    time_s: float
+    group: int
+
+
+@dataclass(frozen=True)
+class FiringSchedule:
+    """Groups fire in turn, one every ``period_s``, the first at ``t0_s``."""
+
+    groups: tuple[tuple[int, ...], ...]
+    period_s: float
+    t0_s: float = 0.0
+
+    @property
+    def cycle_s(self) -> float:
+        """Time for the whole ring to fire once [s]."""
+        return self.period_s * len(self.groups)
+
+    def group_of(self, index: int) -> int:
+        """The group that fires at running number ``index``."""
+        return index % len(self.groups)
+
+    def time_of(self, index: int) -> float:
+        """The firing time [s] of running number ``index``."""
+        return self.t0_s + index * self.period_s
+
+    def firings(self, t_from_s: float, t_to_s: float) -> Iterator[Firing]:
+        """Every firing with t_from_s <= time < t_to_s, in time order."""
+        first = max(0, math.ceil((t_from_s - self.t0_s) / self.period_s - 1e-9))
+        index = first
+        while (t := self.time_of(index)) < t_to_s:
+            yield Firing(index, t, self.group_of(index))
+            index += 1
+
+
+@dataclass(frozen=True, eq=False)
+class SonarRing:
+    """A ring of range sonars; a description (no run state): scans take the world and pose.
+
+    Every option is a keyword; see the module text for the reading model.
+    """
+
+    n_transducers: int = 24
+    ring_radius_m: float = 0.30
+    rays_per_beam: int = 5
+    beam_width_deg: float = 30.0
+    min_range_m: float = 0.15
+    max_range_m: float = 10.7
+    noise: float = 0.01
+    specular: bool = True
+    critical_angle_deg: float = 60.0
+    blanking: Blanking | str = Blanking.CLAMP
+    dropout: float = 0.0
+    crosstalk: float = 0.0
+    n_groups: int = 6
+    fan: RayFan = field(init=False, repr=False)
+    schedule: FiringSchedule = field(init=False, repr=False)
+    _group_fans: tuple[RayFan, ...] = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        self._check()
+        object.__setattr__(self, "blanking", _blanking(self.blanking))
+        n = self.n_transducers
+        groups = tuple(tuple(range(g, n, self.n_groups)) for g in range(self.n_groups))
+        period = 2.0 * self.max_range_m / SPEED_OF_SOUND_M_S
+        object.__setattr__(self, "schedule", FiringSchedule(groups, period))
+        object.__setattr__(self, "fan", self._fan(range(n)))
+        object.__setattr__(self, "_group_fans", tuple(self._fan(g) for g in groups))
+
+    @classmethod
+    def ideal(cls, n_transducers: int = 24, ring_radius_m: float = 0.30,
+              max_range_m: float = 10.7) -> SonarRing:
+        """One ray per transducer along its axis; no noise, specular loss or minimum range."""
+        return cls(n_transducers=n_transducers, ring_radius_m=ring_radius_m, rays_per_beam=1,
+                   min_range_m=0.0, max_range_m=max_range_m, noise=0.0, specular=False)
+
+    # ------------------------------------------------------------------ geometry
+
+    @property
+    def angles_rad(self) -> FloatArray:
+        """Facing of each transducer in the platform frame [rad] (index 0 along +x, CCW)."""
+        step = 2.0 * math.pi / self.n_transducers
+        return np.arange(self.n_transducers, dtype=np.float64) * step
+
+    @property
+    def ray_offsets_rad(self) -> FloatArray:
+        """Angles of a cone's rays about its axis [rad]."""
+        half = math.radians(self.beam_width_deg) / 2.0
+        if self.rays_per_beam == 1:
+            return np.zeros(1)
+        return np.asarray(np.linspace(-half, half, self.rays_per_beam), dtype=np.float64)
+
+    def _fan(self, transducers: range | tuple[int, ...]) -> RayFan:
+        angle = self.angles_rad[list(transducers)]
+        origin = self.ring_radius_m * np.exp(1j * angle)
+        heading = angle[:, None] + self.ray_offsets_rad[None, :]
+        return RayFan(np.repeat(origin, self.rays_per_beam), heading.reshape(-1))
+
+    # ------------------------------------------------------------------ scans
+
+    def scan(self, world: World, pose: ArrayLike,
+             rng: np.random.Generator | None = None) -> FloatArray:
+        """The readings [m] of every transducer, shape (n_transducers,), at ``pose``.
+
+        ``pose`` is (x [m], y [m], psi [rad]). Without ``rng`` the random effects (noise,
+        dropout, crosstalk) are left out; specular loss and blanking always apply.
+        """
+        p = _pose(pose)
+        rays = self._cast_one(world, self.fan, p)
+        readings = self._readings(rays[None, :])[0]
+        if rng is not None:
+            readings = self._randomise(readings[None, :], np.arange(self.n_transducers),
+                                       rng)[0]
+        return np.asarray(readings, dtype=np.float64)
+
+    def scan_batch(self, world: World, poses: ArrayLike,
+                   rng: np.random.Generator | None = None) -> FloatArray:
+        """Readings for many poses (N, 3) at once: shape (N, n_transducers)."""
+        p = np.asarray(poses, dtype=np.float64)
+        if p.ndim != 2 or p.shape[1] != 3 or not np.all(np.isfinite(p)):
+            raise ParameterError(f"poses: expected finite (x, y, psi) rows of shape (N, 3), "
+                                 f"but got shape {p.shape}")
+        out = np.empty((p.shape[0], self.n_transducers))
+        scene = world.scene(self._reach_m, self.ring_radius_m)
+        for rows, chains in scene.groups(p):
+            rays = cast_fan(self.fan, chains, p[rows], self._min_cos)
+            out[rows] = self._readings(rays)
+        if rng is not None:
+            out = self._randomise(out, np.arange(self.n_transducers), rng)
+        return out
+
+    def scan_group(self, world: World, pose: ArrayLike, group: int,
+                   rng: np.random.Generator | None = None) -> FloatArray:
+        """Readings of the transducers of ``schedule.groups[group]`` only, in that order.
+
+        A simulation fires group ``schedule.group_of(k)`` at ``schedule.time_of(k)`` with
+        the true pose at that time.
+        """
+        if not 0 <= group < self.n_groups:
+            raise ParameterError(f"group: expected 0..{self.n_groups - 1}, but got {group}")
+        p = check_pose(pose)
+        rays = self._cast_one(world, self._group_fans[group], p)
+        readings = self._readings(rays[None, :])
+        members = np.array(self.schedule.groups[group])
+        if rng is not None:
+            readings = self._randomise(readings, members, rng)
+        return np.asarray(readings[0], dtype=np.float64)
+
+    def ray_ranges(self, world: World, pose: ArrayLike) -> FloatArray:
+        """Echo distance of every ray (n_transducers, rays_per_beam) [m]; inf: no echo."""
+        p = check_pose(pose)
+        rays = self._cast_one(world, self.fan, p)
+        return self._echoes(rays).reshape(self.n_transducers, self.rays_per_beam)
+
+    def _cast_one(self, world: World, fan: RayFan, pose: FloatArray) -> FloatArray:
+        """First hits (n_rays,) of ``fan`` from one pose; +inf where nothing is hit."""
+        chains = world.scene(self._reach_m, self.ring_radius_m).chains_at(pose[0], pose[1])
+        first: FloatArray = cast_fan(fan, chains, pose, self._min_cos)[0]
+        return first
+
+    # ------------------------------------------------------------------ reading model
+
+    @property
+    def _reach_m(self) -> float:
+        return self.ring_radius_m + self.max_range_m
+
+    @property
+    def _min_cos(self) -> float:
+        return math.cos(math.radians(self.critical_angle_deg)) if self.specular else 0.0
+
+    def _echoes(self, rays: FloatArray) -> FloatArray:
+        echo = np.where(rays <= self.max_range_m, rays, np.inf)
+        near = echo < self.min_range_m
+        if self.blanking is Blanking.CLAMP:
+            echo[near] = self.min_range_m
+        else:
+            echo[near] = np.inf
+        return echo
+
+    def _readings(self, rays: FloatArray) -> FloatArray:
+        if self.blanking is Blanking.CLAMP:
+            # min over rays of max(echo, min range), clipped: the same, in two steps
+            nearest = rays if self.rays_per_beam == 1 else rays.reshape(
+                rays.shape[0], -1, self.rays_per_beam).min(axis=2)
+            np.maximum(nearest, self.min_range_m, out=nearest)
+            return np.minimum(nearest, self.max_range_m, out=nearest)
+        echo = self._echoes(rays)
+        nearest = echo.reshape(rays.shape[0], -1, self.rays_per_beam).min(axis=2)
+        return np.asarray(np.minimum(nearest, self.max_range_m), dtype=np.float64)
+
+    def _randomise(self, readings: FloatArray, members: IntArray,
+                   rng: np.random.Generator) -> FloatArray:
+        """Noise, dropouts and crosstalk on readings (N, k) of transducers ``members``."""
+        out = readings.copy()
+        echo = out < self.max_range_m
+        if self.noise > 0.0:
+            gain = 1.0 + rng.uniform(-self.noise, self.noise, size=out.shape)
+            out = np.where(echo, np.clip(out * gain, self.min_range_m, self.max_range_m), out)
+        if self.crosstalk > 0.0:
+            out = self._crosstalk(out, members, rng)
+        if self.dropout > 0.0:
+            out[rng.random(out.shape) < self.dropout] = self.max_range_m
+        return np.asarray(out, dtype=np.float64)
+
+    def _crosstalk(self, out: FloatArray, members: IntArray,
+                   rng: np.random.Generator) -> FloatArray:
+        # Partner: another transducer of the same firing group, among those read here.
+        group_of = members % self.n_groups
+        heard = rng.random(out.shape) < self.crosstalk
+        pick = rng.integers(0, max(len(members) - 1, 1), size=out.shape)
+        result = out.copy()
+        for col in range(out.shape[1]):
+            mates = np.flatnonzero((group_of == group_of[col]) & (np.arange(len(members))
+                                                                  != col))
+            if mates.size == 0:
+                continue
+            partner = mates[pick[:, col] % mates.size]
+            other = out[np.arange(out.shape[0]), partner]
+            result[:, col] = np.where(heard[:, col], np.minimum(out[:, col], other),
+                                      out[:, col])
+        return np.asarray(result, dtype=np.float64)
+
+    def _check(self) -> None:
+        problems = []
+        if self.n_transducers < 1:
+            problems.append(f"n_transducers: expected >= 1, but got {self.n_transducers}")
+        if self.rays_per_beam < 1:
+            problems.append(f"rays_per_beam: expected >= 1, but got {self.rays_per_beam}")
+        if not 0.0 <= self.beam_width_deg < 180.0:
+            problems.append(f"beam_width_deg: expected 0 <= width < 180, but got "
+                            f"{self.beam_width_deg}")
+        if not 0.0 <= self.min_range_m < self.max_range_m:
+            problems.append(f"min_range_m, max_range_m: expected 0 <= min < max, but got "
+                            f"{self.min_range_m}, {self.max_range_m}")
+        if self.ring_radius_m < 0.0:
+            problems.append(f"ring_radius_m: expected >= 0, but got {self.ring_radius_m}")
+        for name in ("noise", "dropout", "crosstalk"):
+            value = getattr(self, name)
+            if not 0.0 <= value <= 1.0:
+                problems.append(f"{name}: expected a fraction in [0, 1], but got {value}")
+        if not 0.0 < self.critical_angle_deg <= 90.0:
+            problems.append(f"critical_angle_deg: expected 0 < angle <= 90, but got "
+                            f"{self.critical_angle_deg}")
+        if not 1 <= self.n_groups <= max(self.n_transducers, 1) or (
+                self.n_transducers % max(self.n_groups, 1)):
+            problems.append(f"n_groups: expected a divisor of n_transducers "
+                            f"({self.n_transducers}), but got {self.n_groups}")
+        if problems:
+            raise ParameterError("SonarRing: " + "; ".join(problems))
+
+
+def _pose(pose: ArrayLike) -> FloatArray:
+    """`check_pose`, with a quick path for the common good case (a scan is ~100 us)."""
+    p = np.asarray(pose, dtype=np.float64)
+    if p.shape == (3,) and math.isfinite(p[0] + p[1] + p[2]):
+        return p
+    return check_pose(pose)
+
+
+def _blanking(value: Blanking | str) -> Blanking:
+    if isinstance(value, Blanking):
+        return value
+    try:
+        return Blanking(value)
+    except ValueError:
+        choices = ", ".join(b.value for b in Blanking)
+        raise ParameterError(f"blanking: expected one of: {choices}, but got "
+                             f"{value!r}") from None
