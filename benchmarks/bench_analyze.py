@@ -1,0 +1,83 @@
+"""Benchmark ``analyze`` on a 5-input, 40-rule base over a 20^5 grid (issue 8: < 10 s).
+
+    python benchmarks/bench_analyze.py [--quick]
+
+The rule base is the one of bench_fuzzy.py (obstacle-like, 5 inputs, 2 outputs, 40 rules).
+Anchors measured in the same run: the plain way to get the same numbers, two
+``Engine.infer_batch`` calls (board and float) over the 3.2 million grid rows in one go, and
+scikit-fuzzy's batch rate on a few hundred rows scaled up to the grid. One core; medians.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from bench_fuzzy import _skfuzzy_batch_rate, obstacle_rulebase
+
+from fuzzynav.rulebase.analysis import analyze
+from fuzzynav.rulebase.analysis_grid import grid_values
+
+GRID = 20
+REQUIRED_S = 10.0
+
+
+def _median(fn: Callable[[], object], repeats: int) -> float:
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times)
+
+
+def _plain_batch(rb_inputs: dict[str, np.ndarray], engines: list[object]) -> None:
+    for eng in engines:
+        eng.infer_batch(rb_inputs)  # type: ignore[attr-defined]
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="one repeat")
+    args = parser.parse_args()
+    if hasattr(os, "sched_setaffinity"):
+        os.sched_setaffinity(0, {0})
+    reps = 1 if args.quick else 3
+    rb = obstacle_rulebase(40)
+    names = list(rb.inputs)
+    t_analyze = _median(lambda: analyze(rb, grid=GRID, pairs=[(names[0], names[1])]), reps)
+    values = grid_values(rb, GRID)
+    mesh = np.meshgrid(*values, indexing="ij")
+    rows = {n: m.ravel() for n, m in zip(names, mesh, strict=True)}
+    engines = [rb.engine("board"), rb.engine("float")]
+    t_plain = _median(lambda: _plain_batch(rows, engines), reps)
+    sk_rate = _skfuzzy_batch_rate(rb, {n: v[:300] for n, v in rows.items()})
+    t_sk = GRID ** len(names) / sk_rate
+    table = [
+        ("analyze, 20^5 grid [s]", f"< {REQUIRED_S:g}", t_analyze, "-"),
+        ("plain infer_batch board + float [s]", "-", t_plain, f"{t_plain / t_analyze:.2f}x"),
+        ("scikit-fuzzy, float only, scaled [s]", "-", t_sk, f"{t_sk / t_analyze:,.0f}x"),
+    ]
+    _print(table)
+
+
+def _print(table: list[tuple[str, str, float, str]]) -> None:
+    head = ("measure", "required", "seconds", "anchor / analyze")
+    rows = [head] + [(a, b, f"{c:,.2f}", d) for a, b, c, d in table]
+    widths = [max(len(r[k]) for r in rows) for k in range(4)]
+    for i, r in enumerate(rows):
+        print("  ".join(cell.ljust(w) for cell, w in zip(r, widths, strict=True)))
+        if i == 0:
+            print("  ".join("-" * w for w in widths))
+
+
+if __name__ == "__main__":
+    main()

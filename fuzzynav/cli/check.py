@@ -1,0 +1,129 @@
+"""``fuzzynav check FILE...``: validate rule bases (and worlds) without running anything.
+
+Prints "FILE: ok" on stdout for every good file (its warnings on stderr), and every problem
+of every bad file on stderr, then exits 0 when all are fine and 1 when any has a problem.
+The kind of a file is told by its content (`file_kind`), so one command checks them all.
+"""
+
+from __future__ import annotations
+
+import enum
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import click
+
+if TYPE_CHECKING:
+    from fuzzynav.errors import Problem
+    from fuzzynav.yamlsource import Document
+
+__all__ = ["FileKind", "check", "file_kind", "unknown_kind_problem"]
+
+RULEBASE_KEYS = ("inputs", "outputs", "rules")
+WORLD_KEYS = ("bounds", "obstacles")
+
+
+class FileKind(enum.Enum):
+    RULEBASE = "rule base"
+    WORLD = "world"
+
+
+def file_kind(path: str | Path, data: Any) -> FileKind | None:
+    """What a file holds: a ``.geojson`` or a mapping with bounds/obstacles is a world,
+    one with inputs/outputs/rules a rule base; None when neither."""
+    if Path(path).suffix.lower() == ".geojson":
+        return FileKind.WORLD
+    if not isinstance(data, dict):
+        return None
+    if any(key in data for key in WORLD_KEYS):
+        return FileKind.WORLD
+    if any(key in data for key in RULEBASE_KEYS):
+        return FileKind.RULEBASE
+    return None
+
+
+def unknown_kind_problem(doc: Document) -> Problem:
+    """The problem for a file that is neither a rule base nor a world."""
+    data = doc.data
+    found = (f"keys: {', '.join(sorted(map(str, data)))}" if isinstance(data, dict) and data
+             else "no keys")
+    return doc.problem((), f"cannot tell what this file is: expected a rule base (keys "
+                           f"{', '.join(RULEBASE_KEYS)}) or a world (keys "
+                           f"{', '.join(WORLD_KEYS)}, or a .geojson file), but got {found}")
+
+
+@click.command()
+@click.argument("files", nargs=-1, required=True, type=click.Path(dir_okay=False))
+@click.option("--watch", "watch_files", is_flag=True,
+              help="Check again whenever a file changes (Ctrl-C stops).")
+def check(files: tuple[str, ...], watch_files: bool) -> None:
+    """Check rule-base and world files; print every problem with FILE:LINE:COL."""
+    if watch_files:   # --watch (issue 8): the loop lives in fuzzynav.cli._watch
+        from fuzzynav.cli._watch import exit_status, watch
+
+        raise click.exceptions.Exit(watch(files, lambda: exit_status(lambda: _check(files))))
+    _check(files)
+
+
+def _check(files: tuple[str, ...]) -> None:
+    bad = 0
+    total = 0
+    for file in files:
+        errors, warnings = _check_file(file)
+        for problem in sorted((*errors, *warnings), key=lambda p: (p.line or 0, p.col or 0)):
+            click.echo(str(problem), err=True)
+        if errors:
+            bad += 1
+            total += len(errors)
+        else:
+            click.echo(f"{file}: ok")
+    if bad:
+        raise click.exceptions.Exit(_report(total, bad, len(files)))
+
+
+def _report(problems: int, bad: int, files: int) -> int:
+    click.echo(f"Error: {problems} problem{'s' if problems != 1 else ''} in {bad} of {files} "
+               f"file{'s' if files != 1 else ''}", err=True)
+    return 1
+
+
+def _check_file(file: str) -> tuple[list[Problem], list[Problem]]:
+    """(errors, warnings) of one file."""
+    from fuzzynav.yamlsource import load_document
+
+    loaded = load_document(file)
+    if isinstance(loaded, list):
+        return loaded, []
+    kind = file_kind(file, loaded.data)
+    if kind is FileKind.RULEBASE:
+        return _check_rulebase(file, loaded)
+    if kind is FileKind.WORLD:
+        return _check_world(loaded), []
+    return [unknown_kind_problem(loaded)], []
+
+
+def _check_world(doc: Document) -> list[Problem]:
+    from fuzzynav.errors import WorldError
+    from fuzzynav.world.io import world_from_document
+
+    try:
+        world_from_document(doc)
+    except WorldError as exc:
+        return list(exc.problems)
+    return []
+
+
+def _check_rulebase(file: str, doc: Document) -> tuple[list[Problem], list[Problem]]:
+    from fuzzynav.errors import RuleBaseError
+    from fuzzynav.rulebase.lint import WARNING, board_problems, rulebase_warnings
+    from fuzzynav.rulebase.loader import rulebase_from_document
+
+    try:
+        lines = Path(file).read_text(encoding="utf-8").splitlines()
+        rb = rulebase_from_document(doc, lines=lines)
+    except RuleBaseError as exc:
+        return list(exc.problems), []
+    board = board_problems(rb, doc)
+    errors = [p for p in board if not p.message.startswith(WARNING)]
+    warnings = [p for p in board if p.message.startswith(WARNING)]
+    return errors, warnings + rulebase_warnings(rb, doc)

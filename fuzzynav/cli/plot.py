@@ -1,0 +1,94 @@
+"""``fuzzynav plot FILE --out FILE.png``: draw a rule base (membership functions, surface).
+
+A world file draws the world instead (`fuzzynav.viz.world`); the kind of the file decides
+(`fuzzynav.cli.check.file_kind`).
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import click
+
+if TYPE_CHECKING:
+    from fuzzynav.yamlsource import Document
+
+__all__ = ["plot"]
+
+
+@click.command()
+@click.argument("file", type=click.Path(dir_okay=False))
+@click.option("--out", "out", required=True, type=click.Path(dir_okay=False),
+              help="Image to write (.png, .svg, .pdf).")
+@click.option("--surface", default=None, metavar="IN1,IN2",
+              help="Two inputs for the control surface (default: the first two).")
+@click.option("--output", "output", default=None, metavar="OUT",
+              help="The output drawn on the surface (default: the first).")
+@click.option("--mode", type=click.Choice(["board", "float"]), default=None,
+              help="Arithmetic of the surface (default: the rule base's engine.mode).")
+@click.option("--pose", default=None, metavar="X,Y,PSI_DEG",
+              help="World: where to draw the robot and its sonar cones (default: start).")
+def plot(file: str, out: str, surface: str | None, output: str | None,
+         mode: str | None, *, pose: str | None) -> None:
+    """Draw FILE to --out: a rule base (membership functions, a control surface) or a
+    world (walls, obstacles, start, goal, the robot and its sonar cones at --pose)."""
+    pair = _surface_pair(surface)
+    from fuzzynav.cli.check import FileKind, file_kind, unknown_kind_problem
+    from fuzzynav.errors import RuleBaseError
+    from fuzzynav.yamlsource import load_document
+
+    loaded = load_document(file)
+    if isinstance(loaded, list):
+        raise RuleBaseError(loaded)
+    kind = file_kind(file, loaded.data)
+    if kind is FileKind.WORLD:
+        _plot_world(loaded, out, pose)
+        return
+    if kind is not FileKind.RULEBASE:
+        raise RuleBaseError([unknown_kind_problem(loaded)])
+    _plot_rulebase(file, out, pair, output, mode)
+
+
+def _surface_pair(surface: str | None) -> tuple[str, str] | None:
+    if surface is None:
+        return None
+    names = [s.strip() for s in surface.split(",")]
+    if len(names) != 2 or not all(names):
+        raise click.BadParameter(f"expected two inputs as IN1,IN2, but got '{surface}'",
+                                 param_hint="--surface")
+    return names[0], names[1]
+
+
+def _plot_world(doc: Document, out: str, pose: str | None) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from fuzzynav.cli.scan import parse_pose
+    from fuzzynav.viz.world import plot_world
+    from fuzzynav.world.io import world_from_document
+
+    where = parse_pose(pose) if pose is not None else None
+    world = world_from_document(doc)
+    fig = plot_world(world, where)
+    try:
+        fig.savefig(out, dpi=130)
+    except (OSError, ValueError) as exc:
+        raise click.FileError(out, hint=str(exc)) from None
+    click.echo(f"wrote {out}")
+
+
+def _plot_rulebase(file: str, out: str, pair: tuple[str, str] | None, output: str | None,
+                   mode: str | None) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from fuzzynav.rulebase.loader import load_rulebase
+    from fuzzynav.viz.rulebase import plot_rulebase
+
+    rb = load_rulebase(file)
+    fig = plot_rulebase(rb, surface=pair, output=output, mode=mode)
+    try:
+        fig.savefig(out, dpi=110)
+    except (OSError, ValueError) as exc:
+        raise click.FileError(out, hint=str(exc)) from None
+    click.echo(f"wrote {out}")

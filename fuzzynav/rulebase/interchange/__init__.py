@@ -1,0 +1,73 @@
+"""Rule bases in other tools' formats: fuzzylite FLL, MATLAB FIS, IEC 61131-7 FCL, our YAML.
+
+``read_any(path)`` and ``write_any(rb, path)`` choose the format by the file's extension.
+Readers return (rule base, warnings) and raise `RuleBaseError` with FILE:LINE:COL problems;
+writers return (text, warnings) and raise `ConversionError` naming everything the format
+cannot hold. Only what fuzzynav runs is read: Mamdani max-min with centroid.
+"""
+
+from __future__ import annotations
+
+import enum
+from collections.abc import Callable
+from pathlib import Path
+
+from fuzzynav.errors import ParameterError
+from fuzzynav.fuzzy.model import RuleBase
+from fuzzynav.rulebase.interchange._common import ConversionError
+from fuzzynav.rulebase.interchange.fcl import read_fcl, write_fcl
+from fuzzynav.rulebase.interchange.fis import read_fis, write_fis
+from fuzzynav.rulebase.interchange.fll import read_fll, write_fll
+from fuzzynav.rulebase.interchange.yamlfile import write_yaml
+
+__all__ = ["ConversionError", "Format", "format_of", "read_any", "read_fcl", "read_fis",
+           "read_fll", "write_any", "write_fcl", "write_fis", "write_fll", "write_yaml"]
+
+
+class Format(enum.Enum):
+    """A rule-base file format, by extension."""
+
+    YAML = "yaml"
+    FLL = "fll"
+    FIS = "fis"
+    FCL = "fcl"
+
+
+_EXTENSIONS = {".yaml": Format.YAML, ".yml": Format.YAML, ".fll": Format.FLL,
+               ".fis": Format.FIS, ".fcl": Format.FCL}
+_READERS: dict[Format, Callable[[str, str], tuple[RuleBase, list[str]]]] = {
+    Format.FLL: read_fll, Format.FIS: read_fis, Format.FCL: read_fcl}
+_WRITERS: dict[Format, Callable[[RuleBase], tuple[str, list[str]]]] = {
+    Format.FLL: write_fll, Format.FIS: write_fis, Format.FCL: write_fcl}
+
+
+def format_of(path: str | Path) -> Format:
+    """The format of ``path`` by its extension; `ParameterError` listing the known ones."""
+    suffix = Path(path).suffix.lower()
+    if suffix not in _EXTENSIONS:
+        raise ParameterError(f"{path}: unknown rule-base format '{suffix or '(none)'}'; "
+                             f"expected one of: {', '.join(_EXTENSIONS)}")
+    return _EXTENSIONS[suffix]
+
+
+def read_any(path: str | Path) -> tuple[RuleBase, list[str]]:
+    """Read a rule base in any format (by extension); (rule base, warnings)."""
+    fmt = format_of(path)
+    if fmt is Format.YAML:
+        from fuzzynav.rulebase.loader import load_rulebase
+
+        return load_rulebase(path), []
+    text = Path(path).read_text(encoding="utf-8")
+    return _READERS[fmt](text, str(path))
+
+
+def write_any(rb: RuleBase, path: str | Path, *, header: str = "") -> list[str]:
+    """Write ``rb`` in the format of ``path`` (by extension); returns the warnings.
+    ``header``: comment lines for a YAML file."""
+    fmt = format_of(path)
+    if fmt is Format.YAML:
+        text, warnings = write_yaml(rb, header), list[str]()
+    else:
+        text, warnings = _WRITERS[fmt](rb)
+    Path(path).write_text(text, encoding="utf-8")
+    return warnings

@@ -1,0 +1,155 @@
+"""What the interchange readers and writers share.
+
+A reader turns a foreign file into a `Draft`: plain data shaped like our YAML rule-base file,
+the (line, col) where each part came from, and warnings. `build` validates the draft with
+our own loader, so every rule base, whatever its format, passes the same checks, and their
+problems point into the foreign file. A writer refuses, with `ConversionError`, what the
+target format cannot hold, naming every such thing at once.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+from fuzzynav.errors import FuzzyNavError, Problem, RuleBaseError
+from fuzzynav.fuzzy.membership import Gaussian, MembershipFunction, Points, Trapezoid, Triangle
+from fuzzynav.fuzzy.model import And, BoardConfig, Expr, Is, Mode, Or, RuleBase, SourceKind
+from fuzzynav.rulebase.loader import rulebase_from_document
+from fuzzynav.yamlsource import Document, KeyPath
+
+__all__ = ["ConversionError", "Draft", "as_points", "build", "common_limits", "leaves", "num",
+           "number", "points_or_shape", "push_not"]
+
+
+class ConversionError(FuzzyNavError):
+    """A rule base cannot be written in (or read from) a format; ``reasons`` says why."""
+
+    def __init__(self, fmt: str, reasons: Sequence[str]) -> None:
+        self.format = fmt
+        self.reasons = tuple(reasons)
+        listing = "".join(f"\n  - {r}" for r in self.reasons)
+        super().__init__(f"{fmt} cannot hold this rule base:{listing}")
+
+
+@dataclass
+class Draft:
+    """A foreign file read into our data shape, with positions and warnings."""
+
+    file: str
+    data: dict[str, Any] = field(default_factory=dict)
+    positions: dict[KeyPath, tuple[int, int]] = field(default_factory=dict)
+    problems: list[Problem] = field(default_factory=list)
+    warnings: list[str] = field(default_factory=list)
+
+    def at(self, path: KeyPath, line: int, col: int) -> None:
+        self.positions[path] = (line, col)
+
+    def error(self, line: int | None, col: int | None, message: str) -> None:
+        self.problems.append(Problem(self.file, line, col, "", message))
+
+    def warn(self, line: int | None, message: str) -> None:
+        where = f"{self.file}:{line}: " if line is not None else f"{self.file}: "
+        self.warnings.append(where + message)
+
+
+def build(draft: Draft, lines: list[str]) -> RuleBase:
+    """Validate a draft with our loader; `RuleBaseError` lists every problem."""
+    if draft.problems:
+        raise RuleBaseError(draft.problems)
+    doc = Document(draft.file, draft.data, dict(draft.positions), dict(draft.positions))
+    return rulebase_from_document(doc, lines=lines)
+
+
+def num(value: float) -> str:
+    """A number as short as it reads back exactly: 5, 0.25, -1e-05."""
+    if math.isfinite(value) and float(value).is_integer() and abs(value) < 1e15:
+        return str(int(value))
+    return repr(float(value))
+
+
+def number(text: str) -> float | None:
+    """A finite number from text, or None."""
+    try:
+        value = float(text)
+    except ValueError:
+        return None
+    return value if math.isfinite(value) else None
+
+
+def leaves(expr: Expr) -> Iterator[Is]:
+    if isinstance(expr, Is):
+        yield expr
+    else:
+        for operand in expr.operands:
+            yield from leaves(operand)
+
+
+def push_not(expr: Expr) -> Expr:
+    """NOT of an expression, pushed to the literals by De Morgan (exact for min/max with
+    NOT = 1 - mu, and for the board's max_grade - g)."""
+    if isinstance(expr, Is):
+        return Is(expr.variable, expr.term, not expr.negated)
+    if isinstance(expr, And):
+        return Or(tuple(push_not(op) for op in expr.operands))
+    return And(tuple(push_not(op) for op in expr.operands))
+
+
+def common_limits(rb: RuleBase, fmt: str) -> tuple[list[str], list[str]]:
+    """(reasons, warnings) that hold for every foreign format: sources, relative_to,
+    the board."""
+    reasons = [f"input '{v.name}' has a source ({v.source.kind.value}): {fmt} has no input "
+               "sources" for v in rb.inputs.values() if v.source.kind is not SourceKind.NAMED]
+    reasons += [f"output '{o.name}' is relative_to '{o.relative_to}': {fmt} has no "
+                "relative outputs" for o in rb.outputs.values() if o.relative_to is not None]
+    warnings = []
+    if rb.mode is Mode.BOARD:
+        warnings.append(f"{fmt} has no fuzzy board: engine.mode board is not written; the "
+                        "file runs in float mode")
+    elif rb.board != BoardConfig():
+        warnings.append(f"{fmt} has no fuzzy board: the board settings are not written")
+    return reasons, warnings
+
+
+def points_or_shape(xs: Sequence[float], mus: Sequence[float], lo: float, hi: float
+                    ) -> dict[str, Any]:
+    """Our YAML spec for a piecewise linear function: a triangle or trapezoid when it is
+    exactly one on [lo, hi] (nicer to read), else points."""
+    px, pm = list(xs), list(mus)
+    if px and pm[0] == 1.0 and px[0] <= lo:       # a left shoulder: a = b
+        px, pm = [px[0], *px], [0.0, *pm]
+    if px and pm[-1] == 1.0 and px[-1] >= hi:     # a right shoulder: c = d
+        px, pm = [*px, px[-1]], [*pm, 0.0]
+    if all(b >= a for a, b in itertools.pairwise(px)):
+        if pm == [0.0, 1.0, 0.0]:
+            return {"triangle": px}
+        if pm == [0.0, 1.0, 1.0, 0.0]:
+            return {"trapezoid": px}
+    return {"points": [[x, m] for x, m in zip(xs, mus, strict=True)]}
+
+
+def as_points(mf: MembershipFunction, lo: float, hi: float) -> tuple[list[tuple[float, float]],
+                                                                    str]:
+    """Exact point list of a piecewise linear ``mf`` on [lo, hi] (constant beyond the
+    ends), or ([], why not)."""
+    if isinstance(mf, Gaussian):
+        return [], "a gaussian is not piecewise linear"
+    if isinstance(mf, Points):
+        return list(zip(mf.xs, mf.mus, strict=True)), ""
+    corners = [mf.a, mf.b, mf.b, mf.c] if isinstance(mf, Triangle) else [mf.a, mf.b, mf.c, mf.d]
+    assert isinstance(mf, Triangle | Trapezoid)
+    pts = list(zip(corners, [0.0, 1.0, 1.0, 0.0], strict=True))
+    if pts[0][0] == pts[1][0]:                      # vertical rising edge
+        if pts[0][0] > lo:
+            return [], f"it rises vertically at {num(pts[0][0])}, inside the range"
+        pts = pts[1:]
+    if pts[-1][0] == pts[-2][0]:                    # vertical falling edge
+        if pts[-1][0] < hi:
+            return [], f"it falls vertically at {num(pts[-1][0])}, inside the range"
+        pts = pts[:-1]
+    unique = [p for k, p in enumerate(pts) if k == 0 or p != pts[k - 1]]
+    return unique, ""
+

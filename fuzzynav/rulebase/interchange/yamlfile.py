@@ -1,0 +1,85 @@
+"""Our own YAML rule-base format, written from a `RuleBase` (reading is the loader's).
+
+The text is in the canonical form of `fuzzynav.rulebase.fmt` (``fuzzynav fmt`` leaves it
+unchanged), after optional comment lines (``header``).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from ruamel.yaml.comments import CommentedMap, CommentedSeq
+
+from fuzzynav.fuzzy.membership import Gaussian, MembershipFunction, Points, Trapezoid, Triangle
+from fuzzynav.fuzzy.model import BoardConfig, InputVariable, RuleBase, SourceKind
+from fuzzynav.rulebase.fmt import dump_canonical, format_text, rule_text
+
+__all__ = ["write_yaml"]
+
+
+def _number(value: float) -> int | float:
+    return int(value) if float(value).is_integer() and abs(value) < 1e15 else float(value)
+
+
+def _flow(items: list[Any]) -> CommentedSeq:
+    seq = CommentedSeq(items)
+    seq.fa.set_flow_style()
+    return seq
+
+
+def _map(**items: Any) -> CommentedMap:
+    out = CommentedMap(items)
+    out.fa.set_flow_style()
+    return out
+
+
+def _term(mf: MembershipFunction) -> CommentedMap:
+    if isinstance(mf, Triangle):
+        return _map(triangle=_flow([_number(v) for v in (mf.a, mf.b, mf.c)]))
+    if isinstance(mf, Trapezoid):
+        return _map(trapezoid=_flow([_number(v) for v in (mf.a, mf.b, mf.c, mf.d)]))
+    if isinstance(mf, Gaussian):
+        return _map(gaussian=_map(mean=_number(mf.mean), sigma=_number(mf.sigma)))
+    assert isinstance(mf, Points)
+    return _map(points=_flow([_flow([_number(x), _number(m)])
+                              for x, m in zip(mf.xs, mf.mus, strict=True)]))
+
+
+def _source(v: InputVariable) -> Any:
+    src = v.source
+    if src.kind is SourceKind.SONAR:
+        return _map(sonar=_flow(list(src.sonar_indices)), reduce=src.reduce.value)
+    return src.kind.value
+
+
+def _variable(v: Any, extra: dict[str, Any]) -> CommentedMap:
+    out = CommentedMap()
+    out["range"] = _flow([_number(v.lo), _number(v.hi)])
+    out.update(extra)
+    out["terms"] = CommentedMap((t, _term(mf)) for t, mf in v.terms.items())
+    return out
+
+
+def write_yaml(rb: RuleBase, header: str = "") -> str:
+    """The rule base as a YAML file (canonical form), ``header`` as comments on top."""
+    data = CommentedMap()
+    data["name"] = rb.name
+    if rb.description:
+        data["description"] = rb.description
+    data["engine"] = _map(mode=rb.mode.value, resolution=rb.resolution)
+    if rb.board != BoardConfig():
+        b = rb.board
+        data["board"] = _map(elements=b.elements, grade_bits=b.grade_bits,
+                             rules_per_chip=b.rules_per_chip, inputs_per_rule=b.inputs_per_rule,
+                             outputs_per_rule=b.outputs_per_rule, chips=b.chips)
+    data["inputs"] = CommentedMap(
+        (n, _variable(v, {} if v.source.kind is SourceKind.NAMED else {"source": _source(v)}))
+        for n, v in rb.inputs.items())
+    data["outputs"] = CommentedMap(
+        (n, _variable(o, {"default": _number(o.default),
+                          **({"relative_to": o.relative_to} if o.relative_to else {})}))
+        for n, o in rb.outputs.items())
+    data["rules"] = CommentedSeq(rule_text(r) for r in rb.rules)
+    comments = "".join(f"# {line}".rstrip() + "\n" for line in header.splitlines())
+    text = comments + dump_canonical(data)
+    return format_text(text, f"<{rb.name}>")

@@ -1,0 +1,280 @@
+"""Rule-base files -> `RuleBase`: structure by the JSON Schema, then meaning, all at once.
+
+Every problem of a file is collected before anything is raised: the schema's (types,
+unknown keys with did-you-mean, missing keys), then the checks a schema cannot make
+(lo < hi, ordered membership parameters, a default inside its range, names used by rules,
+weights). Parts the schema already found broken are not checked again, so that one
+mistake gives one message. One `RuleBaseError` carries them all, each printed as
+``FILE:LINE:COL: key.path: message``.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from fuzzynav.errors import ParameterError, Problem, RuleBaseError, did_you_mean
+from fuzzynav.fuzzy.membership import Gaussian, MembershipFunction, Points, Trapezoid, Triangle
+from fuzzynav.fuzzy.model import (
+    BoardConfig,
+    InputVariable,
+    Mode,
+    OutputVariable,
+    Reduce,
+    RuleBase,
+    Source,
+    SourceKind,
+)
+from fuzzynav.rulebase.grammar import KEYWORDS, NAME_PATTERN
+from fuzzynav.rulebase.rules import RuleChecker
+from fuzzynav.rulebase.schema import rulebase_schema
+from fuzzynav.yamlsource import Document, KeyPath, dotted, load_document, schema_problems
+
+__all__ = ["load_rulebase", "read_rulebase", "rulebase_from_dict", "rulebase_from_document"]
+
+_NAME = re.compile(NAME_PATTERN)
+
+
+def _loader_schema() -> dict[str, Any]:
+    """The editors' schema without its name patterns: the loader checks names itself, at
+    the key and in words ("not a valid name") rather than as a regular expression."""
+    schema = rulebase_schema()
+    for part in (schema["properties"]["inputs"], schema["properties"]["outputs"],
+                 schema["definitions"]["terms"]):
+        del part["propertyNames"]
+    return schema
+
+
+_SCHEMA = _loader_schema()
+
+
+def load_rulebase(path: str | Path) -> RuleBase:
+    """Load and validate a rule-base file; `RuleBaseError` lists every problem in it."""
+    return read_rulebase(path)[0]
+
+
+def read_rulebase(path: str | Path) -> tuple[RuleBase, Document]:
+    """Like `load_rulebase`, also returning the document (positions, for warnings)."""
+    loaded = load_document(path)
+    if isinstance(loaded, list):
+        raise RuleBaseError(loaded)
+    try:
+        lines = Path(path).read_text(encoding="utf-8").splitlines()
+    except OSError:  # read once already; positions degrade to the rule's start
+        lines = []
+    return rulebase_from_document(loaded, lines=lines), loaded
+
+
+def rulebase_from_dict(data: Mapping[str, Any], file: str = "<dict>") -> RuleBase:
+    """Build a rule base from plain data shaped like the file (problems carry no positions)."""
+    return rulebase_from_document(Document(file, _plain_copy(data)))
+
+
+def rulebase_from_document(doc: Document, *, lines: list[str] | None = None) -> RuleBase:
+    """Validate a parsed document and build the rule base; ``lines`` locate rule tokens."""
+    problems = schema_problems(doc, _SCHEMA)
+    if not isinstance(doc.data, dict):
+        raise RuleBaseError(problems or [doc.problem((), "expected a mapping")])
+    builder = _Builder(doc, problems, lines or [])
+    rulebase = builder.build()
+    if rulebase is None:  # only ever with problems: build() returns None on any
+        raise RuleBaseError(builder.problems)
+    return rulebase
+
+
+def _plain_copy(data: Any) -> Any:
+    if isinstance(data, Mapping):
+        return {str(k): _plain_copy(v) for k, v in data.items()}
+    if isinstance(data, list | tuple):
+        return [_plain_copy(v) for v in data]
+    return data
+
+
+class _Builder:
+    """Builds the parts of a rule base that the schema found sound, noting problems."""
+
+    def __init__(self, doc: Document, problems: list[Problem], lines: list[str]) -> None:
+        self.doc = doc
+        self.data: dict[str, Any] = doc.data
+        self.problems = list(problems)
+        self.broken = [p.key_path for p in problems]
+        self.lines = lines
+
+    def is_broken(self, path: KeyPath) -> bool:
+        """Did the schema already complain about ``path`` or anything inside it?"""
+        text = dotted(path)
+        return any(b == text or b.startswith((text + ".", text + "[")) for b in self.broken)
+
+    def add(self, path: KeyPath, message: str, *, at_key: bool = False) -> None:
+        self.problems.append(self.doc.problem(path, message, at_key=at_key))
+
+    def build(self) -> RuleBase | None:
+        inputs = self.variables("inputs", self.input_variable)
+        outputs = self.variables("outputs", self.output_variable)
+        self.check_names(inputs, outputs)
+        checker = RuleChecker(self.doc, self.lines, self.term_names("inputs"),
+                              self.term_names("outputs"))
+        rules = checker.check(self.data.get("rules"), self.is_broken)
+        self.problems.extend(checker.problems)
+        engine = self.data.get("engine", {})
+        if self.problems or self.is_broken(("engine",)) or self.is_broken(("board",)):
+            return None
+        name = self.data.get("name") or Path(self.doc.file).stem or "rulebase"
+        return RuleBase(
+            name=name, inputs=inputs, outputs=outputs, rules=rules,
+            description=self.data.get("description", ""),
+            mode=Mode(engine.get("mode", Mode.BOARD.value)),
+            resolution=engine.get("resolution", RuleBase.resolution),
+            board=BoardConfig(**self.data.get("board", {})), file=self.doc.file)
+
+    # ------------------------------------------------------------ variables
+
+    def variables(self, section: str, build: Any) -> dict[str, Any]:
+        specs = self.data.get(section)
+        if not isinstance(specs, dict):
+            return {}
+        built = {}
+        for name, spec in specs.items():
+            path = (section, name)
+            self.check_name(path, "a variable")
+            if isinstance(spec, dict):
+                variable = build(path, spec)
+                if variable is not None:
+                    built[name] = variable
+        return built
+
+    def check_name(self, path: KeyPath, what: str) -> None:
+        name = str(path[-1])
+        if name in KEYWORDS:
+            self.add(path, f"'{name}' is a keyword of the rule grammar and cannot name {what}",
+                     at_key=True)
+        elif not _NAME.match(name):
+            self.add(path, f"'{name}' is not a valid name for {what}: expected letters, "
+                           "digits and _, not starting with a digit", at_key=True)
+
+    def term_names(self, section: str) -> dict[str, frozenset[str]]:
+        """Every variable's term names, as far as the file gives them (even if broken)."""
+        specs = self.data.get(section)
+        out: dict[str, frozenset[str]] = {}
+        if isinstance(specs, dict):
+            for name, spec in specs.items():
+                terms = spec.get("terms") if isinstance(spec, dict) else None
+                out[name] = frozenset(terms) if isinstance(terms, dict) else frozenset()
+        return out
+
+    def universe(self, path: KeyPath, spec: dict[str, Any]) -> tuple[float, float] | None:
+        where = (*path, "range")
+        if "range" not in spec or self.is_broken(where):
+            return None
+        lo, hi = (float(v) for v in spec["range"])
+        if not lo < hi:
+            self.add(where, f"expected [lo, hi] with lo < hi, but got [{_num(lo)}, {_num(hi)}]")
+            return None
+        return lo, hi
+
+    def input_variable(self, path: KeyPath, spec: dict[str, Any]) -> InputVariable | None:
+        universe = self.universe(path, spec)
+        terms = self.terms(path, spec, universe)
+        if universe is None or terms is None or self.is_broken(path):
+            return None
+        return InputVariable(str(path[-1]), universe[0], universe[1], terms,
+                             _source(spec.get("source")))
+
+    def output_variable(self, path: KeyPath, spec: dict[str, Any]) -> OutputVariable | None:
+        universe = self.universe(path, spec)
+        terms = self.terms(path, spec, universe)
+        default = spec.get("default")
+        if (universe is not None and not self.is_broken((*path, "default"))
+                and isinstance(default, int | float)
+                and not universe[0] <= default <= universe[1]):
+            self.add((*path, "default"), f"expected a default inside the range "
+                                         f"[{_num(universe[0])}, {_num(universe[1])}], "
+                                         f"but got {_num(default)}")
+        relative_to = spec.get("relative_to")
+        inputs = self.data.get("inputs")
+        names = list(inputs) if isinstance(inputs, dict) else []
+        if isinstance(relative_to, str) and relative_to not in names:
+            self.add((*path, "relative_to"), f"unknown input '{relative_to}'"
+                     + (did_you_mean(relative_to, names)
+                        or f"; expected one of: {', '.join(sorted(names))}"))
+        if universe is None or terms is None or self.is_broken(path):
+            return None
+        return OutputVariable(str(path[-1]), universe[0], universe[1], terms,
+                              float(spec["default"]), relative_to)
+
+    def terms(self, path: KeyPath, spec: dict[str, Any],
+              universe: tuple[float, float] | None) -> dict[str, MembershipFunction] | None:
+        specs = spec.get("terms")
+        if not isinstance(specs, dict):
+            return None
+        terms: dict[str, MembershipFunction] = {}
+        for term, term_spec in specs.items():
+            where = (*path, "terms", term)
+            self.check_name(where, "a term")
+            if self.is_broken(where):
+                continue
+            kind, params = next(iter(term_spec.items()))
+            try:
+                mf = _membership(kind, params)
+            except ParameterError as exc:
+                self.add((*where, kind), str(exc).removeprefix(f"{kind}: "))
+                continue
+            if universe is None or self.reaches_universe(where, mf, universe):
+                terms[term] = mf
+        return terms if len(terms) == len(specs) else None
+
+    def reaches_universe(self, where: KeyPath, mf: MembershipFunction,
+                         universe: tuple[float, float]) -> bool:
+        lo, hi = universe
+        if isinstance(mf, Triangle | Trapezoid) and mf.support[0] == mf.support[1]:
+            self.add(where, f"term has zero width: it is 0 everywhere except at "
+                            f"{_num(mf.support[0])}; expected distinct first and last points")
+            return False
+        probe = np.linspace(lo, hi, 1001)
+        if float(np.max(mf(probe))) > 0.0:
+            return True
+        self.add(where, f"term is 0 everywhere on the range [{_num(lo)}, {_num(hi)}]; "
+                        "expected a membership function that reaches into the range")
+        return False
+
+    def check_names(self, inputs: Mapping[str, Any], outputs: Mapping[str, Any]) -> None:
+        specs_in, specs_out = self.data.get("inputs"), self.data.get("outputs")
+        if isinstance(specs_in, dict) and isinstance(specs_out, dict):
+            for name in specs_out:
+                if name in specs_in:
+                    self.add(("outputs", name), f"'{name}' names both an input and an "
+                                                "output; give them different names",
+                             at_key=True)
+
+
+def _membership(kind: str, params: Any) -> MembershipFunction:
+    """Build one membership function from its (schema-checked) parameters."""
+    if kind == "triangle":
+        return Triangle(*(float(v) for v in params))
+    if kind == "trapezoid":
+        return Trapezoid(*(float(v) for v in params))
+    if kind == "gaussian":
+        if isinstance(params, dict):
+            return Gaussian(float(params["mean"]), float(params["sigma"]))
+        return Gaussian(float(params[0]), float(params[1]))
+    xs = tuple(float(p[0]) for p in params)
+    mus = tuple(float(p[1]) for p in params)
+    return Points(xs, mus)
+
+
+def _source(spec: Any) -> Source:
+    if spec is None:
+        return Source()
+    if isinstance(spec, str):
+        return Source(SourceKind(spec))
+    return Source(SourceKind.SONAR, tuple(int(i) for i in spec["sonar"]),
+                  Reduce(spec.get("reduce", Reduce.MIN.value)))
+
+
+def _num(value: float) -> str:
+    """Numbers in messages as a user wrote them: 4 rather than 4.0."""
+    return str(int(value)) if float(value).is_integer() else repr(float(value))

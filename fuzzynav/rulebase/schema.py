@@ -1,0 +1,207 @@
+"""The JSON Schema of rule-base files (SPEC section 6).
+
+One schema serves two readers: the loader validates structure with it (through
+`fuzzynav.yamlsource.schema_problems`, which rewrites errors into our template), and
+editors validate and complete while a user types (``fuzzynav schema rulebase`` prints it;
+``fuzzynav/data/rulebase.schema.json`` is the same text, kept equal by a test). Meaning
+that a schema cannot say (term names used by rules, ordered parameters, a default inside
+its range) is checked by the loader afterwards.
+
+Written in draft-07, which every YAML language server supports. Objects that hold
+"exactly one of these keys" (a membership function) are closed objects with
+min/maxProperties rather than ``oneOf``, so that errors stay specific.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+from typing import Any
+
+from fuzzynav.rulebase.grammar import NAME_PATTERN
+
+__all__ = ["SONAR_COUNT", "rulebase_schema", "rulebase_schema_json"]
+
+SONAR_COUNT = 24  # transducers on the ring (SPEC section 8)
+
+_NUMBER: dict[str, Any] = {"type": "number"}
+
+
+def _numbers(n: int, what: str) -> dict[str, Any]:
+    return {"type": "array", "items": _NUMBER, "minItems": n, "maxItems": n,
+            "description": what}
+
+
+_GAUSSIAN: dict[str, Any] = {
+    "description": "exp(-(x - mean)^2 / (2 sigma^2)): [mean, sigma] or {mean: .., sigma: ..}",
+    "type": ["array", "object"],
+    "if": {"type": "array"},
+    "then": {"items": _NUMBER, "minItems": 2, "maxItems": 2},
+    "else": {
+        "properties": {"mean": _NUMBER, "sigma": {"type": "number", "exclusiveMinimum": 0}},
+        "required": ["mean", "sigma"],
+        "additionalProperties": False,
+    },
+}
+
+_MEMBERSHIP: dict[str, Any] = {
+    "description": "A membership function: exactly one of triangle, trapezoid, gaussian, points",
+    "type": "object",
+    "properties": {
+        "triangle": _numbers(3, "[a, b, c]: 0 at a, 1 at b, 0 at c (a <= b <= c)"),
+        "trapezoid": _numbers(4, "[a, b, c, d]: rises a..b, 1 on b..c, falls c..d; "
+                                 "a shoulder repeats a point: [0, 0, 0.4, 1]"),
+        "gaussian": _GAUSSIAN,
+        "points": {
+            "description": "[[x, mu], ...]: piecewise linear, constant beyond the end points",
+            "type": "array", "minItems": 1,
+            "items": {"type": "array", "items": _NUMBER, "minItems": 2, "maxItems": 2},
+        },
+    },
+    "additionalProperties": False,
+    "minProperties": 1,
+    "maxProperties": 1,
+}
+
+_TERMS: dict[str, Any] = {
+    "description": "Linguistic terms of the variable: name -> membership function",
+    "type": "object",
+    "minProperties": 1,
+    "propertyNames": {"pattern": NAME_PATTERN},
+    "additionalProperties": {"$ref": "#/definitions/membership"},
+}
+
+_RANGE: dict[str, Any] = _numbers(2, "[lo, hi]: the universe of discourse (lo < hi); "
+                                     "angles in degrees")
+
+_SOURCE: dict[str, Any] = {
+    "description": "Where a navigator takes the input from: goal_bearing [deg], "
+                   "goal_distance [m], or {sonar: [indices], reduce: min|mean} [m]; "
+                   "without a source the input is supplied by name",
+    "type": ["string", "object"],
+    "if": {"type": "string"},
+    "then": {"enum": ["goal_bearing", "goal_distance"]},
+    "else": {
+        "properties": {
+            "sonar": {
+                "description": f"sonar indices 0..{SONAR_COUNT - 1}: 0 faces +x, counting "
+                               "counter-clockwise at 15 deg",
+                "type": "array", "minItems": 1, "uniqueItems": True,
+                "items": {"type": "integer", "minimum": 0, "maximum": SONAR_COUNT - 1},
+            },
+            "reduce": {"description": "how the readings combine (default min)",
+                       "enum": ["min", "mean"]},
+        },
+        "required": ["sonar"],
+        "additionalProperties": False,
+    },
+}
+
+_INPUT: dict[str, Any] = {
+    "type": "object",
+    "properties": {
+        "range": {"$ref": "#/definitions/range"},
+        "source": {"$ref": "#/definitions/source"},
+        "terms": {"$ref": "#/definitions/terms"},
+    },
+    "required": ["range", "terms"],
+    "additionalProperties": False,
+}
+
+_OUTPUT: dict[str, Any] = {
+    "type": "object",
+    "properties": {
+        "range": {"$ref": "#/definitions/range"},
+        "default": {"description": "the value when no rule fires (inside the range)",
+                    "type": "number"},
+        "relative_to": {"description": "an input added to the centroid: final value = "
+                                       "input + output (for angles across +-180 deg)",
+                        "type": "string"},
+        "terms": {"$ref": "#/definitions/terms"},
+    },
+    "required": ["range", "default", "terms"],
+    "additionalProperties": False,
+}
+
+_ENGINE: dict[str, Any] = {
+    "description": "Default arithmetic and float-mode sampling",
+    "type": "object",
+    "properties": {
+        "mode": {"description": "board: the chip's fixed point; float: floating point",
+                 "enum": ["board", "float"]},
+        "resolution": {"description": "float-mode samples per universe (default 101)",
+                       "type": "integer", "minimum": 2},
+    },
+    "additionalProperties": False,
+}
+
+
+def _positive(what: str) -> dict[str, Any]:
+    return {"type": "integer", "minimum": 1, "description": what}
+
+
+_BOARD: dict[str, Any] = {
+    "description": "The emulated fuzzy board (defaults: the 1990 ORNL chip)",
+    "type": "object",
+    "properties": {
+        "elements": {"type": "integer", "minimum": 2,
+                     "description": "points per universe (default 64)"},
+        "grade_bits": {"type": "integer", "minimum": 1, "maximum": 16,
+                       "description": "bits per membership grade (default 4)"},
+        "rules_per_chip": _positive("rules one chip holds (default 102)"),
+        "inputs_per_rule": _positive("input variables a rule may test (default 4)"),
+        "outputs_per_rule": _positive("consequents a rule may set (default 2)"),
+        "chips": _positive("cascaded chips, outputs combined by max (default 1)"),
+    },
+    "additionalProperties": False,
+}
+
+
+def _variables(ref: str, what: str) -> dict[str, Any]:
+    return {"description": what, "type": "object", "minProperties": 1,
+            "propertyNames": {"pattern": NAME_PATTERN},
+            "additionalProperties": {"$ref": ref}}
+
+
+_SCHEMA: dict[str, Any] = {
+    "$schema": "http://json-schema.org/draft-07/schema#",
+    "title": "fuzzynav rule base",
+    "description": "A Mamdani max-min rule base for the emulated ORNL fuzzy board",
+    "type": "object",
+    "properties": {
+        "name": {"type": "string", "minLength": 1},
+        "description": {"type": "string"},
+        "engine": {"$ref": "#/definitions/engine"},
+        "board": {"$ref": "#/definitions/board"},
+        "inputs": _variables("#/definitions/input", "Input variables by name"),
+        "outputs": _variables("#/definitions/output", "Output variables by name"),
+        "rules": {
+            "description": "if <antecedent> then <consequent>[ and <consequent>]* "
+                           "[with <weight>]",
+            "type": "array", "minItems": 1,
+            "items": {"type": "string", "minLength": 1},
+        },
+    },
+    "required": ["inputs", "outputs", "rules"],
+    "additionalProperties": False,
+    "definitions": {
+        "engine": _ENGINE,
+        "board": _BOARD,
+        "range": _RANGE,
+        "source": _SOURCE,
+        "membership": _MEMBERSHIP,
+        "terms": _TERMS,
+        "input": _INPUT,
+        "output": _OUTPUT,
+    },
+}
+
+
+def rulebase_schema() -> dict[str, Any]:
+    """The JSON Schema of a rule-base file (a fresh copy: callers may change it)."""
+    return copy.deepcopy(_SCHEMA)
+
+
+def rulebase_schema_json() -> str:
+    """The schema as the text of ``fuzzynav/data/rulebase.schema.json``."""
+    return json.dumps(_SCHEMA, indent=2) + "\n"

@@ -1,0 +1,111 @@
+"""``fuzzynav check``: ok lines, every problem, warnings, exit codes 0/1/2, no traceback."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from click.testing import CliRunner, Result
+
+from fuzzynav.cli import main
+from fuzzynav.cli.check import FileKind, file_kind
+
+ROOT = Path(__file__).resolve().parents[2]
+DATA = ROOT / "tests" / "data" / "rulebases"
+SHIPPED = sorted((ROOT / "rulebases").glob("*.yaml"))
+
+
+def _run(*args: str | Path) -> Result:
+    result = CliRunner().invoke(main, ["check", *map(str, args)])
+    assert "Traceback" not in result.output + result.stderr
+    return result
+
+
+def test_shipped_rulebases_are_ok_without_warnings() -> None:
+    assert SHIPPED
+    result = _run(*SHIPPED)
+    assert result.exit_code == 0, result.stderr
+    assert result.stdout.splitlines() == [f"{p}: ok" for p in SHIPPED]
+    assert result.stderr == ""
+
+
+def test_every_problem_is_listed_and_exit_is_1() -> None:
+    result = _run(DATA / "many_errors.yaml", SHIPPED[0])
+    assert result.exit_code == 1
+    lines = result.stderr.splitlines()
+    assert len(lines) == 21
+    assert f"{DATA / 'many_errors.yaml'}:22:17: rules[0]: unknown term 'nera' for input " \
+           "'front'; did you mean 'near'?" in lines
+    assert lines[-1] == "Error: 20 problems in 1 of 2 files"
+    assert result.stdout == f"{SHIPPED[0]}: ok\n"
+
+
+def test_warnings_do_not_fail() -> None:
+    result = _run(DATA / "wraparound.yaml")
+    assert result.exit_code == 0
+    assert result.stdout.endswith("wraparound.yaml: ok\n")
+    warnings = result.stderr.splitlines()
+    assert len(warnings) == 2
+    assert warnings[0].endswith("inputs.x.terms.unused: warning: term 'unused' of input 'x' "
+                                "is used by no rule")
+    assert ":10:5: outputs.direction: warning: output 'direction' spans a full turn" in warnings[1]
+    assert "relative_to" in warnings[1]
+
+
+def test_a_rulebase_that_does_not_fit_the_board() -> None:
+    result = _run(DATA / "over_board.yaml")
+    assert result.exit_code == 1
+    assert result.stderr.splitlines()[:2] == [
+        f"{DATA / 'over_board.yaml'}:15:5: rules[0]: does not fit the fuzzy board: rule 0 "
+        "tests 5 inputs, the board allows 4 (1 too many)",
+        f"{DATA / 'over_board.yaml'}:16:5: rules[1]: does not fit the fuzzy board: rule 1 "
+        "sets 3 outputs, the board allows 2 (1 too many)"]
+
+
+def test_float_mode_misfit_is_a_warning(tmp_path: Path) -> None:
+    text = (DATA / "over_board.yaml").read_text().replace("mode: board", "mode: float")
+    path = tmp_path / "float.yaml"
+    path.write_text(text)
+    result = _run(path)
+    assert result.exit_code == 0
+    assert "rules[0]: warning: does not fit the fuzzy board" in result.stderr
+    assert "(float mode only)" in result.stderr
+
+
+def test_python_tag_and_duplicates() -> None:
+    result = _run(DATA / "python_tag.yaml", DATA / "duplicate_key.yaml")
+    assert result.exit_code == 1
+    assert "python_tag.yaml:2:7: name: tag '!!python/object/apply:os.system' is not allowed" \
+        in result.stderr
+    assert "duplicate_key.yaml:4:3: inputs.x: duplicate key 'x' (first given on line 3)" \
+        in result.stderr
+
+
+def test_missing_file_is_a_problem_not_a_crash(tmp_path: Path) -> None:
+    result = _run(tmp_path / "nope.yaml")
+    assert result.exit_code == 1
+    assert f"{tmp_path / 'nope.yaml'}: no such file" in result.stderr
+
+
+def test_unknown_kind(tmp_path: Path) -> None:
+    path = tmp_path / "what.yaml"
+    path.write_text("name: x\nterms: {}\n")
+    result = _run(path)
+    assert result.exit_code == 1
+    assert ("what.yaml:1:1: cannot tell what this file is: expected a rule base (keys inputs, "
+            "outputs, rules) or a world (keys bounds, obstacles, or a .geojson file), but got "
+            "keys: name, terms") in result.stderr
+
+
+def test_usage_error_is_exit_2() -> None:
+    result = _run()
+    assert result.exit_code == 2
+    assert "Missing argument 'FILES...'" in result.stderr
+
+
+def test_file_kind() -> None:
+    assert file_kind("a.geojson", {"type": "FeatureCollection"}) is FileKind.WORLD
+    assert file_kind("a.yaml", {"bounds": [0, 0, 1, 1]}) is FileKind.WORLD
+    assert file_kind("a.yaml", {"obstacles": []}) is FileKind.WORLD
+    assert file_kind("a.yaml", {"rules": []}) is FileKind.RULEBASE
+    assert file_kind("a.yaml", {"name": "x"}) is None
+    assert file_kind("a.yaml", [1, 2]) is None

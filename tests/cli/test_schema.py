@@ -1,0 +1,73 @@
+"""``fuzzynav schema rulebase`` and the schema file shipped for editors."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import jsonschema
+import pytest
+from click.testing import CliRunner
+
+from fuzzynav.cli import main
+from fuzzynav.rulebase.schema import rulebase_schema, rulebase_schema_json
+from fuzzynav.yamlsource import load_document
+
+ROOT = Path(__file__).resolve().parents[2]
+SHIPPED_SCHEMA = ROOT / "fuzzynav" / "data" / "rulebase.schema.json"
+
+
+def test_cli_prints_the_schema() -> None:
+    result = CliRunner().invoke(main, ["schema", "rulebase"])
+    assert result.exit_code == 0
+    assert json.loads(result.stdout) == rulebase_schema()
+
+
+def test_cli_unknown_kind_is_a_usage_error() -> None:
+    result = CliRunner().invoke(main, ["schema", "rulebas"])
+    assert result.exit_code == 2
+    assert "'rulebas' is not 'rulebase'" in result.stderr
+
+
+def test_shipped_schema_file_is_in_sync() -> None:
+    assert SHIPPED_SCHEMA.read_text(encoding="utf-8") == rulebase_schema_json()
+
+
+def test_schema_is_a_valid_json_schema() -> None:
+    jsonschema.Draft7Validator.check_schema(rulebase_schema())
+
+
+@pytest.mark.parametrize("path", sorted((ROOT / "rulebases").glob("*.yaml")),
+                         ids=lambda p: p.name)
+def test_schema_accepts_every_shipped_rulebase(path: Path) -> None:
+    doc = load_document(path)
+    assert not isinstance(doc, list)
+    jsonschema.Draft7Validator(rulebase_schema()).validate(doc.data)
+
+
+@pytest.mark.parametrize("path", sorted((ROOT / "rulebases").glob("*.yaml")),
+                         ids=lambda p: p.name)
+def test_shipped_rulebases_carry_the_modeline(path: Path) -> None:
+    first = path.read_text(encoding="utf-8").splitlines()[0]
+    assert first == "# yaml-language-server: $schema=../fuzzynav/data/rulebase.schema.json"
+    target = (path.parent / "../fuzzynav/data/rulebase.schema.json").resolve()
+    assert target == SHIPPED_SCHEMA
+
+
+def test_schema_rejects_what_editors_should_flag() -> None:
+    validator = jsonschema.Draft7Validator(rulebase_schema())
+    good = {"inputs": {"x": {"range": [0, 1], "terms": {"a": {"triangle": [0, 0, 1]}}}},
+            "outputs": {"y": {"range": [0, 1], "default": 0,
+                              "terms": {"a": {"triangle": [0, 0, 1]}}}},
+            "rules": ["if x is a then y is a"]}
+    assert validator.is_valid(good)
+    bad_mf = json.loads(json.dumps(good))
+    bad_mf["inputs"]["x"]["terms"]["a"] = {"triangle": [0, 1]}
+    no_default = json.loads(json.dumps(good))
+    del no_default["outputs"]["y"]["default"]
+    bad_name = json.loads(json.dumps(good))
+    bad_name["inputs"]["x y"] = bad_name["inputs"].pop("x")
+    bad_sonar = json.loads(json.dumps(good))
+    bad_sonar["inputs"]["x"]["source"] = {"sonar": [24]}
+    for bad in (bad_mf, no_default, bad_name, bad_sonar):
+        assert not validator.is_valid(bad)

@@ -1,0 +1,198 @@
+"""Reading FLL, FIS and FCL: public examples infer as their tools document; clear refusals.
+
+The oracles are independent: MATLAB's documented evalfis value, and plain numpy Mamdani
+inference written here from the formats' definitions (no GPL code).
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from fuzzynav._types import FloatArray
+from fuzzynav.errors import RuleBaseError
+from fuzzynav.rulebase.interchange import read_any, read_fcl, read_fis, read_fll
+
+DATA = Path(__file__).resolve().parents[1] / "data" / "interchange"
+
+
+def _tri(x: FloatArray, a: float, b: float, c: float) -> FloatArray:
+    return np.clip(np.minimum((x - a) / (b - a), (c - x) / (c - b)), 0.0, 1.0)
+
+
+def _pl(x: FloatArray | float, pts: list[tuple[float, float]]) -> FloatArray:
+    xs, ys = zip(*pts, strict=True)
+    return np.interp(x, xs, ys)
+
+
+def _gauss(x: float, mean: float, sigma: float) -> float:
+    return float(np.exp(-((x - mean) ** 2) / (2 * sigma**2)))
+
+
+def _centroid(ys: FloatArray, clipped: list[tuple[float, FloatArray]]) -> float:
+    agg = np.max([np.minimum(a, mu) for a, mu in clipped], axis=0)
+    return float((agg * ys).sum() / agg.sum())
+
+
+def _tipper(service: float, food: float, ys: FloatArray) -> float:
+    """MATLAB's tipper by its definition: max-min, centroid over the samples ``ys``."""
+    poor, good, exc = (_gauss(service, m, 1.5) for m in (0, 5, 10))
+    rancid = float(_pl(food, [(0, 1), (1, 1), (3, 0)]))
+    delicious = float(_pl(food, [(7, 0), (9, 1), (10, 1)]))
+    return _centroid(ys, [(max(poor, rancid), _tri(ys, 0, 5, 10)),
+                          (good, _tri(ys, 10, 15, 20)),
+                          (max(exc, delicious), _tri(ys, 20, 25, 30))])
+
+
+def _compare(path: Path, reference: Callable[[float, float], float], names: tuple[str, str],
+             atol: float) -> None:
+    rb, _ = read_any(path)
+    a, b = np.meshgrid(np.linspace(0, 10, 11), np.linspace(0, 10, 11))
+    got = rb.engine("float").infer_batch({names[0]: a.ravel(), names[1]: b.ravel()})
+    want = [reference(x, y) for x, y in zip(a.ravel(), b.ravel(), strict=True)]
+    np.testing.assert_allclose(got.outputs["tip"], want, rtol=0, atol=atol)
+
+
+def test_fis_tipper_gives_matlabs_documented_value() -> None:
+    rb, warnings = read_any(DATA / "tipper.fis")
+    assert warnings == []
+    assert rb.resolution == 101 and rb.outputs["tip"].default == 15.0
+    # MATLAB's evalfis documentation: evalfis(readfis('tipper'), [1 2]) returns 5.5586.
+    assert round(rb.engine("float").infer({"service": 1, "food": 2}).outputs["tip"], 4) == 5.5586
+    _compare(DATA / "tipper.fis", lambda s, f: _tipper(s, f, np.linspace(0, 30, 101)),
+             ("service", "food"), atol=1e-12)
+
+
+def test_fll_tipper_agrees_with_fuzzylites_centroid() -> None:
+    rb, warnings = read_any(DATA / "tipper.fll")
+    assert warnings == [f"{DATA / 'tipper.fll'}:27: output 'tip': default nan (fuzzylite's "
+                        "no-rule value) has no counterpart; using the middle of the range, 15"]
+    assert rb.resolution == 100
+    # fuzzylite's Centroid(100) integrates at 100 midpoints; we sample 100 points with both
+    # ends: the same system, outputs within 1e-3 of the output span.
+    midpoints = (np.arange(100) + 0.5) * 0.3
+    _compare(DATA / "tipper.fll", lambda s, f: _tipper(s, f, midpoints), ("service", "food"),
+             atol=1e-3 * 30)
+    _compare(DATA / "tipper.fll", lambda s, f: _tipper(s, f, np.linspace(0, 30, 100)),
+             ("service", "food"), atol=1e-12)
+
+
+def test_fll_obstacle_avoidance_with_min_implication() -> None:
+    rb, _ = read_any(DATA / "obstacle_avoidance_min.fll")
+    xs = np.linspace(0, 1, 41)
+    got = rb.engine("float").infer_batch({"obstacle": xs}).outputs["mSteer"]
+    ys = np.linspace(0, 1, 100)
+    # Ramp 1 0 (left) is 1 - x, Ramp 0 1 (right) is x; left -> steer right and vice versa.
+    want = [_centroid(ys, [(1 - x, ys), (x, 1 - ys)]) for x in xs]
+    np.testing.assert_allclose(got, want, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(got, 1 - got[::-1], atol=1e-12)      # the example's symmetry
+
+
+def test_fll_product_implication_is_refused() -> None:
+    path = DATA / "obstacle_avoidance.fll"
+    with pytest.raises(RuleBaseError, match=rf"{path}:25:16: implication AlgebraicProduct is "
+                       r"not supported: fuzzynav runs Mamdani max-min \(expected Minimum\)"):
+        read_any(path)
+
+
+def test_fcl_tipper_points_not_and_weight() -> None:
+    rb, warnings = read_any(DATA / "tipper.fcl")
+    assert warnings == []
+    assert (rb.inputs["service"].lo, rb.inputs["service"].hi) == (0.0, 9.0)   # from its terms
+    # NOT (poor OR rancid) is pushed to the literals (De Morgan).
+    assert [r.text for r in rb.rules][2] == ("if service is not poor and food is not rancid "
+                                            "and service is excellent then tip is generous "
+                                            "with 0.8")
+
+    def reference(s: float, f: float) -> float:
+        poor = float(_pl(s, [(0, 1), (4, 0)]))
+        good = float(_pl(s, [(1, 0), (4, 1), (6, 1), (9, 0)]))
+        exc = float(_pl(s, [(6, 0), (9, 1)]))
+        rancid = float(_pl(f, [(0, 1), (1, 1), (3, 0)]))
+        ys = np.linspace(0, 30, 101)
+        strong = 0.8 * min(1 - max(poor, rancid), exc)
+        return _centroid(ys, [(max(poor, rancid), _tri(ys, 0, 5, 10)),
+                              (good, _tri(ys, 10, 15, 20)), (strong, _tri(ys, 20, 25, 30))])
+
+    _compare(DATA / "tipper.fcl", reference, ("service", "food"), atol=1e-12)
+
+
+def test_sugeno_fis_is_refused_with_every_reason() -> None:
+    path = DATA / "sugeno.fis"
+    with pytest.raises(RuleBaseError) as info:
+        read_any(path)
+    lines = str(info.value).splitlines()
+    assert lines[0] == (f"{path}:3:6: Sugeno (Takagi-Sugeno-Kang) systems cannot run in "
+                        "fuzzynav: it runs Mamdani max-min with centroid (expected "
+                        "Type='mamdani')")
+    assert f"{path}:8:11: AndMethod 'prod' cannot run in fuzzynav" in str(info.value)
+    assert f"{path}:12:14: DefuzzMethod 'wtaver' cannot run" in str(info.value)
+    assert lines[-1] == (f"{path}:24:5: term 'c': membership function 'constant' is not "
+                         "supported (expected one of: trimf, trapmf, gaussmf)")
+    assert len(lines) == 7
+
+
+FLL_HEAD = """\
+Engine: e
+InputVariable: x
+  range: 0 10
+  term: lo Triangle 0 0 5
+OutputVariable: y
+  range: 0 1
+  default: 0
+  term: a Triangle 0 0 1
+RuleBlock: r
+"""
+
+
+@pytest.mark.parametrize(("body", "where", "message"), [
+    ("  rule: if x is loo then y is a\n", "10:17", "rules[0]: unknown term 'loo' for input "
+                                                   "'x'; did you mean 'lo'?"),
+    ("  rule: if x is very lo then y is a\n", "10:17", "hedge 'very' is not supported"),
+    ("  conjunction: AlgebraicProduct\n", "10:16", "conjunction AlgebraicProduct is not "
+                                                   "supported"),
+    ("  rule if x is lo then y is a\n", "10:3", "expected 'key: value', but got"),
+])
+def test_fll_problems_point_into_the_file(body: str, where: str, message: str) -> None:
+    with pytest.raises(RuleBaseError, match=rf"^f\.fll:{where}: .*{re.escape(message)}"):
+        read_fll(FLL_HEAD + body, "f.fll")
+
+
+def test_fll_bad_terms_and_ranges() -> None:
+    text = FLL_HEAD.replace("range: 0 10", "range: 0 x").replace(
+        "term: a Triangle 0 0 1", "term: a Bell 0 1 2") + "  rule: if x is lo then y is a\n"
+    with pytest.raises(RuleBaseError) as info:
+        read_fll(text, "f.fll")
+    assert str(info.value).splitlines() == [
+        "f.fll:3:10: expected 'range: LO HI', but got '0 x'",
+        "f.fll:8:11: term 'a': Bell terms are not supported (expected one of: Discrete, "
+        "Triangle, Trapezoid, Gaussian, Rectangle, Ramp)"]
+
+
+def test_fis_and_fcl_syntax_errors() -> None:
+    fis = (DATA / "tipper.fis").read_text().replace("MF2='good':'gaussmf',[1.5 5]",
+                                                    "MF2='good':'gbellmf',[2 4 6]")
+    with pytest.raises(RuleBaseError, match=r"t\.fis:21:5: term 'good': membership function "
+                                            r"'gbellmf' is not supported"):
+        read_fis(fis, "t.fis")
+    bad_rule = (DATA / "tipper.fis").read_text().replace("2 0, 2 (1) : 1", "2 0 2 (1) : 1")
+    with pytest.raises(RuleBaseError, match=r"t\.fis:41:1: expected a rule"):
+        read_fis(bad_rule, "t.fis")
+    counts = (DATA / "tipper.fis").read_text().replace("NumRules=3", "NumRules=4").replace(
+        "NumMFs=2", "NumMFs=3")
+    with pytest.raises(RuleBaseError) as info:
+        read_fis(counts, "t.fis")
+    assert str(info.value).splitlines() == ["t.fis:9:10: NumRules=4, but the file has 3",
+                                            "t.fis:27:8: NumMFs=3, but the section has 2 MF "
+                                            "lines"]
+    fcl = (DATA / "tipper.fcl").read_text().replace("TERM excellent := (6, 0) (9, 1);",
+                                                    "TERM excellent := (6, 0) (9, 1)")
+    with pytest.raises(RuleBaseError, match=r"t\.fcl:18:1: expected ';', but got 'END_FUZZIFY'"):
+        read_fcl(fcl, "t.fcl")
+    cogs = (DATA / "tipper.fcl").read_text().replace("METHOD : COG", "METHOD : COGS")
+    with pytest.raises(RuleBaseError, match=r"t\.fcl:30:14: METHOD : COGS is not supported"):
+        read_fcl(cogs, "t.fcl")
