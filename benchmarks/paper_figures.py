@@ -1,0 +1,153 @@
+"""The seed paper's trajectory figures, reproduced in simulation (issue 5, SPEC section 10).
+
+    python benchmarks/paper_figures.py --figure {note,translation,systematic,rotation,spin,all}
+                                       [--seeds N]
+
+Every run uses `fuzzynav.sim.track.realistic_platform` (a calibrated platform whose real
+wheel radii, lever arms, mounting and tachometer gains differ slightly from the nominal
+values the controller uses; tachometer noise; contact switches of longitudinal assemblies
+seen at 100 Hz only), with seeds 0..N-1. Prints one markdown table row per figure:
+paper against fuzzynav. The single-run rows match ``fuzzynav track`` with the same seed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+from collections.abc import Callable
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from fuzzynav.cli.track import text_path
+from fuzzynav.control.paths import ViaPointPath, load_via_points
+from fuzzynav.robot.params import AssemblyKind, PlatformParams, SensorParams
+from fuzzynav.sim.track import realistic_platform, run_tracking
+
+TRAJECTORIES = Path(__file__).resolve().parents[1] / "worlds" / "trajectories"
+LAT, LON = AssemblyKind.LATERAL, AssemblyKind.LONGITUDINAL
+NOTE_TEXT = "ornl"
+
+
+def _runs(path: ViaPointPath, kind: AssemblyKind, seeds: int,
+          platform: PlatformParams | None = None) -> list[dict[str, Any]]:
+    params = realistic_platform(kind) if platform is None else platform
+    return [run_tracking(path, params, seed=s).summary for s in range(seeds)]
+
+
+def _systematic_share(vectors: list[list[float]]) -> tuple[float, float, float]:
+    """(norm of the mean [m], RMS [m], their ratio) of 2-D error vectors over repeated runs."""
+    e = np.asarray(vectors)
+    mean = float(np.hypot(*e.mean(axis=0)))
+    rms = float(np.sqrt(np.mean(np.sum(e**2, axis=1))))
+    return mean, rms, mean / rms
+
+
+def _row(figure: str, paper: str, ours: str, command: str) -> None:
+    print(f"| {figure} | {paper} | {ours} | `{command}` |")
+
+
+def note(seeds: int) -> None:
+    path = text_path(NOTE_TEXT)
+    spacing = np.hypot(*np.diff(path.points[:, :2], axis=0).T)
+    one = run_tracking(path, realistic_platform(LON), seed=0).summary
+    many = _runs(path, LON, seeds)
+    ends = [r["end_error_m"] for r in many]
+    _row("handwriting note (longitudinal)",
+         "~6 m, points ~3 cm apart, end error ~2 cm",
+         f"{path.length_m:.2f} m, {len(path.points)} points {100 * spacing.mean():.1f} cm "
+         f"apart (max {100 * spacing.max():.1f}), end error {100 * one['end_error_m']:.2f} cm "
+         f"(seed 0; {100 * min(ends):.2f}-{100 * max(ends):.2f} cm over {seeds} seeds), of "
+         f"which dead reckoning {100 * one['odometry_error_m']:.2f} cm",
+         f"fuzzynav track --text {NOTE_TEXT} --seed 0")
+
+
+def translation(seeds: int) -> None:
+    for name, path in (("note", text_path(NOTE_TEXT)),
+                       ("lawnmower", load_via_points(TRAJECTORIES / "lawnmower.yaml"))):
+        for kind in (LON, LAT):
+            runs = _runs(path, kind, seeds)
+            worst = max(r["max_odometry_error_m"] for r in runs) / path.length_m
+            end = max(r["end_error_m"] for r in runs) / path.length_m
+            command = (f"fuzzynav track --text {NOTE_TEXT}" if name == "note" else
+                       "fuzzynav track worlds/trajectories/lawnmower.yaml")
+            _row(f"translational error, {name} {path.length_m:.1f} m ({kind.value})",
+                 "always much less than 1 % of the length",
+                 f"dead reckoning at most {100 * worst:.2f} %, end error at most "
+                 f"{100 * end:.2f} % ({seeds} seeds)",
+                 f"{command} --assembly {kind.value} --seed 0..{seeds - 1}")
+
+
+def systematic(seeds: int) -> None:
+    for name, path in (("lawnmower 22 m", load_via_points(TRAJECTORIES / "lawnmower.yaml")),
+                       ("note 6 m", text_path(NOTE_TEXT))):
+        runs = _runs(path, LON, seeds)
+        m_odo, r_odo, s_odo = _systematic_share([r["odometry_error_xy_m"] for r in runs])
+        m_end, r_end, s_end = _systematic_share([r["end_error_xy_m"] for r in runs])
+        _row(f"systematic share of end-point error, {name} (longitudinal)",
+             "~80 % systematic",
+             f"dead reckoning: mean vector {1000 * m_odo:.1f} mm / RMS {1000 * r_odo:.1f} mm = "
+             f"{100 * s_odo:.0f} %; pen vs last point: {1000 * m_end:.1f} / "
+             f"{1000 * r_end:.1f} mm = {100 * s_end:.0f} % ({seeds} seeds)",
+             "python benchmarks/paper_figures.py --figure systematic")
+
+
+def rotation(seeds: int) -> None:
+    path = load_via_points(TRAJECTORIES / "spin-fast.yaml")
+    total = math.degrees(float(np.sum(np.abs(np.diff(path.points[:, 2])))))
+    cells = {}
+    for kind in (LON, LAT):
+        for label, platform in (("realistic", realistic_platform(kind)),
+                                ("contacts only", PlatformParams(kind=kind,
+                                                                 sensors=SensorParams.ideal()))):
+            runs = _runs(path, kind, seeds, platform)
+            pct = [abs(r["rotation_error_pct"]) for r in runs]
+            cells[kind, label] = f"{np.mean(pct):.3f} % (max {max(pct):.3f} %)"
+    _row(f"rotation error, fast spins at 150 deg/s near w_max, {total:.0f} deg",
+         "longitudinal up to ~3 % of the total rotation; lateral does not suffer",
+         f"longitudinal {cells[LON, 'realistic']}, lateral {cells[LAT, 'realistic']}; "
+         f"with ideal sensors and geometry (contact switches only): longitudinal "
+         f"{cells[LON, 'contacts only']}, lateral {cells[LAT, 'contacts only']} "
+         f"({seeds} seeds)",
+         "fuzzynav track worlds/trajectories/spin-fast.yaml --assembly {longitudinal,lateral}")
+
+
+def spin(seeds: int) -> None:
+    path = load_via_points(TRAJECTORIES / "spin-line.yaml")
+    paper_law = replace(path, params=replace(path.params, heading_lead_s=0.0))
+    for kind in (LAT, LON):
+        cells = []
+        for label, p in (("", path), (" paper's law (no heading lead)", paper_law)):
+            runs = _runs(p, kind, seeds)
+            drift = max(r["max_tracking_error_m"] for r in runs) / path.length_m
+            turns = np.mean([r["rotation_true_deg"] for r in runs]) / 360.0
+            cells.append(f"{label.strip()}{': ' if label else ''}drift at most {100 * drift:.2f} % "
+                         f"of the length, {turns:.3f} turns")
+        _row(f"spin while translating, 3 m line, 2 turns ({kind.value})",
+             "decoupled: a straight line while spinning",
+             "; ".join(cells) + f" ({seeds} seeds)",
+             f"fuzzynav track worlds/trajectories/spin-line.yaml --assembly {kind.value}")
+
+
+FIGURES: dict[str, Callable[[int], None]] = {
+    "note": note, "translation": translation, "systematic": systematic,
+    "rotation": rotation, "spin": spin,
+}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--figure", choices=[*FIGURES, "all"], default="all")
+    parser.add_argument("--seeds", type=int, default=20, help="repeated runs (seeds 0..N-1)")
+    args = parser.parse_args()
+    print("| figure | paper | fuzzynav | command |")
+    print("|---|---|---|---|")
+    for name, figure in FIGURES.items():
+        if args.figure in (name, "all"):
+            figure(args.seeds)
+
+
+if __name__ == "__main__":
+    main()

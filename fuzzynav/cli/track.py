@@ -1,0 +1,147 @@
+"""``fuzzynav track (PATH | --text STRING)``: follow a via-point list on the simulated platform.
+
+Writes OUT/summary.json and OUT/trace.parquet, with --plot OUT/path.png and OUT/errors.png,
+with --gif OUT/track.gif. A progress bar (via points reached) shows on a terminal only.
+Ctrl-C stops the run and still writes the files for the part that ran (exit 130).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+import time
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import click
+
+if TYPE_CHECKING:
+    from fuzzynav.control.paths import ViaPointPath
+    from fuzzynav.sim.loop import Simulation
+    from fuzzynav.sim.track import TrackingResult
+
+__all__ = ["text_path", "track"]
+
+#: Follower settings of the handwriting test: points ~3 cm apart, switch within 1 cm.
+TEXT_LIMITS = {"speed_max_mps": 0.2, "accel_mps2": 0.5, "r_slow_m": 0.03, "r_new_m": 0.01}
+_INTERRUPTED_EXIT = 130
+
+
+def text_path(text: str, *, length_m: float = 6.0, spacing_m: float = 0.03) -> ViaPointPath:
+    """The paper's handwriting test for ``text``: outlines, framed, back to the start."""
+    from fuzzynav.control.follower import FollowerParams
+    from fuzzynav.control.paths import ViaPointPath, framed_path
+    from fuzzynav.viz.handwriting import text_strokes
+
+    points = framed_path(text_strokes(text), length_m=length_m, spacing_m=spacing_m)
+    return ViaPointPath(f"text '{text}'", points, FollowerParams(**TEXT_LIMITS))
+
+
+class _ViaPointBar:
+    """Observer: a tqdm bar (on stderr) counting the via points reached."""
+
+    def __init__(self, total: int) -> None:
+        self.total = total
+        self._bar: Any = None
+        self._follower: Any = None
+
+    def start(self, sim: Simulation) -> None:
+        from tqdm import tqdm
+
+        self._follower = sim.controller.follower  # type: ignore[attr-defined]
+        self._bar = tqdm(total=self.total, unit="pt", desc="tracking", leave=False)
+
+    def after_step(self, sim: Simulation) -> None:
+        if sim.steps % 50 == 0:
+            self._bar.update(self._follower.index - self._bar.n)
+
+    def finish(self, sim: Simulation, outcome: object) -> None:
+        self._bar.update(self._follower.index - self._bar.n)
+        self._bar.close()
+
+
+@click.command()
+@click.argument("path", required=False, type=click.Path(dir_okay=False))
+@click.option("--text", "text", metavar="STRING",
+              help="Write STRING as the paper's framed handwriting test (~6 m, ~3 cm points).")
+@click.option("--assembly", type=click.Choice(["lateral", "longitudinal"]),
+              help="Orthogonal-wheel assembly (default: the file's, else longitudinal).")
+@click.option("--seed", type=int, default=0, show_default=True,
+              help="Seed of the random error sources.")
+@click.option("--out", "out_dir", type=click.Path(file_okay=False), default="track-out",
+              show_default=True, help="Output directory.")
+@click.option("--plot", is_flag=True, help="Also write path.png and errors.png.")
+@click.option("--gif", is_flag=True, help="Also write an animation, track.gif.")
+@click.option("--ideal", is_flag=True,
+              help="Ideal platform: no sensor bias or noise, true = nominal geometry.")
+@click.option("--time-limit", "time_limit_s", type=click.FloatRange(min=0, min_open=True),
+              help="Simulated time limit [s] (default: generous, from the path).")
+def track(path: str | None, *, text: str | None, assembly: str | None, seed: int, out_dir: str,
+          plot: bool, gif: bool, ideal: bool, time_limit_s: float | None) -> None:
+    """Follow the via points of PATH (YAML or CSV) or of --text on the simulated platform."""
+    if (path is None) == (text is None):
+        raise click.UsageError("give either PATH or --text STRING, not both and not neither")
+    from fuzzynav.control.paths import load_via_points
+    from fuzzynav.robot.params import AssemblyKind, PlatformParams, SensorParams
+    from fuzzynav.sim.loop import Outcome
+    from fuzzynav.sim.track import realistic_platform, run_tracking
+
+    via = load_via_points(path) if path is not None else text_path(str(text))
+    kind = AssemblyKind(assembly or via.assembly or "longitudinal")
+    params = (PlatformParams(kind=kind, sensors=SensorParams.ideal()) if ideal
+              else realistic_platform(kind))
+    observers = []
+    if sys.stderr.isatty():
+        observers.append(_ViaPointBar(len(via.points)))
+    started = time.perf_counter()
+    result = run_tracking(via, params, seed=seed, time_limit_s=time_limit_s,
+                          observers=observers)
+    wall_s = time.perf_counter() - started
+    out = Path(out_dir)
+    _write(result, via, out, plot=plot, gif=gif)
+    _report(result, out, wall_s)
+    if result.outcome is Outcome.INTERRUPTED:
+        click.echo("interrupted: wrote what was simulated", err=True)
+        raise click.exceptions.Exit(_INTERRUPTED_EXIT)
+
+
+def _write(result: TrackingResult, via: ViaPointPath, out: Path, *, plot: bool,
+           gif: bool) -> None:
+    from fuzzynav.errors import ParameterError
+
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "summary.json").write_text(json.dumps(result.summary, indent=2) + "\n",
+                                          encoding="utf-8")
+        result.trace.write_parquet(out / "trace.parquet")
+        if plot or gif:
+            from fuzzynav.viz.track import animate_tracking, plot_errors, plot_paths
+
+            title = f"{via.name} ({result.summary['assembly']}, seed {result.summary['seed']})"
+            if plot:
+                plot_paths(result.trace, via.points, out / "path.png", title)
+                plot_errors(result.trace, via.points, out / "errors.png", title)
+            if gif:
+                animate_tracking(result.trace, via.points, out / "track.gif")
+    except OSError as exc:
+        raise ParameterError(f"cannot write to {out}: {exc.strerror or exc}") from None
+
+
+def _report(result: TrackingResult, out: Path, wall_s: float) -> None:
+    s = result.summary
+    rot = s["rotation_error_pct"]
+    lines = [
+        f"{s['path_name']}: {s['outcome']} after {s['duration_s']:.2f} s simulated "
+        f"({s['steps']} steps, {wall_s:.2f} s wall)",
+        f"  path length      {s['path_length_m']:.3f} m, {s['via_points_reached']}/"
+        f"{s['via_points']} via points",
+        f"  end error        {100 * s['end_error_m']:.2f} cm",
+        f"  odometry error   {100 * s['odometry_error_m']:.2f} cm",
+        f"  max tracking     {100 * s['max_tracking_error_m']:.2f} cm",
+        f"  rotation error   {s['rotation_error_deg']:+.3f} deg of "
+        f"{s['total_rotation_commanded_deg']:.1f} deg"
+        + (f" ({rot:.2f} %)" if rot is not None and math.isfinite(rot) else ""),
+        f"  written to       {out}",
+    ]
+    click.echo("\n".join(lines))

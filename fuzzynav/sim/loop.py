@@ -1,0 +1,138 @@
+"""The generic 100 Hz simulation loop: a plant, a controller on the estimate, observers.
+
+One `Simulation.step` is one control cycle of the paper's computer:
+
+1. read the dead-reckoned estimate (x, y, psi) of the plant (never its true pose);
+2. ask the controller for a body command (|V|, theta, psidot);
+3. step the plant by one loop period under that command (the plant applies the paper's
+   saturation).
+
+`step` returns None while the episode goes on, or the `Outcome` that ended it; an outcome
+says whether it *terminated* (the task is over: path finished, goal reached, collision) or
+was *truncated* (time limit, interrupted), as Gymnasium separates them. The loop itself
+never records, prints or checks a time limit: that is what observers are for (`run`).
+Nothing here is random; the plant holds the Generator, so one seed gives one trace.
+"""
+
+from __future__ import annotations
+
+import enum
+from collections.abc import Sequence
+from typing import Protocol
+
+__all__ = ["Controller", "Observer", "Outcome", "Plant", "Simulation", "run"]
+
+
+class Outcome(enum.Enum):
+    """Why an episode ended."""
+
+    PATH_FINISHED = "path_finished"   # a follower reached its last via point
+    GOAL_REACHED = "goal_reached"     # a navigator reached its goal
+    COLLISION = "collision"           # the footprint touched an obstacle
+    TIME_LIMIT = "time_limit"         # truncated: out of simulated time
+    INTERRUPTED = "interrupted"       # truncated: Ctrl-C
+
+    @property
+    def terminated(self) -> bool:
+        """The task itself ended (as opposed to being cut short)."""
+        return self in (Outcome.PATH_FINISHED, Outcome.GOAL_REACHED, Outcome.COLLISION)
+
+    @property
+    def truncated(self) -> bool:
+        """The episode was cut short from outside (time limit, interruption)."""
+        return not self.terminated
+
+
+class Plant(Protocol):
+    """What the loop needs of a simulated platform (the truth stays behind it)."""
+
+    #: Loop period [s].
+    dt_s: float
+
+    def estimate(self) -> tuple[float, float, float]:
+        """Dead-reckoned (x [m], y [m], psi [rad])."""
+        ...
+
+    def step(self, speed_mps: float, theta_rad: float, psidot_radps: float) -> None:
+        """One loop period under the body command (saturated by the plant)."""
+        ...
+
+
+class Controller(Protocol):
+    """Maps the estimate (and, for navigators, sensor readings) to a body command.
+
+    ``outcome`` is None while the controller has work to do, else why it is done.
+    """
+
+    outcome: Outcome | None
+
+    def reset(self) -> None:
+        """Back to the start of the task."""
+        ...
+
+    def act(self, t_s: float, x_m: float, y_m: float, psi_rad: float) -> tuple[float, float, float]:
+        """Body command (|V| [m/s], theta [rad], psidot [rad/s]) for the estimate at t."""
+        ...
+
+
+class Simulation:
+    """A plant and a controller stepped together at the plant's loop period."""
+
+    def __init__(self, plant: Plant, controller: Controller) -> None:
+        self.plant = plant
+        self.controller = controller
+        self.dt_s = plant.dt_s
+        self.steps = 0
+        #: The last body command (|V|, theta, psidot) handed to the plant.
+        self.command: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+    @property
+    def time_s(self) -> float:
+        """Simulated time since the start [s] (steps x period: no accumulated rounding)."""
+        return self.steps * self.dt_s
+
+    def step(self) -> Outcome | None:
+        """One control cycle; the outcome when the controller is done, else None."""
+        x, y, psi = self.plant.estimate()
+        command = self.controller.act(self.steps * self.dt_s, x, y, psi)
+        self.plant.step(*command)
+        self.command = command
+        self.steps += 1
+        return self.controller.outcome
+
+
+class Observer(Protocol):
+    """Watches a run from outside the loop: records, limits time, reports progress.
+
+    ``after_step`` may end the run by returning an Outcome (e.g. `Outcome.TIME_LIMIT`).
+    """
+
+    def start(self, sim: Simulation) -> None: ...
+
+    def after_step(self, sim: Simulation) -> Outcome | None: ...
+
+    def finish(self, sim: Simulation, outcome: Outcome) -> None: ...
+
+
+def run(sim: Simulation, observers: Sequence[Observer] = ()) -> Outcome:
+    """Step ``sim`` until the controller or an observer ends it; Ctrl-C ends it too.
+
+    A KeyboardInterrupt gives `Outcome.INTERRUPTED`, after every observer has been told,
+    so whatever was simulated can still be written. Without an observer that limits time
+    (`fuzzynav.sim.observers.TimeLimit`), a controller that never finishes runs forever.
+    """
+    outcome: Outcome | None = None
+    for observer in observers:
+        observer.start(sim)
+    try:
+        while outcome is None:
+            outcome = sim.step()
+            for observer in observers:
+                said = observer.after_step(sim)
+                if outcome is None:
+                    outcome = said
+    except KeyboardInterrupt:
+        outcome = Outcome.INTERRUPTED
+    for observer in observers:
+        observer.finish(sim, outcome)
+    return outcome

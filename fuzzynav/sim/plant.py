@@ -1,0 +1,74 @@
+"""The robot's `Platform` as the loop's plant: estimate out, polar command in, trace row.
+
+This is the one place where the loop touches the platform's API. The controller gets
+`PlatformPlant.estimate` only; the trace row (for the recorder, never for a controller)
+carries the truth beside the estimate.
+"""
+
+from __future__ import annotations
+
+import math
+
+from fuzzynav.robot.contacts import contact_tables
+from fuzzynav.robot.platform import Platform
+
+__all__ = ["PLANT_COLUMNS", "PlatformPlant"]
+
+#: Trace columns of a plant: true pose, estimate, commanded / actual / measured shaft
+#: speeds, and the contact state the photosensors reported (bit i set: wheel A of
+#: assembly i + 1 touches; 0..7; constant meaning for lateral assemblies).
+PLANT_COLUMNS = (
+    "x_m", "y_m", "psi_rad",
+    "est_x_m", "est_y_m", "est_psi_rad",
+    "w1_cmd_rad_s", "w2_cmd_rad_s", "w3_cmd_rad_s",
+    "w1_rad_s", "w2_rad_s", "w3_rad_s",
+    "w1_meas_rad_s", "w2_meas_rad_s", "w3_meas_rad_s",
+    "contact_state",
+)  # fmt: skip
+
+
+class PlatformPlant:
+    """Adapts a `Platform` to the loop's `Plant` and `Traceable` protocols."""
+
+    trace_columns: tuple[str, ...] = PLANT_COLUMNS
+    trace_int_columns: frozenset[str] = frozenset({"contact_state"})
+
+    def __init__(self, platform: Platform) -> None:
+        self.platform = platform
+        self.dt_s = platform.params.loop_period_s
+        self._est = platform.estimate
+        self._step = platform.step_polar
+        p = platform.params
+        self._forward = [tuple(float(v) for v in m.ravel())
+                         for m in contact_tables(p.nominal, p.kind)[0]]
+        self._w_max = p.drives.w_max_rad_s
+
+    def estimate(self) -> tuple[float, float, float]:
+        """Dead-reckoned (x [m], y [m], psi [rad]); psi is not wrapped."""
+        return self._est.pose
+
+    def step(self, speed_mps: float, theta_rad: float, psidot_radps: float) -> None:
+        """One control cycle under the target speeds (|V|, theta, psidot)."""
+        self._step(speed_mps, theta_rad, psidot_radps)
+
+    def saturation_factor(self, speed_mps: float, theta_rad: float,
+                          psidot_radps: float) -> float:
+        """The factor the platform's saturation will apply to this command right now.
+
+        Same nominal geometry and reported contacts as the platform uses, so a follower can
+        ramp from what is really commanded (`fuzzynav.control.follower.SaturationLimit`).
+        """
+        f = self._forward[self._est.contact_state]
+        vx = speed_mps * math.cos(theta_rad)
+        vy = speed_mps * math.sin(theta_rad)
+        peak = max(abs(f[0] * vx + f[1] * vy + f[2] * psidot_radps),
+                   abs(f[3] * vx + f[4] * vy + f[5] * psidot_radps),
+                   abs(f[6] * vx + f[7] * vy + f[8] * psidot_radps))
+        return self._w_max / peak if peak > self._w_max else 1.0
+
+    def trace_row(self) -> tuple[float, ...]:
+        """Values in `PLANT_COLUMNS` order."""
+        p = self.platform
+        e = self._est
+        return (*p.truth.pose, *e.pose, *p.command, *p.truth.w_rad_s, *e.shaft_speeds_rad_s,
+                e.contact_state)

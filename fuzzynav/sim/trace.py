@@ -1,0 +1,119 @@
+"""A trace recorder: one row of plain floats a step, into a preallocated numpy array.
+
+The rows come from whatever takes part in the run and says what it can report: the
+simulation's command, the plant's truth and estimate, the controller's target (each a
+`Traceable`). The buffer grows by doubling when a run outlives its capacity, so a
+Ctrl-C or a long run never loses rows; `frame` and `write_parquet` hand the part that ran
+to pandas/pyarrow.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING, Protocol
+
+import numpy as np
+
+from fuzzynav._types import FloatArray
+from fuzzynav.sim.loop import Outcome, Simulation
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+__all__ = ["COMMAND_COLUMNS", "TraceRecorder", "Traceable"]
+
+#: The command applied over the step that ended at the row's time.
+COMMAND_COLUMNS = ("cmd_speed_mps", "cmd_theta_rad", "cmd_psidot_radps")
+
+
+class Traceable(Protocol):
+    """Something that contributes named float columns to each trace row."""
+
+    @property
+    def trace_columns(self) -> tuple[str, ...]:
+        """Column names, with units as suffixes."""
+        ...
+
+    @property
+    def trace_int_columns(self) -> frozenset[str]:
+        """Those of ``trace_columns`` that hold whole numbers (stored as int64 on export)."""
+        ...
+
+    def trace_row(self) -> tuple[float, ...]:
+        """Current values, in ``trace_columns`` order."""
+        ...
+
+
+class TraceRecorder:
+    """Observer that records time, command and every source's row after each step.
+
+    The first row is the state at t = 0 (command all zero), recorded at ``start``.
+    """
+
+    def __init__(self, sources: Sequence[Traceable], capacity: int = 4096) -> None:
+        self.sources = tuple(sources)
+        self.columns: tuple[str, ...] = ("time_s", *COMMAND_COLUMNS, *(
+            c for s in self.sources for c in s.trace_columns))
+        if len(set(self.columns)) != len(self.columns):
+            raise ValueError(f"trace columns repeat: {self.columns}")
+        self.int_columns = frozenset(c for s in self.sources for c in s.trace_int_columns)
+        self._buf: FloatArray = np.empty((max(capacity, 2), len(self.columns)))
+        self.rows = 0
+
+    def start(self, sim: Simulation) -> None:
+        self.rows = 0
+        self._record(sim.time_s, (0.0, 0.0, 0.0))
+
+    def after_step(self, sim: Simulation) -> Outcome | None:
+        self._record(sim.time_s, sim.command)
+        return None
+
+    def finish(self, sim: Simulation, outcome: Outcome) -> None:
+        """Nothing to do: the rows are already in memory."""
+
+    def _record(self, t_s: float, command: tuple[float, float, float]) -> None:
+        if self.rows == len(self._buf):
+            self._buf = np.concatenate([self._buf, np.empty_like(self._buf)])
+        row: tuple[float, ...] = (t_s, *command)
+        for source in self.sources:
+            row += source.trace_row()
+        self._buf[self.rows] = row
+        self.rows += 1
+
+    @property
+    def data(self) -> FloatArray:
+        """The recorded rows (a read-only view, rows x columns)."""
+        view = self._buf[: self.rows]
+        view.flags.writeable = False
+        return view
+
+    def column(self, name: str) -> FloatArray:
+        """One recorded column by name."""
+        return self.data[:, self.columns.index(name)]
+
+    def frame(self) -> pd.DataFrame:
+        """The trace as a DataFrame (whole-number columns as int64)."""
+        import pandas as pd
+
+        df = pd.DataFrame(np.array(self.data), columns=list(self.columns))
+        for name in self.int_columns:
+            df[name] = df[name].astype(np.int64)
+        return df
+
+    def write_parquet(self, path: str | Path) -> None:
+        """Write the trace to a Parquet file: the same columns and types as `frame`.
+
+        Straight from numpy buffers into pyarrow: ``pa.array`` would import pandas to check
+        its argument, which costs more than the writing.
+        """
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+
+        arrays = []
+        for j, name in enumerate(self.columns):
+            is_int = name in self.int_columns
+            values = np.ascontiguousarray(self.data[:, j], np.int64 if is_int else np.float64)
+            arrays.append(pa.Array.from_buffers(pa.int64() if is_int else pa.float64(),
+                                                len(values), [None, pa.py_buffer(values)]))
+        pq.write_table(pa.Table.from_arrays(arrays, names=list(self.columns)), str(path))
