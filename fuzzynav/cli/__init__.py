@@ -11,5 +11,26 @@ from __future__ import annotations
 from fuzzynav.cli._app import main
 
 # One import and one add_command per command module, alphabetically.
+from fuzzynav.cli.analyze import analyze
+from fuzzynav.cli.check import check
+from fuzzynav.cli.convert import convert
+from fuzzynav.cli.fmt import fmt
+from fuzzynav.cli.infer import infer
+from fuzzynav.cli.plot import plot
+from fuzzynav.cli.scan import scan
+from fuzzynav.cli.schema import schema
+from fuzzynav.cli.track import track
+from fuzzynav.cli.world import world
+
+main.add_command(analyze)
+main.add_command(check)
+main.add_command(convert)
+main.add_command(fmt)
+main.add_command(infer)
+main.add_command(plot)
+main.add_command(scan)
+main.add_command(schema)
+main.add_command(track)
+main.add_command(world)
 
 __all__ = ["main"]

@@ -44,16 +44,22 @@ class Trapezoid:
         _check_ordered("trapezoid", (self.a, self.b, self.c, self.d))
 
     def __call__(self, x: ArrayLike) -> FloatArray:
+        # clip(min(rise, fall), 0, 1) picks exactly the branch `scalar` computes (off the
+        # plateau the other ratio is >= 1), so both give the same bits; a vertical edge
+        # (a == b or c == d) is a step: +inf on its inside, -inf outside. (The engine never
+        # passes NaN; here it gives 0 like `scalar`.)
         xs = np.asarray(x, dtype=np.float64)
-        mu = np.zeros_like(xs)
-        if self.b > self.a:
-            rise = (xs > self.a) & (xs < self.b)
-            mu[rise] = (xs[rise] - self.a) / (self.b - self.a)
-        mu[(xs >= self.b) & (xs <= self.c)] = 1.0
-        if self.d > self.c:
-            fall = (xs > self.c) & (xs < self.d)
-            mu[fall] = (self.d - xs[fall]) / (self.d - self.c)
-        return mu
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):   # far ratios
+            if self.b > self.a:
+                rise = (xs - self.a) / (self.b - self.a)
+            else:
+                rise = np.where(xs >= self.a, np.inf, -np.inf)
+            if self.d > self.c:
+                fall = (self.d - xs) / (self.d - self.c)
+            else:
+                fall = np.where(xs <= self.d, np.inf, -np.inf)
+        mu = np.asarray(np.clip(np.minimum(rise, fall), 0.0, 1.0), dtype=np.float64)
+        return np.nan_to_num(mu, copy=False, nan=0.0)       # NaN -> 0, as `scalar` says
 
     def scalar(self, x: float) -> float:
         if x < self.b:

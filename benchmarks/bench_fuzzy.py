@@ -1,0 +1,222 @@
+"""Benchmark the fuzzy engine against scikit-fuzzy, measured in the same run (issue 2).
+
+    python benchmarks/bench_fuzzy.py [--quick] [--skfuzzy-compile]
+
+A 40-rule, 5-input, 2-output obstacle rule base with 64-element universes (board elements and
+float resolution both 64): single ``infer`` calls, ``infer_batch`` on 100,000 rows, and the
+compile of a 250-rule base. Medians of repeats on one core. Requirements (issue 2): single call
+board <= 20 us, float <= 40 us; batch board >= 3e6 rows/s, float >= 5e5 rows/s; compile of
+250 rules <= 50 ms. ``--skfuzzy-compile`` also times scikit-fuzzy building the 250-rule base
+(tens of seconds).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import time
+import warnings
+from collections.abc import Callable
+
+import numpy as np
+
+from fuzzynav.fuzzy.engine import Engine
+from fuzzynav.fuzzy.membership import Trapezoid, Triangle
+from fuzzynav.fuzzy.model import (
+    And,
+    BoardConfig,
+    Consequent,
+    InputVariable,
+    Is,
+    OutputVariable,
+    Rule,
+    RuleBase,
+)
+
+SEED = 20260101
+BOARD = BoardConfig(elements=64, grade_bits=4, rules_per_chip=102, inputs_per_rule=4,
+                    outputs_per_rule=2, chips=3)
+
+
+def _partition(lo: float, hi: float, names: list[str]) -> dict[str, Trapezoid | Triangle]:
+    """Shoulders at the ends, triangles between: a Ruspini partition of [lo, hi]."""
+    peaks = np.linspace(lo, hi, len(names)).tolist()
+    terms: dict[str, Trapezoid | Triangle] = {}
+    for k, name in enumerate(names):
+        left = peaks[max(k - 1, 0)]
+        right = peaks[min(k + 1, len(names) - 1)]
+        if k == 0:
+            terms[name] = Trapezoid(lo, lo, peaks[0], right)
+        elif k == len(names) - 1:
+            terms[name] = Trapezoid(left, peaks[-1], hi, hi)
+        else:
+            terms[name] = Triangle(left, peaks[k], right)
+    return terms
+
+
+def obstacle_rulebase(n_rules: int, *, n_inputs: int = 5, n_outputs: int = 2, n_terms: int = 3,
+                      n_out_terms: int = 5, seed: int = SEED) -> RuleBase:
+    """A deterministic obstacle-like rule base: sonar sectors, goal bearing, speed, heading."""
+    rng = np.random.default_rng(seed)
+    names = ["front", "left", "right", "back", "goal_bearing", "front_left", "front_right",
+             "goal_distance"][:n_inputs]
+    inputs = {}
+    for name in names:
+        lo, hi = (-180.0, 180.0) if name == "goal_bearing" else (0.0, 4.0)
+        inputs[name] = InputVariable(name, lo, hi,
+                                     _partition(lo, hi, [f"t{t}" for t in range(n_terms)]))
+    out_ranges = [("speed", 0.0, 0.5), ("heading", -90.0, 90.0), ("turn_rate", -30.0, 30.0)]
+    outputs = {name: OutputVariable(name, lo, hi,
+                                    _partition(lo, hi, [f"o{t}" for t in range(n_out_terms)]),
+                                    default=0.0)
+               for name, lo, hi in out_ranges[:n_outputs]}
+    rules = []
+    for _ in range(n_rules):
+        k = int(rng.integers(2, 5))
+        chosen = rng.choice(n_inputs, size=min(k, n_inputs), replace=False)
+        ant = And(tuple(Is(names[i], f"t{rng.integers(n_terms)}", bool(rng.random() < 0.1))
+                        for i in chosen))
+        outs = rng.choice(n_outputs, size=int(rng.integers(1, 3)), replace=False)
+        cons = tuple(Consequent(list(outputs)[o], f"o{rng.integers(n_out_terms)}") for o in outs)
+        rules.append(Rule(ant, cons, 1.0 if rng.random() < 0.8 else 0.7))
+    return RuleBase("bench", inputs, outputs, tuple(rules), resolution=64, board=BOARD)
+
+
+def _median_time(fn: Callable[[], object], repeats: int, number: int) -> float:
+    """Median over ``repeats`` of the mean time of ``number`` calls [s]."""
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        for _ in range(number):
+            fn()
+        times.append((time.perf_counter() - t0) / number)
+    return statistics.median(times)
+
+
+def _rows(rb: RuleBase, n: int, rng: np.random.Generator) -> dict[str, np.ndarray]:
+    return {name: rng.uniform(v.lo, v.hi, n) for name, v in rb.inputs.items()}
+
+
+def _skfuzzy_system(rb: RuleBase):  # type: ignore[no-untyped-def]
+    import skfuzzy.control as ctrl
+
+    ants = {}
+    for name, v in rb.inputs.items():
+        ants[name] = ctrl.Antecedent(np.linspace(v.lo, v.hi, 64), name)
+        for term, mf in v.terms.items():
+            ants[name][term] = mf(ants[name].universe)
+    cons = {}
+    for name, o in rb.outputs.items():
+        cons[name] = ctrl.Consequent(np.linspace(o.lo, o.hi, 64), name)
+        for term, mf in o.terms.items():
+            cons[name][term] = mf(cons[name].universe)
+    rules = []
+    for rule in rb.rules:
+        assert isinstance(rule.antecedent, And)
+        lits = [~ants[x.variable][x.term] if x.negated else ants[x.variable][x.term]
+                for x in rule.antecedent.operands if isinstance(x, Is)]
+        ant = lits[0]
+        for lit in lits[1:]:
+            ant = ant & lit
+        rules.append(ctrl.Rule(ant, [cons[c.variable][c.term] % rule.weight
+                                     for c in rule.consequents]))
+    # cache=False: otherwise scikit-fuzzy returns remembered results for repeated inputs.
+    return ctrl.ControlSystemSimulation(ctrl.ControlSystem(rules), cache=False)
+
+
+def _skfuzzy_single(rb: RuleBase, rows: list[dict[str, float]]) -> float:
+    sim = _skfuzzy_system(rb)
+    it = iter(rows * 100)
+
+    def call() -> None:
+        for name, x in next(it).items():
+            sim.input[name] = x
+        sim.compute()
+
+    return _median_time(call, repeats=5, number=5)
+
+
+def _skfuzzy_batch_rate(rb: RuleBase, rows: dict[str, np.ndarray]) -> float:
+    sim = _skfuzzy_system(rb)
+
+    def call() -> None:
+        for name, x in rows.items():
+            sim.input[name] = x
+        sim.compute()
+
+    n = next(iter(rows.values())).shape[0]
+    return n / _median_time(call, repeats=3, number=1)
+
+
+_Row = tuple[str, str, float, float, str]
+
+
+def _measure_calls(rb: RuleBase, reps: int) -> list[_Row]:
+    """Single calls and 100,000-row batches in both modes, against scikit-fuzzy."""
+    rng = np.random.default_rng(SEED)
+    probe = _rows(rb, 200, rng)
+    singles = [{n: float(probe[n][i]) for n in rb.inputs} for i in range(200)]
+    batch = _rows(rb, 100_000, rng)
+    sk_single = _skfuzzy_single(rb, singles)
+    sk_rows = _skfuzzy_batch_rate(rb, {n: v[:300] for n, v in batch.items()})
+    table: list[_Row] = []
+    for mode, need_us, need_rows in (("board", 20.0, 3e6), ("float", 40.0, 5e5)):
+        eng = Engine(rb, mode)
+        it = iter(singles * 10_000)
+        t = _median_time(lambda eng=eng, it=it: eng.infer(next(it)), 5 * reps, 400)
+        table.append((f"infer ({mode}) [us]", f"<= {need_us:g}", t * 1e6, sk_single * 1e6,
+                      f"{sk_single / t:,.0f}x faster"))
+        tb = _median_time(lambda eng=eng: eng.infer_batch(batch), reps, 1)
+        table.append((f"infer_batch ({mode}) [rows/s]", f">= {need_rows:,.0f}", 1e5 / tb,
+                      sk_rows, f"{1e5 / tb / sk_rows:,.0f}x faster"))
+    return table
+
+
+def _measure_compile(reps: int, with_skfuzzy: bool) -> list[_Row]:
+    """Compiling a 250-rule base (8 inputs x 5 terms, 3 outputs x 7 terms)."""
+    big = obstacle_rulebase(250, n_inputs=8, n_outputs=3, n_terms=5, n_out_terms=7)
+    sk_t = float("nan")
+    if with_skfuzzy:          # build + first compute, as a user pays it
+        t0 = time.perf_counter()
+        sim = _skfuzzy_system(big)
+        for name, v in big.inputs.items():
+            sim.input[name] = (v.lo + v.hi) / 2
+        sim.compute()
+        sk_t = time.perf_counter() - t0
+    table: list[_Row] = []
+    for mode in ("board", "float"):
+        tc = _median_time(lambda mode=mode: Engine(big, mode), reps, 1)
+        ratio = f"{sk_t / tc:,.0f}x faster" if with_skfuzzy else "-"
+        table.append((f"compile 250 rules ({mode}) [ms]", "<= 50", tc * 1e3, sk_t * 1e3, ratio))
+    return table
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="fewer repeats")
+    parser.add_argument("--skfuzzy-compile", action="store_true",
+                        help="also time scikit-fuzzy building the 250-rule base (slow)")
+    args = parser.parse_args()
+    # scikit-fuzzy 0.5 calls np.maximum(a, b, out) positionally (deprecated in numpy 2).
+    warnings.filterwarnings("ignore", category=DeprecationWarning, module="skfuzzy")
+    if hasattr(os, "sched_setaffinity"):
+        os.sched_setaffinity(0, {0})
+    reps = 3 if args.quick else 7
+    table = _measure_calls(obstacle_rulebase(40), reps)
+    table += _measure_compile(reps, args.skfuzzy_compile)
+    _print(table)
+
+
+def _print(table: list[_Row]) -> None:
+    head = ("measure", "required", "fuzzynav", "scikit-fuzzy", "ratio")
+    rows = [head] + [(a, b, f"{c:,.1f}", f"{d:,.1f}", e) for a, b, c, d, e in table]
+    widths = [max(len(r[k]) for r in rows) for k in range(5)]
+    for i, r in enumerate(rows):
+        print("  ".join(cell.ljust(w) for cell, w in zip(r, widths, strict=True)))
+        if i == 0:
+            print("  ".join("-" * w for w in widths))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,278 @@
+"""The inference engine: a compiled rule base plus an arithmetic (board or float).
+
+``Engine(rb, mode)`` compiles once (names to indices, DNF, tables); ``infer`` runs one row in
+plain Python, ``infer_batch`` many rows with numpy. Both apply one policy per row:
+
+* an output whose aggregate is empty (no rule concluding it fired) takes its declared
+  ``default`` and is flagged in ``no_rule_fired``; never NaN;
+* an input outside its range is clipped to it and flagged in ``clipped``;
+* a NaN or infinite input raises `InferenceInputError` naming the input (and the row);
+* a missing or unknown input name raises `InferenceInputError` listing the valid names.
+
+An output declared ``relative_to`` an input is that input's crisp value as given (before
+clipping or quantizing) plus the centroid; its default is relative too.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from fuzzynav._types import BoolArray, FloatArray
+from fuzzynav.errors import InferenceInputError, ParameterError, did_you_mean
+from fuzzynav.fuzzy.arithmetic import FloatArithmetic
+from fuzzynav.fuzzy.board import BoardArithmetic
+from fuzzynav.fuzzy.compile import CompiledRuleBase, check_board_capacity, compile_rulebase
+from fuzzynav.fuzzy.defuzzify import Centroid
+from fuzzynav.fuzzy.model import Mode, RuleBase
+from fuzzynav.fuzzy.result import BatchResult, InferenceResult
+from fuzzynav.fuzzy.rules import RulePlan
+
+__all__ = ["BatchResult", "Engine", "InferenceResult"]
+
+Arithmetic = FloatArithmetic | BoardArithmetic
+_NOTHING: frozenset[str] = frozenset()
+_OutPlan = tuple[str, tuple[int, int], Centroid, float, int | None]
+_CHUNK_ROWS = 4096      # batch rows per pass: keeps the (rules, rows) blocks in cache
+
+
+def _parse_mode(mode: Mode | str) -> Mode:
+    if isinstance(mode, Mode):
+        return mode
+    choices = [m.value for m in Mode]
+    if isinstance(mode, str) and mode in choices:
+        return Mode(mode)
+    hint = did_you_mean(mode, choices) if isinstance(mode, str) else ""
+    raise ParameterError(f"mode: expected one of {', '.join(choices)}, but got {mode!r}{hint}")
+
+
+def _strongest(firing: npt.NDArray[Any]) -> npt.NDArray[np.int64]:
+    """Per column of (rules, N) ``firing``: the first rule of maximal strength, -1 if none.
+
+    (``argmax(axis=0)`` is strided and ~10x slower than these contiguous reductions.)
+    """
+    n_rules, n_rows = firing.shape
+    if n_rules == 0:
+        return np.full(n_rows, -1, dtype=np.int64)
+    if firing.dtype.kind == "u" and firing.dtype.itemsize <= 2 and n_rules < 1 << 16:
+        # Integer grades: pack (grade, -rule) into one word and take a plain max.
+        key = (firing.astype(np.uint32) << np.uint32(16)) | (
+            np.uint32(0xFFFF) - np.arange(n_rules, dtype=np.uint32))[:, None]
+        top = key.max(axis=0)
+        best = 0xFFFF - (top & np.uint32(0xFFFF)).astype(np.int64)
+        return np.where(top > 0xFFFF, best, -1)
+    strongest = firing.max(axis=0)
+    best = np.full(n_rows, -1, dtype=np.int64)
+    for r in range(n_rules - 1, -1, -1):
+        best[(firing[r] == strongest) & (strongest > 0)] = r
+    return best
+
+
+class Engine:
+    """A rule base compiled for one arithmetic; holds tables, not per-call state."""
+
+    def __init__(self, rulebase: RuleBase, mode: Mode | str | None = None) -> None:
+        self._rulebase = rulebase
+        self._mode = _parse_mode(rulebase.mode if mode is None else mode)
+        self._compiled = compile_rulebase(rulebase)
+        self._plan = RulePlan(self._compiled)
+        arith: Arithmetic
+        if self._mode is Mode.BOARD:
+            check_board_capacity(self._compiled, rulebase.board)
+            arith = BoardArithmetic(rulebase, self._compiled, self._plan)
+        else:
+            arith = FloatArithmetic(rulebase, self._compiled, self._plan)
+        self._arith = arith
+        self._names = self._compiled.input_names
+        self._lo = [v.lo for v in rulebase.inputs.values()]
+        self._hi = [v.hi for v in rulebase.inputs.values()]
+        self._bounds = list(zip(self._lo, self._hi, strict=True))
+        outs = list(rulebase.outputs.values())
+        self._defaults = [o.default for o in outs]
+        self._relative = self._compiled.relative_to
+        self._out_plan: list[_OutPlan] = list(zip(
+            self._compiled.output_names, self._plan.output_slices, arith.centroids,
+            self._defaults, self._relative, strict=True))
+        # One row: value = base + step * (num / den), then kept in [vmin, vmax].
+        self._row_plan = [(name, default, rel, *arith.crisp_map(o))
+                          for o, (name, _, _, default, rel) in enumerate(self._out_plan)]
+
+    # ---- introspection ----
+    @property
+    def mode(self) -> Mode:
+        return self._mode
+
+    @property
+    def rulebase(self) -> RuleBase:
+        return self._rulebase
+
+    @property
+    def input_names(self) -> tuple[str, ...]:
+        return self._compiled.input_names
+
+    @property
+    def output_names(self) -> tuple[str, ...]:
+        return self._compiled.output_names
+
+    @property
+    def compiled(self) -> CompiledRuleBase:
+        """The name-resolved, OR-expanded form of the rule base."""
+        return self._compiled
+
+    @property
+    def chip_layout(self) -> tuple[tuple[int, ...], ...]:
+        """Board mode: the rule index of each chip rule, chip by chip (chips in cascade)."""
+        per_chip = self._rulebase.board.rules_per_chip
+        owners = self._compiled.chip_rule_owner
+        return tuple(tuple(owners[c:c + per_chip]) for c in range(0, len(owners), per_chip))
+
+    @property
+    def chips_used(self) -> int:
+        """Chips the rule base occupies on the board (at least one)."""
+        return max(1, len(self.chip_layout))
+
+    def __repr__(self) -> str:
+        rb = self._rulebase
+        return (f"Engine({rb.name!r}, mode={self._mode.value}, inputs={len(rb.inputs)}, "
+                f"outputs={len(rb.outputs)}, rules={len(rb.rules)})")
+
+    # ---- one row ----
+    def infer(self, inputs: Mapping[str, float]) -> InferenceResult:
+        """Infer one row; see the module docstring for the policy."""
+        try:
+            raw = [float(inputs[n]) for n in self._names]
+        except (KeyError, TypeError, ValueError):
+            self._check_names(inputs)
+            raise self._not_numbers(inputs) from None
+        if len(inputs) != len(raw):
+            self._check_names(inputs)
+        xs = raw
+        clipped = _NOTHING
+        for x, (lo, hi) in zip(raw, self._bounds, strict=True):
+            if not lo <= x <= hi:
+                xs, clipped = self._clip_row(raw)
+                break
+        arith = self._arith
+        sums, state = arith.row(xs)
+        outputs: dict[str, float] = {}
+        empty = _NOTHING
+        for (name, default, rel, base, step, vmin, vmax), (den, num) in zip(
+                self._row_plan, sums, strict=True):
+            if den > 0:
+                value = base + step * (num / den)
+                if value < vmin:            # rounding guard (float mode only)
+                    value = vmin
+                elif value > vmax:
+                    value = vmax
+            else:
+                value = default
+                empty = empty | {name}
+            outputs[name] = value if rel is None else raw[rel] + value
+        return InferenceResult(outputs, empty, clipped, self._mode, arith.full_scale,
+                               self._compiled, arith, state)
+
+    def _clip_row(self, raw: list[float]) -> tuple[list[float], frozenset[str]]:
+        xs = [self._clip(k, x, row=None) for k, x in enumerate(raw)]
+        names = self._names
+        return xs, frozenset(names[k] for k, (a, b) in enumerate(zip(raw, xs, strict=True))
+                             if a != b)
+
+    def _clip(self, k: int, x: float, row: int | None) -> float:
+        if not math.isfinite(x):
+            where = "" if row is None else f" at row {row}"
+            raise InferenceInputError(
+                f"input '{self._names[k]}' is {x}{where}: expected a finite number in "
+                f"[{self._lo[k]}, {self._hi[k]}]", input_name=self._names[k], row=row)
+        return min(max(x, self._lo[k]), self._hi[k])
+
+    def _check_names(self, inputs: Mapping[str, Any]) -> None:
+        valid = ", ".join(self._names)
+        unknown = [k for k in inputs if k not in self._names]
+        missing = [n for n in self._names if n not in inputs]
+        problems = [f"unknown input '{k}'{did_you_mean(str(k), missing or self._names)}"
+                    for k in unknown]
+        problems += [f"missing input '{n}'" for n in missing]
+        if problems:
+            raise InferenceInputError("; ".join(problems) + f" (inputs: {valid})",
+                                      input_name=(unknown or missing)[0])
+
+    def _not_numbers(self, inputs: Mapping[str, Any]) -> InferenceInputError:
+        for n in self._names:
+            try:
+                float(inputs[n])
+            except (TypeError, ValueError):
+                return InferenceInputError(
+                    f"input '{n}': expected a number, but got {inputs[n]!r}", input_name=n)
+        return InferenceInputError("inputs: expected numbers")   # pragma: no cover
+
+    # ---- many rows ----
+    def infer_batch(self, inputs: Mapping[str, npt.ArrayLike]) -> BatchResult:
+        """Infer every row of equally long input columns (scalars broadcast)."""
+        self._check_names(inputs)
+        raw = self._columns(inputs)
+        n_rows = raw[0].shape[0] if raw else 1
+        clipped_flags: dict[str, BoolArray] = {}
+        xs: list[FloatArray] = []
+        for k, col in enumerate(raw):
+            outside = (col < self._lo[k]) | (col > self._hi[k])
+            clipped_flags[self._names[k]] = outside
+            xs.append(np.clip(col, self._lo[k], self._hi[k]) if outside.any() else col)
+        values = [np.empty(n_rows) for _ in self._out_plan]
+        empty = [np.empty(n_rows, dtype=bool) for _ in self._out_plan]
+        strongest = np.empty(n_rows, dtype=np.int64)
+        for start in range(0, n_rows, _CHUNK_ROWS):
+            rows = slice(start, min(start + _CHUNK_ROWS, n_rows))
+            self._batch_chunk([x[rows] for x in xs], rows, values, empty, strongest)
+        for o, (_, _, _, default, rel) in enumerate(self._out_plan):
+            values[o][empty[o]] = default
+            if rel is not None:
+                values[o] += raw[rel]
+        names = self._compiled.output_names
+        return BatchResult(dict(zip(names, values, strict=True)),
+                           dict(zip(names, empty, strict=True)), clipped_flags, strongest,
+                           self._mode)
+
+    def _batch_chunk(self, xs: Sequence[FloatArray], rows: slice, values: list[FloatArray],
+                     empty: list[BoolArray], strongest: npt.NDArray[np.int64]) -> None:
+        strengths = self._arith.strengths_batch(xs)
+        acts = self._plan.activations_batch(strengths)
+        firing = self._plan.rule_firing_batch(strengths)
+        strongest[rows] = _strongest(firing)
+        for o, (_, (lo, hi), centroid, _, _) in enumerate(self._out_plan):
+            den, num = centroid.batch(acts[lo:hi])
+            none = ~(den > 0)
+            empty[o][rows] = none
+            values[o][rows] = self._arith.crisp_batch(o, den, num)
+
+    def _columns(self, inputs: Mapping[str, npt.ArrayLike]) -> list[FloatArray]:
+        cols: list[FloatArray] = []
+        for n in self._names:
+            try:
+                cols.append(np.asarray(inputs[n], dtype=np.float64))
+            except (TypeError, ValueError):
+                raise InferenceInputError(f"input '{n}': expected numbers, but got "
+                                          f"{inputs[n]!r}", input_name=n) from None
+            if cols[-1].ndim > 1:
+                raise InferenceInputError(f"input '{n}': expected a scalar or a 1-d array, "
+                                          f"but got shape {cols[-1].shape}", input_name=n)
+        lengths = {c.shape[0] for c in cols if c.ndim == 1}
+        if len(lengths) > 1:
+            found = ", ".join(f"{n}: {c.shape[0]}" for n, c in zip(self._names, cols,
+                                                                   strict=True) if c.ndim)
+            raise InferenceInputError(f"inputs: expected columns of one length, but got {found}")
+        n_rows = lengths.pop() if lengths else 1
+        cols = [np.full(n_rows, float(c)) if c.ndim == 0 else c for c in cols]
+        for k, col in enumerate(cols):
+            bad = ~np.isfinite(col)
+            if bad.any():
+                row = int(np.argmax(bad))
+                more = int(bad.sum()) - 1
+                extra = f" (and {more} more rows)" if more else ""
+                raise InferenceInputError(
+                    f"input '{self._names[k]}' is {col[row]} at row {row}{extra}: expected "
+                    f"finite numbers", input_name=self._names[k], row=row)
+        return cols
