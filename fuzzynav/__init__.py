@@ -1,9 +1,14 @@
 """fuzzynav: fuzzy-logic navigation and trajectory tracking for omnidirectional platforms.
 
 The public surface is what ``__all__`` lists; everything else is private and may change.
+Names load on first use (PEP 562), so ``import fuzzynav`` and the command line stay quick
+while ``fuzzynav.load_world`` and the rest remain one attribute away.
 """
 
 from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING, Any
 
 from fuzzynav.errors import (
     BoardCapacityError,
@@ -19,15 +24,172 @@ from fuzzynav.errors import (
 
 __version__ = "0.1.0"
 
-__all__ = [
+# public name -> the module that defines it
+_LAZY: dict[str, str] = {
+    # fuzzy engine and rule bases
+    **dict.fromkeys(("RuleBase", "Mode", "BoardConfig", "InputVariable", "OutputVariable",
+                     "Rule", "Source", "SourceKind"), "fuzzynav.fuzzy.model"),
+    **dict.fromkeys(("Triangle", "Trapezoid", "Gaussian", "Points"), "fuzzynav.fuzzy.membership"),
+    **dict.fromkeys(("Engine", "InferenceResult", "BatchResult"), "fuzzynav.fuzzy.engine"),
+    **dict.fromkeys(("load_rulebase", "rulebase_from_dict"), "fuzzynav.rulebase.loader"),
+    "parse_rule": "fuzzynav.rulebase.grammar",
+    **dict.fromkeys(("analyze", "Analysis"), "fuzzynav.rulebase.analysis"),
+    # platform
+    **dict.fromkeys(("shaft_speeds", "body_velocity", "shaft_speeds_polar",
+                     "cartesian_from_polar", "polar_from_cartesian", "saturate",
+                     "saturation_scale"), "fuzzynav.robot.kinematics"),
+    **dict.fromkeys(("AssemblyKind", "DriveParams", "OdometryScheme", "PlatformGeometry",
+                     "PlatformParams", "SensorParams"), "fuzzynav.robot.params"),
+    "Platform": "fuzzynav.robot.platform",
+    "PlatformBatch": "fuzzynav.robot.platform_batch",
+    "Estimate": "fuzzynav.robot.odometry",
+    "PlatformTrace": "fuzzynav.robot.trace",
+    # worlds and sensing
+    **dict.fromkeys(("load_world", "World"), "fuzzynav.world"),
+    "random_world_yaml": "fuzzynav.world.generate",
+    "SonarRing": "fuzzynav.sensors.sonar",
+    # control
+    **dict.fromkeys(("Follower", "FollowerParams"), "fuzzynav.control.follower"),
+    **dict.fromkeys(("ViaPointPath", "load_via_points", "framed_path", "path_length"),
+                    "fuzzynav.control.paths"),
+    **dict.fromkeys(("JoystickScript", "read_joystick_csv", "drive_platform"),
+                    "fuzzynav.control.joystick"),
+    # simulation
+    **dict.fromkeys(("Simulation", "Outcome"), "fuzzynav.sim.loop"),
+    "TimeLimit": "fuzzynav.sim.observers",
+    "TraceRecorder": "fuzzynav.sim.trace",
+    **dict.fromkeys(("run_tracking", "TrackingResult", "realistic_platform"),
+                    "fuzzynav.sim.track"),
+}
+
+__all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api.py
+    "Analysis",
+    "AssemblyKind",
+    "BatchResult",
     "BoardCapacityError",
+    "BoardConfig",
+    "DriveParams",
+    "Engine",
+    "Estimate",
+    "Follower",
+    "FollowerParams",
     "FuzzyNavError",
+    "Gaussian",
     "InferenceInputError",
+    "InferenceResult",
     "InputFileError",
+    "InputVariable",
+    "JoystickScript",
+    "Mode",
+    "OdometryScheme",
+    "Outcome",
+    "OutputVariable",
     "ParameterError",
     "PathFileError",
+    "Platform",
+    "PlatformBatch",
+    "PlatformGeometry",
+    "PlatformParams",
+    "PlatformTrace",
+    "Points",
     "Problem",
+    "Rule",
+    "RuleBase",
     "RuleBaseError",
+    "SensorParams",
+    "Simulation",
+    "SonarRing",
+    "Source",
+    "SourceKind",
+    "TimeLimit",
+    "TraceRecorder",
+    "TrackingResult",
+    "Trapezoid",
+    "Triangle",
+    "ViaPointPath",
+    "World",
     "WorldError",
     "__version__",
+    "analyze",
+    "body_velocity",
+    "cartesian_from_polar",
+    "drive_platform",
+    "framed_path",
+    "load_rulebase",
+    "load_via_points",
+    "load_world",
+    "parse_rule",
+    "path_length",
+    "polar_from_cartesian",
+    "random_world_yaml",
+    "read_joystick_csv",
+    "realistic_platform",
+    "rulebase_from_dict",
+    "run_tracking",
+    "saturate",
+    "saturation_scale",
+    "shaft_speeds",
+    "shaft_speeds_polar",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module 'fuzzynav' has no attribute '{name}'")
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value  # later look-ups skip this function
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_LAZY))
+
+
+if TYPE_CHECKING:  # what type checkers and editors see; mirrors _LAZY
+    from fuzzynav.control.follower import Follower, FollowerParams
+    from fuzzynav.control.joystick import JoystickScript, drive_platform, read_joystick_csv
+    from fuzzynav.control.paths import ViaPointPath, framed_path, load_via_points, path_length
+    from fuzzynav.fuzzy.engine import BatchResult, Engine, InferenceResult
+    from fuzzynav.fuzzy.membership import Gaussian, Points, Trapezoid, Triangle
+    from fuzzynav.fuzzy.model import (
+        BoardConfig,
+        InputVariable,
+        Mode,
+        OutputVariable,
+        Rule,
+        RuleBase,
+        Source,
+        SourceKind,
+    )
+    from fuzzynav.robot.kinematics import (
+        body_velocity,
+        cartesian_from_polar,
+        polar_from_cartesian,
+        saturate,
+        saturation_scale,
+        shaft_speeds,
+        shaft_speeds_polar,
+    )
+    from fuzzynav.robot.odometry import Estimate
+    from fuzzynav.robot.params import (
+        AssemblyKind,
+        DriveParams,
+        OdometryScheme,
+        PlatformGeometry,
+        PlatformParams,
+        SensorParams,
+    )
+    from fuzzynav.robot.platform import Platform
+    from fuzzynav.robot.platform_batch import PlatformBatch
+    from fuzzynav.robot.trace import PlatformTrace
+    from fuzzynav.rulebase.analysis import Analysis, analyze
+    from fuzzynav.rulebase.grammar import parse_rule
+    from fuzzynav.rulebase.loader import load_rulebase, rulebase_from_dict
+    from fuzzynav.sensors.sonar import SonarRing
+    from fuzzynav.sim.loop import Outcome, Simulation
+    from fuzzynav.sim.observers import TimeLimit
+    from fuzzynav.sim.trace import TraceRecorder
+    from fuzzynav.sim.track import TrackingResult, realistic_platform, run_tracking
+    from fuzzynav.world import World, load_world
+    from fuzzynav.world.generate import random_world_yaml
