@@ -49,7 +49,8 @@ def random_world_yaml(rng: np.random.Generator, n_obstacles: int,
     for _ in range(n_obstacles):
         for _ in range(_MAX_TRIES_PER_OBSTACLE):
             text, geom = _obstacle(rng, width, height)
-            if geom.intersects(keep_clear):
+            # A hull need not contain its draw centre, so near a wall it can fall outside.
+            if geom.intersects(keep_clear) or geom.intersection(room).area < 0.5 * geom.area:
                 continue
             if _connected(room, [g for _, g in placed] + [geom], start, goal, r):
                 placed.append((text, geom))
