@@ -50,6 +50,9 @@ class SourceKind(enum.Enum):
     SONAR = "sonar"            # reduce over a set of sonar readings [m]
     GOAL_BEARING = "goal_bearing"    # goal direction in the platform frame [deg]
     GOAL_DISTANCE = "goal_distance"  # distance to the goal [m]
+    GOAL_RANGE = "goal_range"        # sonar range toward the goal, between two beams [m]
+    GOAL_FREE = "goal_free"          # goal_range - goal distance: > 0 when the way is free [m]
+    PREVIOUS = "previous"            # an output's crisp value at the previous inference
 
 
 class Reduce(enum.Enum):
@@ -59,9 +62,12 @@ class Reduce(enum.Enum):
 
 @dataclass(frozen=True)
 class Source:
+    """Where an input comes from; ``previous`` names the output fed back (PREVIOUS only)."""
+
     kind: SourceKind = SourceKind.NAMED
     sonar_indices: tuple[int, ...] = ()
     reduce: Reduce = Reduce.MIN
+    previous: str | None = None
 
 
 @dataclass(frozen=True)

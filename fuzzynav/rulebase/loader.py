@@ -249,6 +249,20 @@ class _Builder:
                     self.add(("outputs", name), f"'{name}' names both an input and an "
                                                 "output; give them different names",
                              at_key=True)
+            self.check_previous(specs_in, list(specs_out))
+
+    def check_previous(self, specs_in: dict[str, Any], outputs: list[str]) -> None:
+        """``source: {previous: NAME}`` must name an output of this rule base."""
+        for name, spec in specs_in.items():
+            where = ("inputs", name, "source", "previous")
+            source = spec.get("source") if isinstance(spec, dict) else None
+            if not isinstance(source, dict) or self.is_broken(where):
+                continue
+            target = source.get("previous")
+            if isinstance(target, str) and target not in outputs:
+                self.add(where, f"unknown output '{target}'" + (
+                    did_you_mean(target, outputs)
+                    or f"; expected one of: {', '.join(sorted(outputs))}"))
 
 
 def _membership(kind: str, params: Any) -> MembershipFunction:
@@ -271,6 +285,8 @@ def _source(spec: Any) -> Source:
         return Source()
     if isinstance(spec, str):
         return Source(SourceKind(spec))
+    if "previous" in spec:
+        return Source(SourceKind.PREVIOUS, previous=str(spec["previous"]))
     return Source(SourceKind.SONAR, tuple(int(i) for i in spec["sonar"]),
                   Reduce(spec.get("reduce", Reduce.MIN.value)))
 

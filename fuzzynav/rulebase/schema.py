@@ -20,7 +20,7 @@ from typing import Any
 
 from fuzzynav.rulebase.grammar import NAME_PATTERN
 
-__all__ = ["SONAR_COUNT", "rulebase_schema", "rulebase_schema_json"]
+__all__ = ["SONAR_COUNT", "SOURCE_NAMES", "rulebase_schema", "rulebase_schema_json"]
 
 SONAR_COUNT = 24  # transducers on the ring (SPEC section 8)
 
@@ -74,26 +74,49 @@ _TERMS: dict[str, Any] = {
 _RANGE: dict[str, Any] = _numbers(2, "[lo, hi]: the universe of discourse (lo < hi); "
                                      "angles in degrees")
 
+_SONAR_SOURCE: dict[str, Any] = {
+    "properties": {
+        "sonar": {
+            "description": f"sonar indices 0..{SONAR_COUNT - 1}: 0 faces +x, counting "
+                           "counter-clockwise at 15 deg",
+            "type": "array", "minItems": 1, "uniqueItems": True,
+            "items": {"type": "integer", "minimum": 0, "maximum": SONAR_COUNT - 1},
+        },
+        "reduce": {"description": "how the readings combine (default min)",
+                   "enum": ["min", "mean"]},
+    },
+    "required": ["sonar"],
+    "additionalProperties": False,
+}
+
+_PREVIOUS_SOURCE: dict[str, Any] = {
+    "properties": {
+        "previous": {"description": "an output of this rule base: its crisp value at the "
+                                    "previous inference (its default before the first)",
+                     "type": "string", "minLength": 1},
+    },
+    "required": ["previous"],
+    "additionalProperties": False,
+}
+
+#: The named sources (a string) and what each gives the rule base.
+SOURCE_NAMES = ("goal_bearing", "goal_distance", "goal_range", "goal_free")
+
 _SOURCE: dict[str, Any] = {
     "description": "Where a navigator takes the input from: goal_bearing [deg], "
-                   "goal_distance [m], or {sonar: [indices], reduce: min|mean} [m]; "
-                   "without a source the input is supplied by name",
+                   "goal_distance [m], goal_range (the sonar range toward the goal, "
+                   "interpolated between the two beams around it) [m], goal_free "
+                   "(goal_range - goal distance: > 0 when the way to the goal is free) [m], "
+                   "{sonar: [indices], reduce: min|mean} [m], or {previous: OUTPUT} (that "
+                   "output's value at the previous inference); without a source the input "
+                   "is supplied by name",
     "type": ["string", "object"],
     "if": {"type": "string"},
-    "then": {"enum": ["goal_bearing", "goal_distance"]},
+    "then": {"enum": list(SOURCE_NAMES)},
     "else": {
-        "properties": {
-            "sonar": {
-                "description": f"sonar indices 0..{SONAR_COUNT - 1}: 0 faces +x, counting "
-                               "counter-clockwise at 15 deg",
-                "type": "array", "minItems": 1, "uniqueItems": True,
-                "items": {"type": "integer", "minimum": 0, "maximum": SONAR_COUNT - 1},
-            },
-            "reduce": {"description": "how the readings combine (default min)",
-                       "enum": ["min", "mean"]},
-        },
-        "required": ["sonar"],
-        "additionalProperties": False,
+        "if": {"required": ["previous"]},
+        "then": _PREVIOUS_SOURCE,
+        "else": _SONAR_SOURCE,
     },
 }
 

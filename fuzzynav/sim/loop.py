@@ -31,6 +31,7 @@ class Outcome(enum.Enum):
     COLLISION = "collision"           # the footprint touched an obstacle
     TIME_LIMIT = "time_limit"         # truncated: out of simulated time
     INTERRUPTED = "interrupted"       # truncated: Ctrl-C
+    TIMEOUT = "time_limit"            # an alias of TIME_LIMIT (the navigation issue's name)
 
     @property
     def terminated(self) -> bool:
@@ -64,7 +65,10 @@ class Controller(Protocol):
     ``outcome`` is None while the controller has work to do, else why it is done.
     """
 
-    outcome: Outcome | None
+    @property
+    def outcome(self) -> Outcome | None:
+        """None while the controller has work to do, else why it is done (read only)."""
+        ...
 
     def reset(self) -> None:
         """Back to the start of the task."""

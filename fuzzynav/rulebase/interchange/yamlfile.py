@@ -49,6 +49,8 @@ def _source(v: InputVariable) -> Any:
     src = v.source
     if src.kind is SourceKind.SONAR:
         return _map(sonar=_flow(list(src.sonar_indices)), reduce=src.reduce.value)
+    if src.kind is SourceKind.PREVIOUS:
+        return _map(previous=src.previous)
     return src.kind.value
 
 

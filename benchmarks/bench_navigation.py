@@ -1,0 +1,201 @@
+"""Benchmark sensor-based navigation: single-run steps/s and the memory of an hour (issue 6).
+
+    python benchmarks/bench_navigation.py [--quick]
+
+Rows (medians of repeats on one core, measured in this run):
+- ``run_navigation`` with the default navigator (board mode) on shipped worlds: the whole
+  100 Hz loop, sonar groups on their schedule, inference at the sonar rate, trace recorded,
+  collision and goal judged (requirement: >= 20,000 steps/s);
+- the parts of one step, each timed alone: platform cycle, one group scan, one inference,
+  so the floor (platform + scan / 6.24 + inference / 6.24) can be compared;
+- anchor, measured: the naive loop, the textbook way: every 100 Hz step a full 24-beam
+  scan at the true pose (as a lidar simulator does), the rule base, numpy kinematics
+  (``np.linalg.solve`` of eq. 13) and dead reckoning, a shapely collision test, a list of
+  numpy rows as the record;
+- IR-SIM: ~1,500 steps/s with a 24-beam lidar, ~4,800 with no sensor: QUOTED from
+  issue 6, NOT measured here (IR-SIM is not installed and cannot be fetched);
+- memory: tracemalloc peak of a one-hour simulated run (360,000 steps; requirement
+  <= 300 MB), trace included.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import statistics
+import tempfile
+import time
+import tracemalloc
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+from fuzzynav.control.navigator import Navigator
+from fuzzynav.fuzzy.engine import Engine
+from fuzzynav.robot.kinematics import kinematic_matrix
+from fuzzynav.robot.params import PlatformParams
+from fuzzynav.robot.platform import Platform
+from fuzzynav.rulebase import load_rulebase, rulebase_from_dict
+from fuzzynav.sensors.sonar import SonarRing
+from fuzzynav.sim.navigation import RunConfig, run_navigation
+from fuzzynav.sim.shipped import shipped_rulebase
+from fuzzynav.world import load_world
+from fuzzynav.world.model import World
+
+ROOT = Path(__file__).resolve().parents[1]
+IRSIM_LIDAR_STEPS_S = 1_500   # quoted from issue 6, not measured here
+IRSIM_BARE_STEPS_S = 4_800    # quoted from issue 6, not measured here
+
+
+def _median(fn: Callable[[], float], repeats: int) -> float:
+    return statistics.median(fn() for _ in range(repeats))
+
+
+def _run_rate(world: World, engine: Engine, duration_s: float, seed: int) -> tuple[float, str]:
+    t0 = time.perf_counter()
+    res = run_navigation(world, engine, RunConfig(duration_s=duration_s), seed=seed)
+    return res.summary["steps"] / (time.perf_counter() - t0), res.outcome.value
+
+
+def _per_call_us(fn: Callable[[], object], n: int, repeats: int) -> float:
+    def once() -> float:
+        t0 = time.perf_counter()
+        for _ in range(n):
+            fn()
+        return (time.perf_counter() - t0) / n * 1e6
+    return _median(once, repeats)
+
+
+def _parts(world: World, engine: Engine, repeats: int) -> dict[str, float]:
+    """Per-call cost [us] of a platform cycle, a group scan and an inference."""
+    robot = Platform(PlatformParams(), np.random.default_rng(0), pose=world.start or (1, 1, 0))
+    ring = SonarRing()
+    rng = np.random.default_rng(1)
+    assert world.start is not None and world.goal is not None
+    pose = np.array(world.start)
+    nav = Navigator(engine, world.goal)
+    for g in range(6):
+        nav.sense(ring.schedule.groups[g], ring.scan_group(world, pose, g, rng).tolist())
+    x, y, psi = world.start
+    return {
+        "platform": _per_call_us(lambda: robot.step_polar(0.3, 0.2, 0.1), 20_000, repeats),
+        "scan_group": _per_call_us(lambda: ring.scan_group(world, pose, 2, rng), 2_000, repeats),
+        "infer": _per_call_us(lambda: nav._infer(x, y, psi), 2_000, repeats),
+    }
+
+
+def _naive_rate(world: World, engine: Engine, steps: int) -> float:
+    """The textbook loop: full scan, inference and numpy kinematics every step."""
+    ring = SonarRing()
+    rng = np.random.default_rng(0)
+    p = PlatformParams()
+    arms = np.full(3, p.nominal.centre_distance_m[0])
+    A = kinematic_matrix(arms)
+    radius = p.nominal.wheel_radius_m[0]
+    nav = Navigator(engine, world.goal or (0.0, 0.0))
+    assert world.start is not None
+    true = np.array(world.start, dtype=float)
+    est = true.copy()
+    w = np.zeros(3)
+    h, decay = p.loop_period_s, math.exp(-p.loop_period_s / p.drives.tau_s)
+    rows: list[np.ndarray] = []
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        readings = ring.scan(world, true, rng)
+        nav.sense(range(24), readings.tolist())
+        speed, theta, psidot = nav.act(0.0, *est)
+        v = np.array([speed * math.cos(theta), speed * math.sin(theta), psidot])
+        w_cmd = np.clip(A @ v / radius, -p.drives.w_max_rad_s, p.drives.w_max_rad_s)
+        w = w_cmd + (w - w_cmd) * decay
+        body = np.linalg.solve(A, w * radius) * h
+        for pose in (true, est):
+            c, s = math.cos(pose[2] + body[2] / 2), math.sin(pose[2] + body[2] / 2)
+            pose[:] += np.array([body[0] * c - body[1] * s, body[0] * s + body[1] * c, body[2]])
+        if world.collides(float(true[0]), float(true[1])):
+            break
+        rows.append(np.concatenate([true, est, v, w, readings]))
+    return len(rows) / (time.perf_counter() - t0)
+
+
+def _circling() -> Engine:
+    """A rule base that circles at 0.3 m/s and 20 deg/s for ever (for the memory run)."""
+    def peak(c: float, w: float) -> dict[str, object]:
+        return {"range": [c - 2 * w, c + 2 * w], "default": c,
+                "terms": {"set": {"triangle": [c - w, c, c + w]}}}
+    return rulebase_from_dict({
+        "name": "circling",
+        "inputs": {"front": {"range": [0, 11], "source": {"sonar": [23, 0, 1]},
+                             "terms": {"any": {"trapezoid": [0, 0, 11, 11]}}}},
+        "outputs": {"speed": peak(0.3, 0.1), "heading": peak(0.0, 10.0),
+                    "turn_rate": peak(20.0, 5.0)},
+        "rules": ["if front is any then speed is set and heading is set",
+                  "if front is any then turn_rate is set"],
+    }).engine()
+
+
+def _memory_mb(duration_s: float) -> tuple[float, float, float, str]:
+    """tracemalloc peaks [MB] of the run and of writing its trace, steps/s, outcome."""
+    world = load_world(ROOT / "worlds" / "empty.yaml")
+    cfg = RunConfig(duration_s=duration_s, start=(5.0, 3.5, 0.0), goal=(9.0, 7.0))
+    engine = _circling()
+    tracemalloc.start()
+    t0 = time.perf_counter()
+    res = run_navigation(world, engine, cfg, seed=0)
+    wall = time.perf_counter() - t0
+    _, run_peak = tracemalloc.get_traced_memory()
+    with tempfile.TemporaryDirectory() as tmp:
+        res.trace.write_parquet(Path(tmp) / "trace.parquet")
+    _, write_peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    return run_peak / 1e6, write_peak / 1e6, res.summary["steps"] / wall, res.outcome.value
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="fewer repeats, 5-minute memory run")
+    args = parser.parse_args()
+    if hasattr(os, "sched_setaffinity"):
+        os.sched_setaffinity(0, {0})
+    repeats = 3 if args.quick else 5
+    engine = load_rulebase(shipped_rulebase()).engine()
+    print(f"rule base {engine.rulebase.name} ({engine.mode.value}), one core, medians of "
+          f"{repeats}\n")
+    print(f"{'single run, sonar + inference included':44s} {'steps/s':>10s}  outcome")
+    rates = {}
+    for name in ("empty", "office", "cluttered"):
+        world = load_world(ROOT / "worlds" / f"{name}.yaml")
+        runs = [_run_rate(world, engine, 60.0, seed) for seed in range(repeats)]
+        rates[name] = statistics.median(r for r, _ in runs)
+        outcomes = ",".join(sorted({o for _, o in runs}))
+        print(f"  run_navigation, {name:27s} {rates[name]:10,.0f}  {outcomes}")
+    world = load_world(ROOT / "worlds" / "office.yaml")
+    parts = _parts(world, engine, repeats)
+    period_steps = 2 * 10.7 / 343.0 / 0.01
+    floor = parts["platform"] + (parts["scan_group"] + parts["infer"]) / period_steps
+    print("\nparts of a step (office)                       us/call")
+    for key, us in parts.items():
+        print(f"  {key:44s} {us:8.1f}")
+    print(f"  floor: platform + (scan + infer) / {period_steps:.2f}   {floor:8.1f}"
+          f"  -> {1e6 / floor:,.0f} steps/s")
+    naive = _median(lambda: _naive_rate(world, engine, 300 if args.quick else 1000), repeats)
+    ours = rates["office"]
+    print("\nanchors (office)                              steps/s   ours / anchor")
+    print(f"  naive loop, measured here                  {naive:10,.0f}   {ours / naive:8.1f}x")
+    print(f"  IR-SIM, 24-beam lidar (QUOTED, not measured) {IRSIM_LIDAR_STEPS_S:8,d}   "
+          f"{ours / IRSIM_LIDAR_STEPS_S:8.1f}x")
+    print(f"  IR-SIM, no sensor (QUOTED, not measured)     {IRSIM_BARE_STEPS_S:8,d}   "
+          f"{ours / IRSIM_BARE_STEPS_S:8.1f}x")
+    print(f"  requirement                                  {20_000:8,d}   "
+          f"{ours / 20_000:8.2f}x")
+    hours = 1 / 12 if args.quick else 1.0
+    run_mb, write_mb, rate, outcome = _memory_mb(3600.0 * hours)
+    print(f"\nmemory of a {60 * hours:.0f}-minute simulated run (tracemalloc peaks; "
+          f"requirement <= 300 MB for an hour):")
+    print(f"  the run, trace in memory                   {run_mb:8.1f} MB  ({outcome})")
+    print(f"  and writing trace.parquet                  {write_mb:8.1f} MB")
+    print(f"  ({rate:,.0f} steps/s under tracemalloc)")
+
+if __name__ == "__main__":
+    main()

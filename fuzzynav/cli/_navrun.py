@@ -1,0 +1,117 @@
+"""What `fuzzynav run` and `fuzzynav teleop` share: config from flags, progress, outputs."""
+
+from __future__ import annotations
+
+import json
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import click
+
+if TYPE_CHECKING:
+    from fuzzynav.sim.loop import Observer, Outcome, Simulation
+    from fuzzynav.sim.navigation import NavigationResult
+    from fuzzynav.world.model import World
+
+__all__ = ["INTERRUPTED_EXIT", "finish", "parse_sets", "progress_observers"]
+
+INTERRUPTED_EXIT = 130  # as a shell reports a process stopped by Ctrl-C (128 + SIGINT)
+
+
+def parse_sets(items: Sequence[str]) -> dict[str, Any]:
+    """``KEY=VALUE`` flags as run overrides; VALUE is JSON (number, true, [..]) or text."""
+    out: dict[str, Any] = {}
+    for item in items:
+        key, sep, text = item.partition("=")
+        if not sep or not key.strip():
+            raise click.BadParameter(f"expected KEY=VALUE, but got {item!r}", param_hint="--set")
+        try:
+            value = json.loads(text)
+        except json.JSONDecodeError:
+            value = text
+        out[key.strip()] = value
+    return out
+
+
+class _SimulatedTimeBar:
+    """Observer: a tqdm bar (stderr) of simulated seconds out of the time budget."""
+
+    def __init__(self, total_s: float, desc: str) -> None:
+        self.total_s = total_s
+        self.desc = desc
+        self._bar: Any = None
+
+    def start(self, sim: Simulation) -> None:
+        from tqdm import tqdm
+
+        self._bar = tqdm(total=round(self.total_s, 2), unit="s", desc=self.desc, leave=False,
+                         bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.1f}/{total:.1f} s "
+                                    "simulated [{elapsed}<{remaining}]")
+
+    def after_step(self, sim: Simulation) -> None:
+        if sim.steps % 200 == 0:
+            self._bar.update(round(sim.time_s - self._bar.n, 2))
+
+    def finish(self, sim: Simulation, outcome: Outcome) -> None:
+        self._bar.update(round(sim.time_s - self._bar.n, 2))
+        self._bar.close()
+
+
+def progress_observers(total_s: float, desc: str, *, quiet: bool) -> list[Observer]:
+    """A progress bar on a terminal (stderr) unless ``quiet``."""
+    if quiet or not sys.stderr.isatty():
+        return []
+    return [_SimulatedTimeBar(total_s, desc)]
+
+
+def finish(result: NavigationResult, world: World, out: Path, *, plot: bool, gif: bool,
+           wall_s: float, quiet: bool) -> None:
+    """Write the files, print the report, and exit 130 if the run was interrupted."""
+    from fuzzynav.sim.loop import Outcome
+
+    _write(result, world, out, plot=plot, gif=gif)
+    if not quiet:
+        _report(result, out, wall_s)
+    if result.outcome is Outcome.INTERRUPTED:
+        click.echo("interrupted: wrote what was simulated", err=True)
+        raise click.exceptions.Exit(INTERRUPTED_EXIT)
+
+
+def _write(result: NavigationResult, world: World, out: Path, *, plot: bool,
+           gif: bool) -> None:
+    from fuzzynav.errors import ParameterError
+
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "summary.json").write_text(json.dumps(result.summary, indent=2) + "\n",
+                                          encoding="utf-8")
+        result.trace.write_parquet(out / "trace.parquet")
+        if plot or gif:
+            from fuzzynav.viz.navigation import animate_navigation, plot_navigation
+
+            s = result.summary
+            title = f"{s['world']}: {s['rulebase'] or 'teleop'} ({s['mode']}, seed {s['seed']})"
+            if plot:
+                plot_navigation(result, world, out / "path.png", title)
+            if gif:
+                animate_navigation(result, world, out / "run.gif")
+    except OSError as exc:
+        raise ParameterError(f"cannot write to {out}: {exc.strerror or exc}") from None
+
+
+def _report(result: NavigationResult, out: Path, wall_s: float) -> None:
+    s = result.summary
+    rate = s["steps"] / wall_s if wall_s > 0 else float("inf")
+    lines = [
+        f"{s['world']}: {s['outcome']} after {s['time_s']:.2f} s simulated "
+        f"({s['steps']} steps, {wall_s:.2f} s wall, {rate:,.0f} steps/s)",
+        f"  path length      {s['path_length_m']:.2f} m",
+        f"  min clearance    {100 * s['min_clearance_m']:.1f} cm",
+        f"  odometry error   {100 * s['odometry_error_m']:.2f} cm",
+    ]
+    if s["goal_distance_m"] is not None:
+        lines.append(f"  to the goal      {s['goal_distance_m']:.2f} m")
+    lines.append(f"  written to       {out}")
+    click.echo("\n".join(lines))

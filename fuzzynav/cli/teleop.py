@@ -1,0 +1,53 @@
+"""``fuzzynav teleop WORLD --script JOYSTICK.csv``: drive the navigation loop by joystick.
+
+The paper's teleoperated mode: a scripted joystick (columns t, vx, vy, psidot) instead of
+the rule base, in the same loop: sonar fired and recorded, collisions judged on the true
+pose. Writes what `fuzzynav run` writes; exits as it does.
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import click
+
+from fuzzynav.cli._navrun import finish, parse_sets, progress_observers
+
+__all__ = ["teleop"]
+
+
+@click.command()
+@click.argument("world_file", metavar="WORLD", type=click.Path(dir_okay=False))
+@click.option("--script", "script_file", required=True, type=click.Path(dir_okay=False),
+              help="Joystick CSV: t [s], vx, vy [m/s], psidot [rad/s] (or psidot_deg).")
+@click.option("--seed", type=int, default=0, show_default=True,
+              help="Seed of every random error source (platform and sonar).")
+@click.option("--duration", "duration_s", type=click.FloatRange(min=0, min_open=True),
+              help="Simulated time [s] (default: the script's last reading + 2 s).")
+@click.option("--set", "sets", multiple=True, metavar="KEY=VALUE",
+              help="Override a run parameter, e.g. sonar.noise=0 (repeatable).")
+@click.option("--out", "out_dir", type=click.Path(file_okay=False), default="teleop-out",
+              show_default=True, help="Output directory.")
+@click.option("--plot", is_flag=True, help="Also write path.png.")
+@click.option("--gif", is_flag=True, help="Also write an animation, run.gif.")
+@click.option("--quiet", is_flag=True, help="No progress bar and no report.")
+def teleop(world_file: str, *, script_file: str, seed: int, duration_s: float | None,
+           sets: tuple[str, ...], out_dir: str, plot: bool, gif: bool, quiet: bool) -> None:
+    """Drive WORLD from its start with the joystick readings of a script."""
+    from fuzzynav.control.joystick import read_joystick_csv
+    from fuzzynav.sim.runconfig import RunConfig
+    from fuzzynav.sim.teleop import default_teleop_duration, run_teleop
+    from fuzzynav.world import load_world
+
+    overrides = parse_sets(sets)
+    world = load_world(world_file)
+    script = read_joystick_csv(script_file)
+    budget_s = duration_s if duration_s is not None else default_teleop_duration(script)
+    config = RunConfig(duration_s=budget_s).with_overrides(overrides)
+    observers = progress_observers(config.duration_s, world.name, quiet=quiet)
+    started = time.perf_counter()
+    result = run_teleop(world, script, config, seed=seed, observers=observers)
+    wall_s = time.perf_counter() - started
+    result.summary.update(world_file=world_file, script_file=script_file)
+    finish(result, world, Path(out_dir), plot=plot, gif=gif, wall_s=wall_s, quiet=quiet)

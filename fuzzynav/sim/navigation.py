@@ -1,0 +1,260 @@
+"""Sensor-based navigation (SPEC 9): sonar ring, fuzzy navigator and platform in one loop.
+
+`run_navigation(world, rulebase, config, seed=...)` drives the platform from the world's
+start towards its goal. One 100 Hz step (`NavigationSimulation.step`):
+
+1. the navigator gets the dead-reckoned estimate and returns the body command; it runs
+   the rule base only when new readings arrived (the sonar rate), else holds its command;
+2. the platform moves one loop period under it (with the paper's saturation);
+3. the simulator fires the sonar groups whose firing time falls in the period, each at the
+   true pose at its firing time (interpolated over the period), and hands the readings to
+   the navigator when the group's listening window ends (one ping period later: the echo
+   of the farthest wall is back by then), in time for the next step;
+4. the simulator checks the true pose: the footprint touching an obstacle ends the run
+   (`Outcome.COLLISION`), the centre within the goal radius too (`Outcome.GOAL_REACHED`).
+
+Observers stand around it: the trace recorder, the time limit (`Outcome.TIME_LIMIT`,
+truncated) and whatever the caller adds (progress). One seed drives two independent
+streams (platform, sonar), so one seed gives one trace, bit for bit.
+"""
+
+from __future__ import annotations
+
+import collections
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any, Protocol
+
+import numpy as np
+
+from fuzzynav.control.navigator import Navigator
+from fuzzynav.errors import ParameterError
+from fuzzynav.fuzzy.engine import Engine, InferenceResult
+from fuzzynav.fuzzy.model import RuleBase
+from fuzzynav.robot.platform import Platform
+from fuzzynav.sensors.sonar import SonarRing
+from fuzzynav.sim.loop import Controller, Observer, Outcome, Simulation, run
+from fuzzynav.sim.navsummary import navigation_summary
+from fuzzynav.sim.navtrace import NavigationTrace
+from fuzzynav.sim.observers import TimeLimit
+from fuzzynav.sim.plant import PlatformPlant
+from fuzzynav.sim.runconfig import RunConfig
+from fuzzynav.sim.trace import TraceRecorder
+from fuzzynav.world.model import World
+
+__all__ = [
+    "NavigationResult",
+    "NavigationSimulation",
+    "RunConfig",
+    "SensingController",
+    "run_navigation",
+    "simulate",
+]
+
+_EPS_S = 1e-9  # [s] time comparisons of firing and delivery against loop instants
+#: A firing whose echoes are still on their way: (ready time [s], group, ranges [m],
+#: firing time [s], true pose at the firing time).
+_Pending = tuple[float, int, list[float], float, tuple[float, float, float]]
+
+
+@dataclass(frozen=True)
+class NavigationResult:
+    """How a run ended, its summary (the summary.json fields) and its trace."""
+
+    outcome: Outcome
+    summary: dict[str, Any]
+    trace: NavigationTrace
+    config: RunConfig
+
+
+class SensingController(Controller, Protocol):
+    """A loop controller that takes sonar readings (a `Navigator`, a scripted joystick)."""
+
+    #: Rule-base inferences so far, and the crisp inputs of the last one (engine order).
+    inferences: int
+    last_inputs: tuple[float, ...]
+    last_result: InferenceResult | None
+
+    def sense(self, indices: Sequence[int], ranges_m: Sequence[float]) -> None:
+        """New readings [m] of the transducers ``indices``."""
+        ...
+
+
+class NavigationSimulation(Simulation):
+    """The loop of `fuzzynav.sim.loop` with a sonar ring fired by the simulator and the
+    outcomes judged on the true pose. Without a goal, only a collision ends the run."""
+
+    controller: SensingController
+
+    def __init__(self, plant: PlatformPlant, controller: SensingController, world: World,
+                 sonar: SonarRing, sonar_rng: np.random.Generator, *,
+                 goal_xy: tuple[float, float] | None, goal_radius_m: float,
+                 footprint_radius_m: float) -> None:
+        super().__init__(plant, controller)
+        self.world = world
+        self.sonar = sonar
+        self.trace: NavigationTrace | None = None
+        self._truth = plant.platform.truth
+        self._estimate = plant.estimate
+        self._plant_step = plant.step
+        self._scan = sonar.scan_group
+        self._rng = sonar_rng if (sonar.noise or sonar.dropout or sonar.crosstalk) else None
+        self._schedule = sonar.schedule
+        self._groups = sonar.schedule.groups
+        self._next_firing = 0
+        self._next_firing_s = self._schedule.time_of(0)
+        self._pending: collections.deque[_Pending] = collections.deque()
+        # No goal: one that is never reached.
+        self._goal = goal_xy if goal_xy is not None else (math.inf, math.inf)
+        self._goal_r2 = goal_radius_m * goal_radius_m
+        self._footprint_m = footprint_radius_m
+        self._inferences = 0
+        # Collision test: no obstacle within `_safe_m` of `_checked` plus the footprint.
+        x, y, _ = self._truth.pose
+        self._checked = (x, y)
+        self._safe_m = self._clearance(x, y) - footprint_radius_m
+        if self._safe_m <= 0.0:
+            raise ParameterError(
+                f"start ({x:g}, {y:g}): the footprint (radius {footprint_radius_m:g} m) "
+                f"touches an obstacle: clearance {self._safe_m + footprint_radius_m:.3f} m")
+
+    def step(self) -> Outcome | None:
+        """One control cycle; the outcome when the run ends here, else None."""
+        nav = self.controller
+        steps = self.steps
+        t0 = steps * self.dt_s
+        x, y, psi = self._estimate()
+        command = nav.act(t0, x, y, psi)
+        if nav.inferences != self._inferences:
+            self._inferences = nav.inferences
+            self._log_inference(steps + 1, nav)
+        t1 = (steps + 1) * self.dt_s
+        if self._next_firing_s < t1 - _EPS_S:  # a group fires during this period
+            start = self._truth.pose
+            self._plant_step(*command)
+            self._fire(t0, t1, start)
+        else:
+            self._plant_step(*command)
+        self.command = command
+        self.steps = steps = steps + 1
+        pending = self._pending
+        while pending and pending[0][0] <= t1 + _EPS_S:
+            _, group, ranges, t_fire, pose = pending.popleft()
+            nav.sense(self._groups[group], ranges)
+            if self.trace is not None:
+                self.trace.firings.append((t_fire, group, steps, *pose, *ranges))
+        return self._judge()
+
+    def _fire(self, t0: float, t1: float, start: tuple[float, float, float]) -> None:
+        """Fire every group due in [t0, t1) at the true pose of its firing time."""
+        end = self._truth.pose
+        schedule = self._schedule
+        while self._next_firing_s < t1 - _EPS_S:
+            t_fire = self._next_firing_s
+            a = (t_fire - t0) / (t1 - t0)
+            pose = (start[0] + a * (end[0] - start[0]), start[1] + a * (end[1] - start[1]),
+                    start[2] + a * (end[2] - start[2]))
+            group = schedule.group_of(self._next_firing)
+            ranges = self._scan(self.world, pose, group, self._rng).tolist()
+            self._pending.append((t_fire + schedule.period_s, group, ranges, t_fire, pose))
+            self._next_firing += 1
+            self._next_firing_s = schedule.time_of(self._next_firing)
+
+    def _judge(self) -> Outcome | None:
+        x, y, _ = self._truth.pose
+        cx, cy = self._checked
+        if math.hypot(x - cx, y - cy) >= self._safe_m:
+            # Moved farther than the margin of the last check: look again.
+            self._checked = (x, y)
+            self._safe_m = self._clearance(x, y) - self._footprint_m
+            if self._safe_m <= 0.0:
+                return Outcome.COLLISION
+        gx, gy = self._goal
+        if (x - gx) ** 2 + (y - gy) ** 2 <= self._goal_r2:
+            return Outcome.GOAL_REACHED
+        return None
+
+    def _clearance(self, x: float, y: float) -> float:
+        return float(self.world.clearance(x, y))
+
+    def _log_inference(self, row: int, nav: SensingController) -> None:
+        if self.trace is not None:
+            default = 1.0 if nav.last_result is not None and nav.last_result.no_rule_fired \
+                else 0.0
+            self.trace.inferences.append((row, default, *nav.last_inputs))
+
+
+def _start_and_goal(world: World, config: RunConfig) -> tuple[tuple[float, float, float],
+                                                             tuple[float, float]]:
+    start = config.start if config.start is not None else world.start
+    goal = config.goal if config.goal is not None else world.goal
+    if start is None or goal is None:
+        missing = " and no ".join(n for n, v in (("start", start), ("goal", goal)) if v is None)
+        raise ParameterError(f"world '{world.name}' has no {missing}: give it in the world "
+                             f"file or in RunConfig")
+    return (start[0], start[1], start[2]), (goal[0], goal[1])
+
+
+def run_navigation(world: World, rulebase: RuleBase | Engine, config: RunConfig | None = None,
+                   *, seed: int, observers: Sequence[Observer] = ()) -> NavigationResult:
+    """Navigate ``world`` from its start to its goal with ``rulebase`` (module docstring).
+
+    ``rulebase`` may be a compiled `Engine` (reused across runs: compiling is the slow
+    part of a short run); ``config.mode`` then must be None or the engine's mode.
+    ``observers`` run after the recorder and the time limit (e.g. progress, interruption).
+    """
+    cfg = RunConfig() if config is None else config
+    engine = _engine(rulebase, cfg)
+    start, goal = _start_and_goal(world, cfg)
+    navigator = Navigator(engine, goal, n_transducers=cfg.sonar.n_transducers)
+    result = simulate(world, navigator, cfg, seed=seed, start=start, goal=goal,
+                      engine=engine, observers=observers)
+    result.summary.update(rulebase=engine.rulebase.name, rulebase_file=engine.rulebase.file,
+                          mode=engine.mode.value)
+    return result
+
+
+def simulate(world: World, controller: SensingController, config: RunConfig, *, seed: int,
+             start: tuple[float, float, float], goal: tuple[float, float] | None,
+             engine: Engine | None = None,
+             observers: Sequence[Observer] = ()) -> NavigationResult:
+    """Run ``controller`` in the navigation loop from ``start`` (goal None: none to reach).
+
+    ``engine`` is the controller's rule base, if it has one (for the strongest rules).
+    """
+    cfg = config
+    platform_rng, sonar_rng = np.random.default_rng(seed).spawn(2)
+    phases = tuple(float(v) for v in platform_rng.uniform(0.0, 2.0 * math.pi, 3))
+    robot = Platform(cfg.platform, platform_rng, pose=start,
+                     shaft_angles_rad=phases)  # type: ignore[arg-type]
+    plant = PlatformPlant(robot)
+    sim = NavigationSimulation(plant, controller, world, cfg.sonar, sonar_rng, goal_xy=goal,
+                               goal_radius_m=cfg.goal_radius_m,
+                               footprint_radius_m=cfg.footprint_radius_m)
+    capacity = math.ceil(cfg.duration_s / plant.dt_s) + 2
+    recorder = TraceRecorder([plant], capacity=capacity)
+    groups = cfg.sonar.schedule.groups
+    trace = NavigationTrace(recorder, n_transducers=cfg.sonar.n_transducers, groups=groups,
+                            input_names=engine.input_names if engine else (),
+                            capacity=capacity)
+    sim.trace = trace
+    outcome = run(sim, [recorder, TimeLimit(cfg.duration_s), *observers])
+    trace.finish(engine)
+    summary = navigation_summary(trace, world, outcome, start=start, goal=goal,
+                                 footprint_radius_m=cfg.footprint_radius_m)
+    summary.update(seed=seed, world=world.name, assembly=cfg.platform.kind.value,
+                   duration_s=cfg.duration_s)
+    return NavigationResult(outcome, summary, trace, cfg)
+
+
+def _engine(rulebase: RuleBase | Engine, cfg: RunConfig) -> Engine:
+    if isinstance(rulebase, Engine):
+        if cfg.mode is not None and cfg.mode is not rulebase.mode:
+            raise ParameterError(f"mode: the config asks for {cfg.mode.value} but the engine "
+                                 f"given runs {rulebase.mode.value}; pass the rule base")
+        return rulebase
+    if not isinstance(rulebase, RuleBase):
+        raise ParameterError(f"rulebase: expected a RuleBase or an Engine, but got "
+                             f"{type(rulebase).__name__}")
+    return rulebase.engine(cfg.mode)

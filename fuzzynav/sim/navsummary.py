@@ -1,0 +1,57 @@
+"""The numbers of a navigation run (the summary.json fields), computed from its trace.
+
+Units SI, headings in degrees (a file edge). ``min_clearance_m`` is the smallest gap
+between the footprint circle and any wall or obstacle over the recorded loop instants
+(negative: they overlapped); ``odometry_error_m`` the final distance between the true and
+the dead-reckoned position.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from fuzzynav.sim.loop import Outcome
+from fuzzynav.sim.navtrace import NavigationTrace
+from fuzzynav.world.model import World
+
+__all__ = ["navigation_summary"]
+
+_CHUNK = 65_536
+
+
+def navigation_summary(trace: NavigationTrace, world: World, outcome: Outcome, *,
+                       start: tuple[float, float, float], goal: tuple[float, float] | None,
+                       footprint_radius_m: float) -> dict[str, Any]:
+    """The summary fields of a run (without the run's identity: rule base, seed, ...)."""
+    col = trace.steps.column
+    x, y, psi = col("x_m"), col("y_m"), col("psi_rad")
+    ex, ey, epsi = col("est_x_m"), col("est_y_m"), col("est_psi_rad")
+    time_s = float(col("time_s")[-1])
+    path_m = float(np.sum(np.hypot(np.diff(x), np.diff(y))))
+    # in chunks: shapely makes one Point object a row
+    clearance = min(float(np.min(world.clearance(x[i:i + _CHUNK], y[i:i + _CHUNK])))
+                    for i in range(0, len(x), _CHUNK)) - footprint_radius_m
+    defaults = trace.inferences.column("default")
+    return {
+        "outcome": outcome.value,
+        "terminated": outcome.terminated,
+        "time_s": time_s,
+        "steps": trace.rows - 1,
+        "path_length_m": path_m,
+        "mean_speed_mps": path_m / time_s if time_s > 0 else 0.0,
+        "min_clearance_m": clearance,
+        "odometry_error_m": float(math.hypot(x[-1] - ex[-1], y[-1] - ey[-1])),
+        "heading_odometry_error_deg": math.degrees(float(epsi[-1] - psi[-1])),
+        "goal_distance_m": None if goal is None else float(math.hypot(x[-1] - goal[0],
+                                                                     y[-1] - goal[1])),
+        "start": [start[0], start[1], math.degrees(start[2])],
+        "goal": None if goal is None else [goal[0], goal[1]],
+        "final_true_pose": [float(x[-1]), float(y[-1]), math.degrees(float(psi[-1]))],
+        "final_estimated_pose": [float(ex[-1]), float(ey[-1]), math.degrees(float(epsi[-1]))],
+        "sonar_firings": trace.firings.rows,
+        "inferences": trace.inferences.rows,
+        "inferences_with_default": int(np.sum(defaults)),
+    }

@@ -1,0 +1,184 @@
+"""The record of a navigation run, kept compact: per step the pose and command, per event
+the sonar firings and the inferences; the per-step table is assembled on demand.
+
+Every 100 Hz step records only what changes every step (time, command, the plant's truth,
+estimate and shaft speeds: float64, via `TraceRecorder`). The readings change only when a
+group's echoes arrive and the rule base runs only then, so those are logged per event and
+forward-filled into the per-step table when it is asked for (`frame`, `write_parquet`,
+which writes row group by row group). An hour (360,000 steps) holds ~58 MB of per-step rows
+and ~6 MB of events, where a full per-step table would take ~140 MB; the benchmark
+measures the run at ~77 MB and writing its Parquet at ~115 MB (tracemalloc peaks).
+
+Columns of the per-step table, after `TraceRecorder`'s (``time_s``, ``cmd_*``, the
+plant's): ``sonar_00_m`` .. ``sonar_23_m`` (float32), the latest reading the navigator holds
+at the row's time (NaN before the transducer first reported), and ``rule``, the strongest
+rule (rule-base order, -1 if none fired or none ran yet) of the inference that gave the
+row's command.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import numpy.typing as npt
+
+from fuzzynav._types import FloatArray, IntArray
+from fuzzynav.sim.trace import TraceRecorder
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+    from fuzzynav.fuzzy.engine import Engine
+
+__all__ = ["EventLog", "NavigationTrace"]
+
+_CHUNK_ROWS = 65_536  # rows per Parquet row group (~17 MB of columns at a time)
+
+
+class EventLog:
+    """A growing table of float64 rows (preallocated, doubled when full)."""
+
+    def __init__(self, columns: Sequence[str], capacity: int = 1024) -> None:
+        self.columns = tuple(columns)
+        self._buf: FloatArray = np.empty((max(capacity, 2), len(self.columns)))
+        self.rows = 0
+
+    def append(self, row: Sequence[float]) -> None:
+        """Add one row (values in ``columns`` order)."""
+        if self.rows == len(self._buf):
+            self._buf = np.concatenate([self._buf, np.empty_like(self._buf)])
+        self._buf[self.rows] = row
+        self.rows += 1
+
+    @property
+    def data(self) -> FloatArray:
+        """The rows so far (a read-only view)."""
+        view = self._buf[: self.rows]
+        view.flags.writeable = False
+        return view
+
+    def column(self, name: str) -> FloatArray:
+        """One column by name."""
+        return self.data[:, self.columns.index(name)]
+
+
+class NavigationTrace:
+    """Per-step recorder plus the firing and inference logs of one run.
+
+    ``firings`` rows: ``time_s`` (firing time), ``group``, ``row`` (trace row from which the
+    navigator holds the readings), the true pose at the firing time (``x_m``, ``y_m``,
+    ``psi_rad``) and one range per transducer of the group (``r0_m`` ..), for every firing
+    whose echoes reached the navigator (those still in flight at the end are left out).
+    ``inferences``
+    rows: ``row`` (trace row whose command it gave), a ``default`` flag (some output took
+    its default: no rule concluding it fired) and the crisp inputs in engine order.
+    """
+
+    def __init__(self, steps: TraceRecorder, *, n_transducers: int,
+                 groups: tuple[tuple[int, ...], ...], input_names: Sequence[str],
+                 capacity: int) -> None:
+        self.steps = steps
+        self.n_transducers = n_transducers
+        self.input_names = tuple(input_names)
+        events = max(capacity // 4, 16)
+        self.firings = EventLog(("time_s", "group", "row", "x_m", "y_m", "psi_rad",
+                                 *(f"r{k}_m" for k in range(len(groups[0])))), events)
+        self.inferences = EventLog(("row", "default", *self.input_names), events)
+        self.groups = groups
+        self._strongest: IntArray | None = None
+
+    @property
+    def rows(self) -> int:
+        """Rows of the per-step table (steps + 1: the first is t = 0)."""
+        return self.steps.rows
+
+    @property
+    def columns(self) -> tuple[str, ...]:
+        """Names of the per-step table's columns."""
+        return (*self.steps.columns, *self.reading_columns, "rule")
+
+    @property
+    def reading_columns(self) -> tuple[str, ...]:
+        return tuple(f"sonar_{i:02d}_m" for i in range(self.n_transducers))
+
+    def column(self, name: str) -> npt.NDArray[Any]:
+        """One per-step column by name."""
+        if name in self.steps.columns:
+            return self.steps.column(name)
+        if name == "rule":
+            return self.strongest_rules()
+        return self.readings()[:, self.reading_columns.index(name)]
+
+    def finish(self, engine: Engine | None) -> None:
+        """Find each inference's strongest rule, in one batch through the same engine."""
+        inputs = self.inferences.data[:, 2:]
+        if engine is None or len(inputs) == 0:
+            self._strongest = np.empty(0, dtype=np.int64)
+            return
+        batch = engine.infer_batch({n: inputs[:, k] for k, n in enumerate(self.input_names)})
+        self._strongest = np.asarray(batch.strongest_rule, dtype=np.int64)
+
+    def readings(self, start: int = 0, stop: int | None = None) -> npt.NDArray[np.float32]:
+        """The readings the navigator holds at rows start..stop, (rows, n_transducers)."""
+        every_row = np.arange(start, self.rows if stop is None else min(stop, self.rows))
+        out = np.empty((len(every_row), self.n_transducers), dtype=np.float32)
+        data = self.firings.data
+        rows = data[:, 2].astype(np.int64)
+        group = data[:, 1].astype(np.int64)
+        for g, members in enumerate(self.groups):
+            mine = group == g
+            at = np.searchsorted(rows[mine], every_row, side="right") - 1
+            for k, j in enumerate(members):
+                values = np.concatenate([data[mine, 6 + k], [np.nan]])  # at -1: the NaN
+                out[:, j] = values[at]
+        return out
+
+    def strongest_rules(self, start: int = 0, stop: int | None = None) -> IntArray:
+        """Per row (start..stop) the strongest rule of the inference that gave its command
+        (-1: none fired, or none ran yet)."""
+        if self._strongest is None:
+            raise RuntimeError("NavigationTrace.finish(engine) has not been called")
+        every_row = np.arange(start, self.rows if stop is None else min(stop, self.rows))
+        rows = self.inferences.column("row").astype(np.int64)
+        at = np.searchsorted(rows, every_row, side="right") - 1
+        padded = np.concatenate([self._strongest, [-1]])
+        return np.asarray(padded[at], dtype=np.int64)   # at == -1 picks the -1 pad
+
+    def arrays(self, start: int = 0, stop: int | None = None) -> dict[str, npt.NDArray[Any]]:
+        """Every per-step column (rows start..stop) as a numpy array; whole numbers int64."""
+        out: dict[str, npt.NDArray[Any]] = {}
+        data = self.steps.data[start:stop]
+        for j, name in enumerate(self.steps.columns):
+            is_int = name in self.steps.int_columns
+            out[name] = np.ascontiguousarray(data[:, j], np.int64 if is_int else np.float64)
+        readings = self.readings(start, stop)
+        for j, name in enumerate(self.reading_columns):
+            out[name] = np.ascontiguousarray(readings[:, j])
+        out["rule"] = self.strongest_rules(start, stop)
+        return out
+
+    def frame(self) -> pd.DataFrame:
+        """The per-step table as a DataFrame."""
+        import pandas as pd
+
+        return pd.DataFrame(self.arrays())
+
+    def write_parquet(self, path: str | Path, *, chunk_rows: int = _CHUNK_ROWS) -> None:
+        """Write the per-step table to Parquet, ``chunk_rows`` rows a row group, so that
+        the per-step table is never whole in memory (an hour is 360,000 rows)."""
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+
+        kinds = {np.dtype(np.float64): pa.float64(), np.dtype(np.float32): pa.float32(),
+                 np.dtype(np.int64): pa.int64()}
+        schema = pa.schema([(n, kinds[v.dtype]) for n, v in self.arrays(0, 1).items()])
+        with pq.ParquetWriter(str(path), schema) as writer:
+            for start in range(0, max(self.rows, 1), chunk_rows):
+                columns = self.arrays(start, start + chunk_rows)
+                # straight from numpy buffers: pa.array would import pandas to check them
+                arrays = [pa.Array.from_buffers(kinds[v.dtype], len(v), [None, pa.py_buffer(v)])
+                          for v in columns.values()]
+                writer.write_table(pa.Table.from_arrays(arrays, schema=schema))

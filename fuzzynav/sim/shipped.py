@@ -1,0 +1,46 @@
+"""Where the shipped rule bases are: the repository's rulebases/, or the packaged copy.
+
+One source of truth, no copy to keep in step: ``fuzzynav/data/rulebases`` is a symbolic
+link to the repository's ``rulebases/``. From a source tree (a clone, an editable install)
+the repository folder is used directly; building a wheel or sdist follows the link, so an
+installed fuzzynav carries real copies as package data (``data/**/*`` in pyproject.toml),
+found here when no repository is around. A test builds the package data and checks it.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from fuzzynav.errors import ParameterError
+
+__all__ = ["DEFAULT_NAVIGATOR", "packaged_rulebase_dir", "repo_rulebase_dir",
+           "shipped_rulebase"]
+
+#: The rule base `fuzzynav run` uses when none is given.
+DEFAULT_NAVIGATOR = "navigator.yaml"
+
+_PACKAGE = Path(__file__).resolve().parents[1]
+
+
+def repo_rulebase_dir() -> Path | None:
+    """The repository's rulebases/ next to the package; None outside a source tree."""
+    root = _PACKAGE.parent
+    if not (root / "pyproject.toml").is_file():  # site-packages: not our repository
+        return None
+    return root / "rulebases"
+
+
+def packaged_rulebase_dir() -> Path:
+    """The rule bases packaged with fuzzynav (fuzzynav/data/rulebases/)."""
+    return _PACKAGE / "data" / "rulebases"
+
+
+def shipped_rulebase(name: str = DEFAULT_NAVIGATOR) -> Path:
+    """The path of shipped rule base ``name`` (module docstring for where it is looked up)."""
+    folders = [d for d in (repo_rulebase_dir(), packaged_rulebase_dir()) if d is not None]
+    for folder in folders:
+        path = folder / name
+        if path.is_file():
+            return path
+    raise ParameterError(f"shipped rule base '{name}' not found in "
+                         f"{' or '.join(map(str, folders))}; give one with --rulebase")

@@ -1,0 +1,55 @@
+"""The shipped rule bases: found from the source tree, and carried by a built package."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from fuzzynav.errors import ParameterError
+from fuzzynav.rulebase import load_rulebase
+from fuzzynav.sim.shipped import (
+    DEFAULT_NAVIGATOR,
+    packaged_rulebase_dir,
+    repo_rulebase_dir,
+    shipped_rulebase,
+)
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def test_the_repository_folder_is_found_from_a_source_tree() -> None:
+    assert repo_rulebase_dir() == ROOT / "rulebases"
+    assert shipped_rulebase() == ROOT / "rulebases" / DEFAULT_NAVIGATOR
+    assert packaged_rulebase_dir().resolve() == (ROOT / "rulebases").resolve()
+
+
+def test_a_built_package_carries_every_shipped_rule_base(tmp_path: Path) -> None:
+    # setuptools' build_py is the step that fills a wheel: the link must become real files.
+    # It runs on a copy of the sources (it writes egg-info next to pyproject.toml).
+    src = tmp_path / "src"
+    skip = shutil.ignore_patterns("__pycache__", "*.egg-info")
+    for name in ("fuzzynav", "rulebases"):
+        shutil.copytree(ROOT / name, src / name, symlinks=True, ignore=skip)
+    for name in ("pyproject.toml", "README.md"):
+        shutil.copy(ROOT / name, src / name)
+    code = ("import setuptools, sys; sys.argv = ['setup.py', '-q', 'build_py', '-d', "
+            f"{str(tmp_path / 'build')!r}]; setuptools.setup()")
+    subprocess.run([sys.executable, "-c", code], cwd=src, check=True, capture_output=True)
+    built = tmp_path / "build" / "fuzzynav" / "data" / "rulebases"
+    assert built.is_dir() and not built.is_symlink()
+    names = sorted(p.name for p in (ROOT / "rulebases").glob("*.yaml"))
+    assert DEFAULT_NAVIGATOR in names
+    assert sorted(p.name for p in built.glob("*.yaml")) == names
+    for name in names:
+        assert (built / name).read_bytes() == (ROOT / "rulebases" / name).read_bytes()
+    load_rulebase(built / DEFAULT_NAVIGATOR)
+
+
+def test_an_unknown_shipped_rule_base_is_a_clear_error() -> None:
+    with pytest.raises(ParameterError, match=r"shipped rule base 'nope\.yaml' not found in "
+                       r".*rulebases.*; give one with --rulebase"):
+        shipped_rulebase("nope.yaml")
