@@ -17,8 +17,11 @@ from fuzzynav.cli.convert import convert
 from fuzzynav.cli.fmt import fmt
 from fuzzynav.cli.infer import infer
 from fuzzynav.cli.plot import plot
+from fuzzynav.cli.run import run
 from fuzzynav.cli.scan import scan
 from fuzzynav.cli.schema import schema
+from fuzzynav.cli.sweep import sweep
+from fuzzynav.cli.teleop import teleop
 from fuzzynav.cli.track import track
 from fuzzynav.cli.world import world
 
@@ -28,8 +31,11 @@ main.add_command(convert)
 main.add_command(fmt)
 main.add_command(infer)
 main.add_command(plot)
+main.add_command(run)
 main.add_command(scan)
 main.add_command(schema)
+main.add_command(sweep)
+main.add_command(teleop)
 main.add_command(track)
 main.add_command(world)
 

@@ -1,0 +1,167 @@
+"""Where runs execute: in this process, on a local process pool, or on a Dask cluster.
+
+Each executor maps `execute_run` over run specs and yields `RunRecord`s *as they finish*
+(not in submission order), keeping only a bounded window of runs in flight, so that a
+sweep of any size holds little memory and an interruption loses at most the window.
+Results do not depend on the executor: a run is a pure function of its spec and seed.
+"""
+
+from __future__ import annotations
+
+import functools
+import itertools
+import multiprocessing
+import os
+from collections.abc import Callable, Iterable, Iterator
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from typing import Protocol
+
+from fuzzynav.batch.grid import RunSpec
+from fuzzynav.batch.worker import RunFunction, RunRecord, execute_run
+from fuzzynav.errors import FuzzyNavError, ParameterError
+
+__all__ = ["DaskExecutor", "Executor", "LocalPool", "Serial", "available_cpus", "bind",
+           "make_executor"]
+
+_Task = Callable[[RunSpec], RunRecord]
+_LOST = ("{what} under a run ({exc}); the finished runs are stored: run the same command "
+         "again to go on")
+
+
+class Executor(Protocol):
+    """Runs specs and yields their records as they finish."""
+
+    #: Runs that may execute at the same time.
+    slots: int
+
+    def imap_unordered(self, task: _Task, specs: Iterable[RunSpec]) -> Iterator[RunRecord]: ...
+
+    def close(self) -> None: ...
+
+
+def available_cpus() -> int:
+    """CPUs this process may run on (its affinity mask where the OS has one)."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover - macOS, Windows
+        return os.cpu_count() or 1
+
+
+class Serial:
+    """Runs one spec after another in this process (``--workers 1``)."""
+
+    slots = 1
+
+    def imap_unordered(self, task: _Task, specs: Iterable[RunSpec]) -> Iterator[RunRecord]:
+        for spec in specs:
+            yield task(spec)
+
+    def close(self) -> None:
+        pass
+
+
+class LocalPool:
+    """A pool of ``workers`` local processes (spawned: no state inherited from us)."""
+
+    def __init__(self, workers: int) -> None:
+        if workers < 1:
+            raise ParameterError(f"workers: expected at least 1, but got {workers}")
+        self.slots = workers
+        self._pool = ProcessPoolExecutor(max_workers=workers,
+                                         mp_context=multiprocessing.get_context("spawn"))
+
+    def imap_unordered(self, task: _Task, specs: Iterable[RunSpec]) -> Iterator[RunRecord]:
+        try:
+            yield from _windowed(self._pool.submit, task, specs, window=2 * self.slots)
+        except BrokenProcessPool as exc:
+            raise FuzzyNavError(_LOST.format(what="a worker process died", exc=exc)) from None
+
+    def close(self) -> None:
+        self._pool.shutdown(wait=True, cancel_futures=True)
+
+
+class DaskExecutor:
+    """Runs on an existing Dask distributed cluster, by its scheduler address."""
+
+    def __init__(self, address: str, *, timeout_s: float = 10.0) -> None:
+        try:
+            from distributed import Client
+        except ImportError:  # pragma: no cover - a dependency; only a broken install lacks it
+            raise ParameterError("--scheduler needs dask.distributed: "
+                                 "pip install 'dask[distributed]'") from None
+        try:
+            self._client = Client(address, timeout=timeout_s,  # type: ignore[no-untyped-call]
+                                  set_as_default=False)
+        except (OSError, TimeoutError, ValueError) as exc:
+            raise ParameterError(f"cannot reach the Dask scheduler at {address}: {exc}") from None
+        threads = sum(self._client.nthreads().values())  # type: ignore[no-untyped-call]
+        self.slots = max(1, threads)
+
+    def imap_unordered(self, task: _Task, specs: Iterable[RunSpec]) -> Iterator[RunRecord]:
+        """Like `_windowed`, with Dask's own completion queue (no default client needed)."""
+        from distributed import KilledWorker, as_completed
+
+        source = iter(specs)
+        pending = {self._client.submit(task, spec, pure=False)
+                   for spec in itertools.islice(source, 2 * self.slots + 2)}
+        if not pending:
+            return
+        queue = as_completed(list(pending),  # type: ignore[no-untyped-call]
+                             loop=self._client.loop)
+        try:
+            for future in queue:
+                pending.discard(future)
+                spec = next(source, None)
+                if spec is not None:
+                    new = self._client.submit(task, spec, pure=False)
+                    pending.add(new)
+                    queue.add(new)  # type: ignore[no-untyped-call]
+                try:
+                    yield future.result()
+                except KilledWorker as exc:
+                    raise FuzzyNavError(_LOST.format(what="a Dask worker died", exc=exc)) from None
+        finally:
+            if pending:
+                self._client.cancel(list(pending))  # type: ignore[no-untyped-call]
+
+    def close(self) -> None:
+        self._client.close()  # type: ignore[no-untyped-call]
+
+
+def make_executor(*, workers: int | None = None, scheduler: str | None = None) -> Executor:
+    """The executor the CLI flags ask for: Dask with a scheduler, else a local pool of
+    ``workers`` processes (default: the CPUs available), or this process for 1."""
+    if scheduler is not None:
+        return DaskExecutor(scheduler)
+    n = available_cpus() if workers is None else workers
+    if n < 1:
+        raise ParameterError(f"workers: expected at least 1, but got {n}")
+    return Serial() if n == 1 else LocalPool(n)
+
+
+def _windowed(submit: Callable[..., Future[RunRecord]], task: _Task, specs: Iterable[RunSpec],
+              *, window: int) -> Iterator[RunRecord]:
+    """Keep ``window`` tasks in flight; yield each result as soon as it is there.
+
+    `execute_run` never raises, so an exception here means a worker died under a run (a
+    broken pool): it goes up, and that run stays unfinished."""
+    pending: set[Future[RunRecord]] = set()
+    source = iter(specs)
+    try:
+        while True:
+            pending |= {submit(task, spec)
+                        for spec in itertools.islice(source, max(0, window - len(pending)))}
+            if not pending:
+                return
+            done, pending = wait(pending, return_when=FIRST_COMPLETED)
+            for future in done:
+                yield future.result()
+    finally:
+        for future in pending:
+            future.cancel()
+
+
+def bind(run_fn: RunFunction | None, traces: bool) -> _Task:
+    """The task of a sweep: `execute_run` with its run function and trace flag bound."""
+    return functools.partial(execute_run, run_fn=run_fn, traces=traces)

@@ -1,0 +1,125 @@
+"""Run a sweep into an output folder, resumably: `run_sweep`.
+
+The runs of the sweep that already have a row in the folder's store are skipped; the others
+go to the executor, and each row is stored the moment its run finishes. Whatever happens
+(all runs done, Ctrl-C, a worker dying), results.parquet is rebuilt from the stored rows
+before `run_sweep` returns or raises. Progress goes to an optional callback: the batch layer
+never prints.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+from fuzzynav.batch.executors import Executor, bind, make_executor
+from fuzzynav.batch.grid import RunSpec, expand
+from fuzzynav.batch.store import ResultsStore
+from fuzzynav.batch.sweepfile import Sweep, load_sweep
+from fuzzynav.batch.worker import RunFunction, RunRecord
+
+__all__ = ["Progress", "SweepReport", "run_sweep"]
+
+
+@dataclass(frozen=True)
+class Progress:
+    """Where a sweep stands: ``done`` includes ``failed``; ``skipped`` were done before."""
+
+    total: int
+    skipped: int
+    done: int
+    failed: int
+    last: RunRecord | None = None
+
+    @property
+    def left(self) -> int:
+        return self.total - self.skipped - self.done
+
+
+@dataclass(frozen=True)
+class SweepReport:
+    """What a sweep did, and where its table is."""
+
+    name: str
+    total: int          # runs in the sweep
+    skipped: int        # already in the store when it started
+    ran: int            # finished by this call (failed included)
+    failed: int         # of those, how many raised
+    rows: int           # rows now in results.parquet
+    results_path: Path
+
+    @property
+    def complete(self) -> bool:
+        return self.rows == self.total
+
+
+def run_sweep(
+    sweep: Sweep | str | Path,
+    out_dir: str | Path,
+    *,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    executor: Executor | None = None,
+    traces: bool = False,
+    retry_failed: bool = False,
+    run_fn: RunFunction | None = None,
+    progress: Callable[[Progress], None] | None = None,
+) -> SweepReport:
+    """Run every unfinished run of ``sweep`` and store it in ``out_dir``.
+
+    ``run_fn`` is the per-run callable (default ``run_navigation``); it must be picklable
+    (a module-level function) for a pool or Dask. ``executor`` overrides ``workers`` and
+    ``scheduler`` (`make_executor`). ``retry_failed`` runs again the runs stored with an
+    error. A run that raises is stored with its error; the sweep goes on.
+    """
+    plan = load_sweep(sweep) if isinstance(sweep, str | Path) else sweep
+    specs = expand(plan)
+    with ResultsStore(out_dir) as store:
+        store.write_manifest(_manifest(plan, specs))
+        done_before = store.finished(include_failed=not retry_failed)
+        todo = [s for s in specs if s.run_id not in done_before]
+        state = Progress(len(specs), len(specs) - len(todo), 0, 0)
+        if progress is not None:
+            progress(state)
+        try:
+            if todo:
+                pool = executor or make_executor(workers=workers, scheduler=scheduler)
+                try:
+                    state = _execute(store, pool, todo, state, task=bind(run_fn, traces),
+                                     progress=progress)
+                finally:
+                    if executor is None:
+                        pool.close()
+        finally:
+            leading = ["world", "rulebase", "mode", "seed", *plan.override_keys]
+            rows = store.consolidate([s.run_id for s in specs], leading)
+    return SweepReport(plan.name, len(specs), state.skipped, state.done, state.failed, rows,
+                       store.results_path)
+
+
+def _execute(store: ResultsStore, pool: Executor, todo: list[RunSpec], state: Progress, *,
+             task: Callable[[RunSpec], RunRecord],
+             progress: Callable[[Progress], None] | None) -> Progress:
+    for record in pool.imap_unordered(task, todo):
+        store.add(record)
+        state = Progress(state.total, state.skipped, state.done + 1,
+                         state.failed + record.failed, record)
+        if progress is not None:
+            progress(state)
+    return state
+
+
+def _manifest(plan: Sweep, specs: list[RunSpec]) -> dict[str, object]:
+    return {
+        "name": plan.name,
+        "file": str(plan.file),
+        "runs": len(specs),
+        "worlds": [w.label for w in plan.worlds],
+        "rulebases": [r.label for r in plan.rulebases],
+        "modes": [None if m is None else m.value for m in plan.modes],
+        "seeds": list(plan.seeds),
+        "duration_s": plan.duration_s,
+        "overrides": {key: [list(v) if isinstance(v, tuple) else v for v in values]
+                      for key, values in plan.overrides},
+    }

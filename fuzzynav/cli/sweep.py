@@ -1,0 +1,104 @@
+"""``fuzzynav sweep SWEEP.yaml --out DIR``: many navigation runs, one row each in a table.
+
+Runs the cross product of the sweep file's worlds, rule bases, modes, seeds and overrides
+(each run is what ``fuzzynav run`` does) on a local process pool, or with ``--scheduler
+tcp://HOST:PORT`` on an existing Dask cluster. Each finished run is stored at once; DIR/
+results.parquet has one row per run. Rerunning the same command on the same DIR skips the
+finished runs, so an interrupted sweep (Ctrl-C, kill -9, a lost machine) just goes on.
+
+On Dask, each run carries the text of its world and rule base, and its row (and trace)
+comes back to this process, which alone writes DIR: the workers need fuzzynav installed,
+not the files nor a shared disk.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+import click
+
+if TYPE_CHECKING:
+    from fuzzynav.batch import Progress, SweepReport
+
+__all__ = ["sweep"]
+
+_INTERRUPTED_EXIT = 130
+
+
+class _Bar:
+    """A tqdm bar on stderr: runs done, failed and left (a terminal only, unless forced)."""
+
+    def __init__(self, *, enabled: bool) -> None:
+        self.enabled = enabled
+        self._bar: Any = None
+
+    def __call__(self, state: Progress) -> None:
+        if not self.enabled:
+            return
+        if self._bar is None:
+            from tqdm import tqdm
+
+            self._bar = tqdm(total=state.total, initial=state.skipped, unit="run",
+                             desc="sweep", dynamic_ncols=True)
+        self._bar.n = state.skipped + state.done
+        self._bar.set_postfix(done=state.done, failed=state.failed, left=state.left,
+                              refresh=False)
+        self._bar.refresh()
+
+    def close(self) -> None:
+        if self._bar is not None:
+            self._bar.close()
+
+
+@click.command()
+@click.argument("sweep_file", metavar="SWEEP", type=click.Path(dir_okay=False))
+@click.option("--out", "out_dir", required=True, type=click.Path(file_okay=False),
+              help="Output folder (results.parquet, runs/, traces/); reused to resume.")
+@click.option("--workers", type=click.IntRange(min=1),
+              help="Local worker processes (default: the CPUs available; 1 runs here).")
+@click.option("--scheduler", metavar="ADDRESS",
+              help="Run on an existing Dask cluster, e.g. tcp://10.0.0.5:8786.")
+@click.option("--scheduler-timeout", "timeout_s", type=click.FloatRange(min=0, min_open=True),
+              default=10.0, show_default=True, metavar="SECONDS",
+              help="How long to try to reach the --scheduler.")
+@click.option("--traces", is_flag=True, help="Also keep each run's trace, DIR/traces/ID.parquet.")
+@click.option("--retry-failed", is_flag=True, help="Run again the runs stored with an error.")
+@click.option("--progress/--no-progress", default=None,
+              help="Show the progress bar (default: on a terminal).")
+def sweep(sweep_file: str, *, out_dir: str, workers: int | None, scheduler: str | None,
+          timeout_s: float, traces: bool, retry_failed: bool, progress: bool | None) -> None:
+    """Run every run of SWEEP (worlds x rule bases x modes x seeds x overrides)."""
+    import sys
+
+    from fuzzynav.batch import DaskExecutor, load_sweep, run_sweep
+
+    if scheduler is not None and workers is not None:
+        raise click.UsageError("--workers is for the local pool; with --scheduler the "
+                               "cluster's workers run the sweep")
+    plan = load_sweep(sweep_file)
+    executor = None if scheduler is None else DaskExecutor(scheduler, timeout_s=timeout_s)
+    bar = _Bar(enabled=sys.stderr.isatty() if progress is None else progress)
+    try:
+        report = run_sweep(plan, out_dir, workers=workers, executor=executor,
+                           traces=traces, retry_failed=retry_failed, progress=bar)
+    except KeyboardInterrupt:
+        click.echo(f"\ninterrupted: finished runs are kept in {out_dir}; run the same "
+                   "command again to go on", err=True)
+        raise click.exceptions.Exit(_INTERRUPTED_EXIT) from None
+    finally:
+        bar.close()
+        if executor is not None:
+            executor.close()
+    _report(report)
+
+
+def _report(report: SweepReport) -> None:
+    lines = [
+        f"{report.name}: {report.total} runs: {report.ran} run now"
+        f" ({report.failed} failed), {report.skipped} done before",
+        f"  results   {report.results_path} ({report.rows} rows)",
+    ]
+    if report.failed:
+        lines.append(f"  {report.failed} run(s) raised: see the 'error' column; "
+                     "--retry-failed runs them again")
+    click.echo("\n".join(lines))
