@@ -4,14 +4,20 @@
 
 A cycle is the whole 100 Hz step: body command -> shaft speeds with saturation, the exact
 drive response, the true motion split at contact switches, tachometer noise, photosensors and
-dead reckoning. The workload is teleoperation at (Vx, Vy, ψ̇) = (0.2 m/s, 0.1 m/s, 1 rad/s) on
-the default longitudinal platform (contact switches included, about 6 % of cycles) and the
-lateral one. Requirements (issue 3): one cycle <= 10 us; 10,000 platforms stepped together
+dead reckoning. The single-cycle workload is teleoperation at (Vx, Vy, ψ̇) = (0.2 m/s,
+0.1 m/s, 1 rad/s) on the default longitudinal platform (contact switches included, about 6 %
+of cycles) and the lateral one. The batch gets constant random commands (|Vx|, |Vy| <= 0.3
+m/s, |ψ̇| <= 1 rad/s): a shaft whose required speed changes sign between its inner and outer
+wheel gets trapped at a contact boundary and switches every cycle, so after a few hundred
+cycles some 11 % of the longitudinal platforms switch in every cycle (timed over cycles
+50-500). Requirements (issue 3): one cycle <= 10 us; 10,000 platforms stepped together
 >= 2,000,000 platform-steps/s.
 
 Anchors, measured in the same run: for one cycle, the same cycle written the plain numpy way
 (arrays, ``np.linalg.solve``, no switching: the least a numpy version pays); for the batch,
-`Platform` stepped one platform after another. Medians of repeats, on one core.
+`Platform` stepped one platform after another. Medians of repeats, on one core, in CPU time
+of this process (`time.process_time`): the machine is shared, and wall time would count the
+time other processes hold the core.
 """
 
 from __future__ import annotations
@@ -37,9 +43,9 @@ COMMAND = (0.2, 0.1, 1.0)
 def _median_time(run: Callable[[], None], repeats: int) -> float:
     times = []
     for _ in range(repeats):
-        start = time.perf_counter()
+        start = time.process_time()
         run()
-        times.append(time.perf_counter() - start)
+        times.append(time.process_time() - start)
     return statistics.median(times)
 
 

@@ -8,7 +8,13 @@ with the simulator.
 
 from __future__ import annotations
 
-from fuzzynav.robot.contacts import contact_sector, contact_state, contact_tables, lever_arms
+from fuzzynav.robot.contacts import (
+    contact_sector,
+    contact_state,
+    contact_tables,
+    detected_state,
+    lever_arms,
+)
 from fuzzynav.robot.kinematics import (
     body_velocity,
     cartesian_from_polar,
@@ -55,6 +61,7 @@ __all__ = [
     "contact_sector",
     "contact_state",
     "contact_tables",
+    "detected_state",
     "inverse_kinematic_matrix",
     "kinematic_matrix",
     "lever_arms",

@@ -8,12 +8,16 @@ wheel A of assembly i touches (0..7). A lateral assembly has the same lever arm 
 
 ``contact_tables`` builds, once per geometry, the forward matrix (w = F v) and its inverse
 (v = F⁻¹ w, i.e. R A⁻¹ of eq. 13 in general form) for all 8 states, so the 100 Hz loop never
-inverts anything.
+inverts anything. ``first_exit`` finds a shaft's next switch instant in closed-form drive
+motion, ``split_cycle`` moves a pose over a cycle piece by piece between those instants (the
+single platform's code, also the batch's fallback), and ``detected_state`` is what
+miscalibrated photosensors report (`SensorParams.contact_window_error_rad`).
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -28,14 +32,19 @@ __all__ = [
     "contact_sector",
     "contact_sector_scalar",
     "contact_state",
+    "contact_state_scalar",
     "contact_tables",
+    "detected_state",
+    "detected_state_arrays",
     "first_exit",
     "lever_arms",
+    "split_cycle",
     "wheels_of_state",
 ]
 
 SECTOR_RAD = math.pi / 2.0  # one contact window [rad]
 _FIRST_BOUNDARY = math.pi / 4.0  # φ at which wheel B hands over to wheel A [rad]
+Triple = tuple[float, float, float]
 N_STATES = 8
 #: A switch is taken only once φ is past the boundary by this much [rad]: it keeps rounding
 #: from switching back and forth at a boundary (it delays a switch by < 1e-10 s at 1 rad/s).
@@ -57,6 +66,26 @@ def contact_state(sectors: ArrayLike) -> IntArray:
     """Contact state (..., ) in 0..7 from sector indices (..., 3): bit i = wheel A at i."""
     even = (1 - (np.asarray(sectors, dtype=np.int64) & 1)).astype(np.int64)
     return np.asarray(even[..., 0] + 2 * even[..., 1] + 4 * even[..., 2], dtype=np.int64)
+
+
+def detected_state(phi_rad: tuple[float, float, float], window_error_rad: tuple[
+        float, float, float]) -> int:
+    """Contact state the photosensors report at shaft angles φ when their wheel-A window is
+    [π/4 - ε/2, 3π/4 + ε/2) (mod π) instead of the true [π/4, 3π/4) (`SensorParams`)."""
+    state = 0
+    for i in range(3):
+        eps = window_error_rad[i]
+        if (phi_rad[i] - (_FIRST_BOUNDARY - 0.5 * eps)) % math.pi < SECTOR_RAD + eps:
+            state |= 1 << i
+    return state
+
+
+def detected_state_arrays(phi_rad: FloatArray, window_error_rad: FloatArray) -> IntArray:
+    """`detected_state` for shaft angles (3, N) and window errors (3, 1): states (N,)."""
+    eps = np.asarray(window_error_rad, dtype=np.float64)
+    a_window = (phi_rad - (_FIRST_BOUNDARY - 0.5 * eps)) % math.pi < SECTOR_RAD + eps
+    return np.asarray(a_window[0] + 2 * a_window[1].astype(np.int64) + 4 * a_window[2],
+                      dtype=np.int64)
 
 
 def wheels_of_state(state: int) -> tuple[Wheel, Wheel, Wheel]:
@@ -103,34 +132,33 @@ def _speed(w0: float, target: float, tau_s: float, t_s: float) -> float:
 
 
 def _solve(
-    phi0: float, w0: float, target: float, tau_s: float, *, boundary: float, lo: float, hi: float
+    phi0: float, w0: float, target: float, tau_s: float, *, boundary: float, lo: float,
+    hi: float, up: bool,
 ) -> float:
-    """Time in [lo, hi] at which the monotone φ(t) meets ``boundary`` (safeguarded Newton).
+    """Time in [lo, hi] at which φ(t), monotone there, meets ``boundary`` (crossed upward
+    when ``up``), by Halley's iteration (the scalar twin of `switching._solve`).
 
-    Works on φ - boundary (small) so that the residual is exact to rounding however far
-    the shaft has turned.
+    φ is convex or concave over a whole cycle (φ'' has the sign of s - w0), so iterating from
+    the endpoint where g g'' > 0 (Fourier's condition, g = φ - boundary) converges
+    monotonically, never from a turning point. It works on φ - boundary (small), so that the
+    residual is exact to rounding however far the shaft has turned; one exp per iteration.
     """
     offset = phi0 - boundary
-    g_lo = _angle(offset, w0, target, tau_s, lo)
-    g_hi = _angle(offset, w0, target, tau_s, hi)
-    t = lo + (hi - lo) * g_lo / (g_lo - g_hi) if g_lo != g_hi else 0.5 * (lo + hi)
-    for _ in range(100):
-        g = _angle(offset, w0, target, tau_s, t)
-        if g == 0.0:
+    gap = w0 - target
+    if tau_s <= 0.0:  # an ideal drive: φ is linear, φ(t) = φ0 + s t
+        return min(max(-offset / target, lo), hi)
+    t = hi if up == (target > w0) else lo
+    inv_tau = 1.0 / tau_s
+    for _ in range(30):
+        e = math.exp(-t * inv_tau)
+        g = offset + target * t + gap * (tau_s * (1.0 - e))
+        slope = target + gap * e
+        den = 2.0 * slope * slope + g * gap * inv_tau * e  # 2 g'^2 - g g''
+        if den == 0.0:  # only at a root on a turning point
             return t
-        if (g > 0.0) == (g_hi > 0.0):
-            hi, g_hi = t, g
-        else:
-            lo, g_lo = t, g
-        slope = _speed(w0, target, tau_s, t)
-        nxt = t - g / slope if slope != 0.0 else lo - 1.0
-        if lo < nxt < hi:
-            # quadratic convergence: after a Newton step δ the error is ~C δ² < 1e-15 s
-            if abs(nxt - t) <= 1e-9:
-                return nxt
-        else:
-            nxt = 0.5 * (lo + hi)  # bisection when Newton leaves the bracket
-        if hi - lo <= 1e-15:
+        nxt = min(max(t - 2.0 * g * slope / den, lo), hi)
+        # cubic convergence: after a step δ the error is ~C δ³, far below 1e-15 s
+        if abs(nxt - t) <= 1e-9:
             return nxt
         t = nxt
     return t
@@ -153,7 +181,79 @@ def first_exit(
         moving = _speed(w0, target, tau_s, 0.5 * (start + end))
         phi_end = _angle(phi0, w0, target, tau_s, end)
         if moving > 0.0 and phi_end > high + SWITCH_TOLERANCE_RAD:
-            return _solve(phi0, w0, target, tau_s, boundary=high, lo=start, hi=end), 1
+            return _solve(phi0, w0, target, tau_s, boundary=high, lo=start, hi=end, up=True), 1
         if moving < 0.0 and phi_end < low - SWITCH_TOLERANCE_RAD:
-            return _solve(phi0, w0, target, tau_s, boundary=low, lo=start, hi=end), -1
+            return _solve(phi0, w0, target, tau_s, boundary=low, lo=start, hi=end, up=False), -1
     return math.inf, 0
+
+
+def contact_state_scalar(sectors: Sequence[int]) -> int:
+    """`contact_state` of three sector indices: bit i set when wheel A (even sector) touches."""
+    return (0 if sectors[0] & 1 else 1) | (0 if sectors[1] & 1 else 2) | (
+        0 if sectors[2] & 1 else 4)
+
+
+def _arc(v: list[float], m: Sequence[float], d0: float, d1: float, d2: float) -> None:
+    """Move pose v[0:3] along the exact arc for shaft increments Δφ (d0, d1, d2) [rad]."""
+    dxb = m[0] * d0 + m[1] * d1 + m[2] * d2
+    dyb = m[3] * d0 + m[4] * d1 + m[5] * d2
+    dpsi = m[6] * d0 + m[7] * d1 + m[8] * d2
+    half = 0.5 * dpsi
+    f = 1.0 - half * half / 6.0 if -1e-4 < half < 1e-4 else math.sin(half) / half
+    mid = v[2] + half
+    c = math.cos(mid)
+    s = math.sin(mid)
+    v[0] += f * (dxb * c - dyb * s)
+    v[1] += f * (dxb * s + dyb * c)
+    v[2] += dpsi
+
+
+def _may_switch(sector: int, w_from: float, w_end: float, phi_end: float) -> bool:
+    """Whether a shaft can leave ``sector`` before the cycle ends: it reverses, or it ends
+    the cycle outside the sector."""
+    low = _FIRST_BOUNDARY + sector * SECTOR_RAD
+    return w_from * w_end < 0.0 or not (
+        low - SWITCH_TOLERANCE_RAD <= phi_end <= low + SECTOR_RAD + SWITCH_TOLERANCE_RAD)
+
+
+def split_cycle(
+    pose: list[float], sectors: list[int], tables: Sequence[Sequence[float]], *, phi0: Triple,
+    shafts: tuple[Triple, Triple, Triple, Triple], drive: Triple,
+) -> int:
+    """Move ``pose`` (x, y, ψ first) over one cycle with contact switches, piece by piece
+    between their exact instants; returns the contact state at the end.
+
+    ``sectors`` (updated in place) are the start sectors, ``tables`` the true inverse
+    matrices (v = F⁻¹ Δφ) by contact state, ``shafts`` the start speeds, targets, end speeds
+    and end angles, ``drive`` (tau [s], period h [s], tau (1 - e^(-h/tau)) [s]). The shafts
+    run independently of the contacts, so each shaft's next switch is found once and looked
+    for again only after it switched and can still switch back or on.
+    """
+    w_start, target, w_end, phi_end = shafts
+    tau, h, lag_h = drive
+    state = contact_state_scalar(sectors)
+    exits: dict[int, tuple[float, int]] = {}
+    for i in range(3):
+        if _may_switch(sectors[i], w_start[i], w_end[i], phi_end[i]):
+            exits[i] = first_exit(phi0[i], w_start[i], target[i], tau, sector=sectors[i],
+                                  t_from=0.0, t_to=h)
+    t = lag_at = 0.0  # start of the current piece and its lag integral
+    while True:
+        t_next, i = min([(te, i) for i, (te, _) in exits.items()], default=(h, -1))
+        if t_next >= h:  # an exit exactly at the end is left to the next cycle
+            t_next, i = h, -1
+        lag_next = drives.lag_integral(t_next, tau) if i >= 0 else lag_h
+        d = [target[k] * (t_next - t) + (w_start[k] - target[k]) * (lag_next - lag_at)
+             for k in range(3)]
+        _arc(pose, tables[state], d[0], d[1], d[2])
+        if i < 0:
+            return state
+        sectors[i] += exits[i][1]
+        state = contact_state_scalar(sectors)
+        w_now = target[i] + (w_start[i] - target[i]) * drives.decay(t_next, tau)
+        if _may_switch(sectors[i], w_now, w_end[i], phi_end[i]):
+            exits[i] = first_exit(phi0[i], w_start[i], target[i], tau, sector=sectors[i],
+                                  t_from=t_next, t_to=h)
+        else:
+            del exits[i]
+        t, lag_at = t_next, lag_next

@@ -132,11 +132,22 @@ class SensorParams:
     shaft run at w_cmd / (1 + b) while the reading says w_cmd: the dead reckoning overestimates.
     With ``encoder_counts_per_rev`` set, the dead reckoning uses encoder count differences
     (exact shaft angles, quantised) instead of integrating the tachometer reading.
+
+    ``contact_window_error_rad`` (per assembly, default 0) is a calibration error of the
+    photosensors of longitudinal assemblies: they report wheel A while (φ mod π) is in
+    [π/4 - ε/2, 3π/4 + ε/2), a window wider (ε > 0) or narrower (ε < 0) than the true
+    contact window by ε of shaft angle (ε/2 at each edge: slot width, beam width, sensor
+    mounting). Unlike the 100 Hz detection delay, whose errors alternate in sign between
+    inner->outer and outer->inner switches and cancel, its errors all have one sign: for
+    ε > 0 the inner wheel is reported for an extra 2ε of every shaft revolution while the
+    outer one touches, so the dead reckoning overestimates rotation by about
+    (ε/π) d / ΣL per assembly (systematic; lateral assemblies are unaffected).
     """
 
     tach_scale_bias: Triple = (0.005, 0.005, 0.005)  # [-], systematic
     tach_noise_std_rad_s: float = 0.01  # [rad/s], random, per reading
     encoder_counts_per_rev: int | None = None
+    contact_window_error_rad: Triple = (0.0, 0.0, 0.0)  # [rad] of shaft angle, systematic
 
     def __post_init__(self) -> None:
         bias = _triple(self.tach_scale_bias, "tach_scale_bias", positive=False)
@@ -150,6 +161,14 @@ class SensorParams:
         cpr = self.encoder_counts_per_rev
         if cpr is not None and (isinstance(cpr, bool) or not isinstance(cpr, int) or cpr < 1):
             raise ParameterError(f"encoder_counts_per_rev: expected an integer >= 1, but got {cpr}")
+        window = _triple(self.contact_window_error_rad, "contact_window_error_rad",
+                         positive=False)
+        if max(abs(e) for e in window) >= math.pi / 2.0:
+            raise ParameterError(
+                f"contact_window_error_rad: expected |ε| < π/2 (the window stays in (0, π)), "
+                f"but got {window}"
+            )
+        object.__setattr__(self, "contact_window_error_rad", window)
 
     @classmethod
     def ideal(cls) -> SensorParams:

@@ -27,8 +27,10 @@ from fuzzynav.robot import drives
 from fuzzynav.robot.contacts import (
     SWITCH_TOLERANCE_RAD,
     contact_sector_scalar,
+    contact_state_scalar,
     contact_tables,
-    first_exit,
+    detected_state,
+    split_cycle,
     wheels_of_state,
 )
 from fuzzynav.robot.odometry import Estimate, chord_factor
@@ -50,25 +52,13 @@ def _flat(table: np.ndarray) -> tuple[Flat9, ...]:
     return tuple(tuple(float(v) for v in m.ravel()) for m in table)  # type: ignore[misc]
 
 
-def _state_of(sectors: list[int]) -> int:
-    """Contact state of three sectors: bit i set when wheel A (an even sector) touches."""
-    return (0 if sectors[0] & 1 else 1) | (0 if sectors[1] & 1 else 2) | (
-        0 if sectors[2] & 1 else 4)
-
-
-def _arc(v: list[float], m: Flat9, d0: float, d1: float, d2: float) -> None:
-    """Move pose v[0:3] along the exact arc for shaft increments Δφ (d0, d1, d2) [rad]."""
-    dxb = m[0] * d0 + m[1] * d1 + m[2] * d2
-    dyb = m[3] * d0 + m[4] * d1 + m[5] * d2
-    dpsi = m[6] * d0 + m[7] * d1 + m[8] * d2
-    half = 0.5 * dpsi
-    f = 1.0 - half * half / 6.0 if -1e-4 < half < 1e-4 else math.sin(half) / half
-    mid = v[2] + half
-    c = math.cos(mid)
-    s = math.sin(mid)
-    v[0] += f * (dxb * c - dyb * s)
-    v[1] += f * (dxb * s + dyb * c)
-    v[2] += dpsi
+def _sector_bounds(sectors: list[int]) -> tuple[float, ...]:
+    """(low, high) of each shaft's contact sector, widened by the switch tolerance [rad]."""
+    out: list[float] = []
+    for k in sectors:
+        low = _Q + k * _S - _TOL
+        out += (low, low + _SPAN)
+    return tuple(out)
 
 
 class TrueState:
@@ -84,7 +74,7 @@ class TrueState:
         # x, y, psi, t, phi1, phi2, phi3, w1, w2, w3
         self._v: list[float] = [*pose, 0.0, *phi_rad, *w_rad_s]
         self.sectors = [contact_sector_scalar(p) for p in phi_rad]
-        self.state = _state_of(self.sectors)
+        self.state = contact_state_scalar(self.sectors)
 
     @property
     def x_m(self) -> float:
@@ -127,7 +117,8 @@ class TrueState:
     @property
     def contacts(self) -> tuple[Wheel, Wheel, Wheel]:
         """The wheels over the ground (a lateral assembly has both on its constrained line)."""
-        return wheels_of_state(_state_of([contact_sector_scalar(p) for p in self.phi_rad]))
+        sectors = [contact_sector_scalar(p) for p in self.phi_rad]
+        return wheels_of_state(contact_state_scalar(sectors))
 
 
 class Platform:
@@ -139,9 +130,9 @@ class Platform:
     """
 
     __slots__ = (
-        "_counts", "_cpr_scale", "_detected", "_drive", "_ev", "_fwd_nom", "_h", "_inv_cpr",
-        "_inv_nom", "_inv_true", "_longitudinal", "_noise", "_noise_at", "_rng", "_sense",
-        "_tau", "_tv", "_w_max", "command", "estimate", "params", "truth",
+        "_bounds", "_counts", "_cpr_scale", "_detected", "_drive", "_ev", "_fwd_nom", "_h",
+        "_inv_cpr", "_inv_nom", "_inv_true", "_longitudinal", "_noise", "_noise_at", "_rng",
+        "_sense", "_tau", "_tv", "_w_max", "_window", "command", "estimate", "params", "truth",
     )  # fmt: skip
 
     def __init__(
@@ -183,9 +174,12 @@ class Platform:
         self._cpr_scale = 0.0 if cpr is None else 2.0 * math.pi / cpr  # [rad/count]
         self._inv_cpr = 0.0 if cpr is None else cpr / (2.0 * math.pi)  # [count/rad]
         self.truth = TrueState(pose, shaft_angles_rad, shaft_speeds_rad_s)
-        self._counts = [self._count(v) for v in self.truth.phi_rad]
+        self._bounds = _sector_bounds(self.truth.sectors)
+        self._counts = tuple(self._count(v) for v in self.truth.phi_rad)
         reading = tuple((1.0 + b) * w for b, w in zip(bias, shaft_speeds_rad_s, strict=True))
-        self.estimate = Estimate(pose, reading, self.truth.state)  # type: ignore[arg-type]
+        window = sensors.contact_window_error_rad
+        self._window = window if any(window) else None  # photosensor window calibration
+        self.estimate = Estimate(pose, reading, self._photosensors())  # type: ignore[arg-type]
         # direct references to the state lists for the per-step code
         self._tv = self.truth._v
         self._ev = self.estimate._v
@@ -208,13 +202,34 @@ class Platform:
         """The contacts the photosensors reported at the last loop instant."""
         return self.estimate.contacts
 
+    def saturation_factor(self, vx_m_s: float, vy_m_s: float, psidot_rad_s: float) -> float:
+        """The paper's saturation factor for body command (Vx, Vy [m/s], ψ̇ [rad/s]) now.
+
+        min(1, w_max / max|w_i|), with the shaft speeds w the controller computes for the
+        command: nominal geometry, the contacts the photosensors last reported. `step`
+        scales this command by exactly this factor (|V| and ψ̇ together), so a controller
+        that ramps from what is really commanded can ask first.
+        """
+        f0, f1, f2, f3, f4, f5, f6, f7, f8 = self._fwd_nom[self._detected[0]]
+        peak = max(abs(f0 * vx_m_s + f1 * vy_m_s + f2 * psidot_rad_s),
+                   abs(f3 * vx_m_s + f4 * vy_m_s + f5 * psidot_rad_s),
+                   abs(f6 * vx_m_s + f7 * vy_m_s + f8 * psidot_rad_s))
+        return self._w_max / peak if peak > self._w_max else 1.0
+
+    def saturation_factor_polar(
+        self, speed_m_s: float, theta_rad: float, psidot_rad_s: float
+    ) -> float:
+        """`saturation_factor` for target speeds (|V| [m/s], θ [rad], ψ̇ [rad/s]), eqs. 8-9."""
+        return self.saturation_factor(speed_m_s * math.cos(theta_rad),
+                                      speed_m_s * math.sin(theta_rad), psidot_rad_s)
+
     # -- commands ---------------------------------------------------------------------------
     def step(self, vx_m_s: float, vy_m_s: float, psidot_rad_s: float) -> None:
         """One control cycle with body command (Vx, Vy [m/s], ψ̇ [rad/s]) (teleoperation)."""
-        f = self._fwd_nom[self._detected[0]]
-        c0 = f[0] * vx_m_s + f[1] * vy_m_s + f[2] * psidot_rad_s
-        c1 = f[3] * vx_m_s + f[4] * vy_m_s + f[5] * psidot_rad_s
-        c2 = f[6] * vx_m_s + f[7] * vy_m_s + f[8] * psidot_rad_s
+        f0, f1, f2, f3, f4, f5, f6, f7, f8 = self._fwd_nom[self._detected[0]]
+        c0 = f0 * vx_m_s + f1 * vy_m_s + f2 * psidot_rad_s
+        c1 = f3 * vx_m_s + f4 * vy_m_s + f5 * psidot_rad_s
+        c2 = f6 * vx_m_s + f7 * vy_m_s + f8 * psidot_rad_s
         lim = self._w_max
         if c0 > lim or c0 < -lim or c1 > lim or c1 < -lim or c2 > lim or c2 < -lim:
             k = lim / max(abs(c0), abs(c1), abs(c2))  # the paper's saturation: |V|, ψ̇ together
@@ -243,45 +258,43 @@ class Platform:
         s1 = lim if s1 > lim else (-lim if s1 < -lim else s1)
         s2 = c2 * g2
         s2 = lim if s2 > lim else (-lim if s2 < -lim else s2)
-        tr = self.truth
         v = self._tv
         p0, p1, p2, w0, w1, w2 = v[4:10]
         d0 = s0 * h + (w0 - s0) * lag
         d1 = s1 * h + (w1 - s1) * lag
         d2 = s2 * h + (w2 - s2) * lag
+        q0 = p0 + d0  # shaft angles at the cycle end
+        q1 = p1 + d1
+        q2 = p2 + d2
         we0 = s0 + (w0 - s0) * e
         we1 = s1 + (w1 - s1) * e
         we2 = s2 + (w2 - s2) * e
+        tr = self.truth
         if self._longitudinal:
-            k = tr.sectors
-            lo0 = _Q + k[0] * _S - _TOL
-            lo1 = _Q + k[1] * _S - _TOL
-            lo2 = _Q + k[2] * _S - _TOL
+            lo0, hi0, lo1, hi1, lo2, hi2 = self._bounds
             if (
                 w0 * we0 < 0.0 or w1 * we1 < 0.0 or w2 * we2 < 0.0  # a shaft reverses
-                or not lo0 <= p0 + d0 <= lo0 + _SPAN
-                or not lo1 <= p1 + d1 <= lo1 + _SPAN
-                or not lo2 <= p2 + d2 <= lo2 + _SPAN
+                or not lo0 <= q0 <= hi0 or not lo1 <= q1 <= hi1 or not lo2 <= q2 <= hi2
             ):
                 self._advance_switching(
-                    (w0, w1, w2), (s0, s1, s2), w_end=(we0, we1, we2),
-                    phi_end=(p0 + d0, p1 + d1, p2 + d2),
-                )
-                v[3:10] = (v[3] + h, p0 + d0, p1 + d1, p2 + d2, we0, we1, we2)
+                    (w0, w1, w2), (s0, s1, s2), w_end=(we0, we1, we2), phi_end=(q0, q1, q2))
+                v[3:10] = (v[3] + h, q0, q1, q2, we0, we1, we2)
+                self._bounds = _sector_bounds(tr.sectors)
                 self._sense_and_reckon(we0, we1, we2)
                 return
             m = self._inv_true[tr.state]
         else:  # lateral: contacts leave the kinematics alone, but are kept for the record
             m = self._inv_true[0]
             k = tr.sectors
-            k[0] = math.floor((p0 + d0 - _Q) * _INV_S)
-            k[1] = math.floor((p1 + d1 - _Q) * _INV_S)
-            k[2] = math.floor((p2 + d2 - _Q) * _INV_S)
-            tr.state = _state_of(k)
+            k[0] = math.floor((q0 - _Q) * _INV_S)
+            k[1] = math.floor((q1 - _Q) * _INV_S)
+            k[2] = math.floor((q2 - _Q) * _INV_S)
+            tr.state = contact_state_scalar(k)
         # the exact arc (as _arc, inlined for the common case)
-        dxb = m[0] * d0 + m[1] * d1 + m[2] * d2
-        dyb = m[3] * d0 + m[4] * d1 + m[5] * d2
-        dpsi = m[6] * d0 + m[7] * d1 + m[8] * d2
+        m0, m1, m2, m3, m4, m5, m6, m7, m8 = m
+        dxb = m0 * d0 + m1 * d1 + m2 * d2
+        dyb = m3 * d0 + m4 * d1 + m5 * d2
+        dpsi = m6 * d0 + m7 * d1 + m8 * d2
         x, y, psi, t = v[0:4]
         half = 0.5 * dpsi
         f = 1.0 - half * half / 6.0 if -1e-4 < half < 1e-4 else math.sin(half) / half
@@ -289,53 +302,23 @@ class Platform:
         c = math.cos(mid)
         sn = math.sin(mid)
         v[0:10] = (x + f * (dxb * c - dyb * sn), y + f * (dxb * sn + dyb * c), psi + dpsi,
-                   t + h, p0 + d0, p1 + d1, p2 + d2, we0, we1, we2)
+                   t + h, q0, q1, q2, we0, we1, we2)
         self._sense_and_reckon(we0, we1, we2)
 
     def _advance_switching(
         self, w_start: Triple, target: Triple, *, w_end: Triple, phi_end: Triple
     ) -> None:
-        """Move the truth over a cycle with contact switches, split at their exact instants.
-
-        The shafts run independently of the contacts, so each shaft's next switch is found
-        once and looked for again only after it switched and can still switch back or on.
-        """
+        """Move the truth over a cycle with contact switches, split at their exact instants."""
         tr = self.truth
-        tau = self._tau
-        h = self._h
-        phi0 = tr.phi_rad
-        sectors = tr.sectors
-        exits: dict[int, tuple[float, int]] = {}
-        for i in range(3):
-            if self._may_switch(i, w_start[i], w_end[i], phi_end[i]):
-                exits[i] = first_exit(phi0[i], w_start[i], target[i], tau, sector=sectors[i],
-                                      t_from=0.0, t_to=h)
-        t = lag_at = 0.0  # start of the current piece and its lag integral
-        while True:
-            t_next, i = min([(te, i) for i, (te, _) in exits.items()], default=(h, -1))
-            if t_next >= h:  # an exit exactly at the end is left to the next cycle
-                t_next, i = h, -1
-            lag_next = drives.lag_integral(t_next, tau) if i >= 0 else self._drive[6]
-            d = [target[k] * (t_next - t) + (w_start[k] - target[k]) * (lag_next - lag_at)
-                 for k in range(3)]
-            _arc(tr._v, self._inv_true[tr.state], d[0], d[1], d[2])
-            if i < 0:
-                return
-            sectors[i] += exits[i][1]
-            tr.state = _state_of(sectors)
-            w_now = target[i] + (w_start[i] - target[i]) * drives.decay(t_next, tau)
-            if self._may_switch(i, w_now, w_end[i], phi_end[i]):
-                exits[i] = first_exit(phi0[i], w_start[i], target[i], tau, sector=sectors[i],
-                                      t_from=t_next, t_to=h)
-            else:
-                del exits[i]
-            t, lag_at = t_next, lag_next
+        tr.state = split_cycle(tr._v, tr.sectors, self._inv_true, phi0=tr.phi_rad,
+                               shafts=(w_start, target, w_end, phi_end),
+                               drive=(self._tau, self._h, self._drive[6]))
 
-    def _may_switch(self, i: int, w_from: float, w_end: float, phi_end: float) -> bool:
-        """Whether shaft i can leave its sector before the cycle ends: it reverses, or it
-        ends the cycle outside the sector."""
-        low = _Q + self.truth.sectors[i] * _S
-        return w_from * w_end < 0.0 or not low - _TOL <= phi_end <= low + _S + _TOL
+    def _photosensors(self) -> int:
+        """The contact state the photosensors report now (the true one unless miscalibrated)."""
+        if self._window is None:
+            return self.truth.state
+        return detected_state(self.truth.phi_rad, self._window)
 
     def _count(self, phi_rad: float) -> int:
         return math.floor(phi_rad * self._inv_cpr) if self._cpr_scale else 0
@@ -358,29 +341,28 @@ class Platform:
             m2 += n[at + 2]
             self._noise_at = at + 3
         ev = self._ev
-        self._detected[0] = state = self.truth.state  # the photosensors, at the loop instant
+        # the photosensors, at the loop instant
+        self._detected[0] = state = self._photosensors() if self._window else self.truth.state
         if self._cpr_scale:  # encoders: count differences of the true shaft angles
             inv = self._inv_cpr
-            v = self._tv
-            counts = self._counts
-            n0 = math.floor(v[4] * inv)
-            n1 = math.floor(v[5] * inv)
-            n2 = math.floor(v[6] * inv)
+            _, _, _, _, q0, q1, q2 = self._tv[0:7]
+            k0, k1, k2 = self._counts
+            n0 = math.floor(q0 * inv)
+            n1 = math.floor(q1 * inv)
+            n2 = math.floor(q2 * inv)
             scale = self._cpr_scale
-            d0 = (n0 - counts[0]) * scale
-            d1 = (n1 - counts[1]) * scale
-            d2 = (n2 - counts[2]) * scale
-            counts[0] = n0
-            counts[1] = n1
-            counts[2] = n2
+            d0 = (n0 - k0) * scale
+            d1 = (n1 - k1) * scale
+            d2 = (n2 - k2) * scale
+            self._counts = (n0, n1, n2)
         else:
             d0 = m0 * h
             d1 = m1 * h
             d2 = m2 * h
-        m = self._inv_nom[state]
-        dxb = m[0] * d0 + m[1] * d1 + m[2] * d2
-        dyb = m[3] * d0 + m[4] * d1 + m[5] * d2
-        dpsi = m[6] * d0 + m[7] * d1 + m[8] * d2
+        a0, a1, a2, a3, a4, a5, a6, a7, a8 = self._inv_nom[state]
+        dxb = a0 * d0 + a1 * d1 + a2 * d2
+        dyb = a3 * d0 + a4 * d1 + a5 * d2
+        dpsi = a6 * d0 + a7 * d1 + a8 * d2
         x, y, psi, t = ev[0:4]
         f = chord_factor(dpsi) if chord else 1.0
         mid = psi + 0.5 * dpsi

@@ -14,7 +14,7 @@ import numpy as np
 from fuzzynav._types import BoolArray, FloatArray, IntArray
 from fuzzynav.robot.contacts import SECTOR_RAD, SWITCH_TOLERANCE_RAD
 
-__all__ = ["first_exit_arrays", "lag_arrays"]
+__all__ = ["crossing_times", "first_exit_arrays", "lag_arrays"]
 
 _FIRST_BOUNDARY = np.pi / 4.0
 _MAX_ITERATIONS = 30
@@ -43,21 +43,39 @@ def _solve(
     gap = w0 - s
     offset = phi0 - boundary  # small: keeps g exact to rounding whatever φ has grown to
     t = np.where(up != (s > w0), lo, hi)  # g(lo) > 0 exactly where the crossing is downward
-    curvature = -gap / tau if tau > 0.0 else np.zeros(t.shape)  # φ'' = curvature e^(-t/tau)
-    # (numpy methods and ufuncs below: the np.* wrappers cost several us a call)
-    for _ in range(_MAX_ITERATIONS):
-        e = np.exp(-t / tau) if tau > 0.0 else np.zeros(t.shape)
-        g = offset + s * t + gap * (tau * (1.0 - e))
-        slope = s + gap * e
+    if tau <= 0.0:  # an ideal drive: φ is linear in t
+        return np.asarray(np.minimum(np.maximum(-offset / s, lo), hi))
+    # g = φ - boundary = offset + gap tau + s t - gap tau e, g' = s + gap e, and
+    # -g'' = (gap / tau) e, with e = e^(-t/tau): few operations per iteration (each numpy
+    # call costs microseconds on a few hundred shafts)
+    lag_full = gap * tau
+    base = offset + lag_full
+    bend = gap / tau
+    rate = -1.0 / tau
+    for k in range(_MAX_ITERATIONS):
+        e = np.exp(t * rate)
+        g = s * t
+        g += base
+        g -= lag_full * e
+        slope = gap * e
+        slope += s
         # the slope is 0 only where the root sits on a turning point (g = 0 too): no step then
-        den = 2.0 * slope * slope - g * (curvature * e)
-        den = np.where(den == 0.0, np.inf, den)
+        den = 2.0 * slope * slope + g * (bend * e)
+        den[den == 0.0] = np.inf
         t_new = np.minimum(np.maximum(t - 2.0 * g * slope / den, lo), hi)
-        moved = abs(t_new - t)
+        if k >= 2 and not (abs(t_new - t) > _TIME_TOLERANCE_S).any():  # never before 3
+            return t_new
         t = t_new
-        if not (moved > _TIME_TOLERANCE_S).any():
-            break
     return np.asarray(t)
+
+
+def crossing_times(
+    phi0: FloatArray, w0: FloatArray, s: FloatArray, tau: float, *, boundary: FloatArray,
+    up: BoolArray, lo: FloatArray, hi: FloatArray,
+) -> FloatArray:
+    """Instants in [lo, hi] at which shafts meet ``boundary`` (upward where ``up``), each on
+    a monotone piece [lo, hi] of its cycle that holds the crossing."""
+    return _solve(phi0, w0, s, tau, boundary=boundary, lo=lo, hi=hi, up=up)
 
 
 def _exits_in_piece(

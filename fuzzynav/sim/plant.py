@@ -7,9 +7,6 @@ carries the truth beside the estimate.
 
 from __future__ import annotations
 
-import math
-
-from fuzzynav.robot.contacts import contact_tables
 from fuzzynav.robot.platform import Platform
 
 __all__ = ["PLANT_COLUMNS", "PlatformPlant"]
@@ -38,10 +35,7 @@ class PlatformPlant:
         self.dt_s = platform.params.loop_period_s
         self._est = platform.estimate
         self._step = platform.step_polar
-        p = platform.params
-        self._forward = [tuple(float(v) for v in m.ravel())
-                         for m in contact_tables(p.nominal, p.kind)[0]]
-        self._w_max = p.drives.w_max_rad_s
+        self._saturation = platform.saturation_factor_polar
 
     def estimate(self) -> tuple[float, float, float]:
         """Dead-reckoned (x [m], y [m], psi [rad]); psi is not wrapped."""
@@ -53,18 +47,10 @@ class PlatformPlant:
 
     def saturation_factor(self, speed_mps: float, theta_rad: float,
                           psidot_radps: float) -> float:
-        """The factor the platform's saturation will apply to this command right now.
-
-        Same nominal geometry and reported contacts as the platform uses, so a follower can
-        ramp from what is really commanded (`fuzzynav.control.follower.SaturationLimit`).
-        """
-        f = self._forward[self._est.contact_state]
-        vx = speed_mps * math.cos(theta_rad)
-        vy = speed_mps * math.sin(theta_rad)
-        peak = max(abs(f[0] * vx + f[1] * vy + f[2] * psidot_radps),
-                   abs(f[3] * vx + f[4] * vy + f[5] * psidot_radps),
-                   abs(f[6] * vx + f[7] * vy + f[8] * psidot_radps))
-        return self._w_max / peak if peak > self._w_max else 1.0
+        """The factor the platform's saturation will apply to this command right now
+        (`Platform.saturation_factor_polar`), so a follower can ramp from what is really
+        commanded (`fuzzynav.control.follower.SaturationLimit`)."""
+        return self._saturation(speed_mps, theta_rad, psidot_radps)
 
     def trace_row(self) -> tuple[float, ...]:
         """Values in `PLANT_COLUMNS` order."""
