@@ -26,7 +26,6 @@ from pathlib import Path
 
 import numpy as np
 
-from fuzzynav.cli.track import text_path
 from fuzzynav.control.follower import Follower
 from fuzzynav.robot.kinematics import kinematic_matrix
 from fuzzynav.robot.params import AssemblyKind
@@ -36,6 +35,7 @@ from fuzzynav.sim.observers import TimeLimit
 from fuzzynav.sim.plant import PlatformPlant
 from fuzzynav.sim.trace import TraceRecorder
 from fuzzynav.sim.track import FollowerController, realistic_platform
+from fuzzynav.viz.handwriting import text_path
 
 STEPS = 20_000
 

@@ -1,18 +1,23 @@
 """The seed paper's trajectory figures, reproduced in simulation (issue 5, SPEC section 10).
 
     python benchmarks/paper_figures.py --figure {note,translation,systematic,rotation,spin,all}
-                                       [--seeds N]
+                                       [--seeds N] [--window-error DEG]
 
 Every run uses `fuzzynav.sim.track.realistic_platform` (a calibrated platform whose real
 wheel radii, lever arms, mounting and tachometer gains differ slightly from the nominal
 values the controller uses; tachometer noise; contact switches of longitudinal assemblies
 seen at 100 Hz only), with seeds 0..N-1. Prints one markdown table row per figure:
 paper against fuzzynav. The single-run rows match ``fuzzynav track`` with the same seed.
+
+``--window-error DEG`` adds to the rotation row the same runs with a photosensor window
+calibration error of DEG degrees of shaft angle (`SensorParams.contact_window_error_rad`):
+the one mechanism of the model whose contact errors do not cancel between switches.
 """
 
 from __future__ import annotations
 
 import argparse
+import functools
 import math
 from collections.abc import Callable
 from dataclasses import replace
@@ -21,10 +26,10 @@ from typing import Any
 
 import numpy as np
 
-from fuzzynav.cli.track import text_path
 from fuzzynav.control.paths import ViaPointPath, load_via_points
 from fuzzynav.robot.params import AssemblyKind, PlatformParams, SensorParams
 from fuzzynav.sim.track import realistic_platform, run_tracking
+from fuzzynav.viz.handwriting import text_path
 
 TRAJECTORIES = Path(__file__).resolve().parents[1] / "worlds" / "trajectories"
 LAT, LON = AssemblyKind.LATERAL, AssemblyKind.LONGITUDINAL
@@ -94,22 +99,34 @@ def systematic(seeds: int) -> None:
              "python benchmarks/paper_figures.py --figure systematic")
 
 
-def rotation(seeds: int) -> None:
+def _window_error(params: PlatformParams, error_deg: float) -> PlatformParams:
+    """``params`` with photosensor windows ``error_deg`` wider than the contact windows."""
+    sensors = replace(params.sensors, contact_window_error_rad=(math.radians(error_deg),) * 3)
+    return replace(params, sensors=sensors)
+
+
+def rotation(seeds: int, window_error_deg: float = 0.0) -> None:
     path = load_via_points(TRAJECTORIES / "spin-fast.yaml")
     total = math.degrees(float(np.sum(np.abs(np.diff(path.points[:, 2])))))
     cells = {}
     for kind in (LON, LAT):
-        for label, platform in (("realistic", realistic_platform(kind)),
-                                ("contacts only", PlatformParams(kind=kind,
-                                                                 sensors=SensorParams.ideal()))):
+        platforms = [("realistic", realistic_platform(kind)),
+                     ("contacts only", PlatformParams(kind=kind, sensors=SensorParams.ideal()))]
+        if window_error_deg:
+            platforms.append(("window", _window_error(realistic_platform(kind),
+                                                      window_error_deg)))
+        for label, platform in platforms:
             runs = _runs(path, kind, seeds, platform)
             pct = [abs(r["rotation_error_pct"]) for r in runs]
             cells[kind, label] = f"{np.mean(pct):.3f} % (max {max(pct):.3f} %)"
+    window = (f"; realistic with photosensor windows {window_error_deg:g} deg wider than the "
+              f"contact windows: longitudinal {cells[LON, 'window']}, lateral "
+              f"{cells[LAT, 'window']}" if window_error_deg else "")
     _row(f"rotation error, fast spins at 150 deg/s near w_max, {total:.0f} deg",
          "longitudinal up to ~3 % of the total rotation; lateral does not suffer",
          f"longitudinal {cells[LON, 'realistic']}, lateral {cells[LAT, 'realistic']}; "
          f"with ideal sensors and geometry (contact switches only): longitudinal "
-         f"{cells[LON, 'contacts only']}, lateral {cells[LAT, 'contacts only']} "
+         f"{cells[LON, 'contacts only']}, lateral {cells[LAT, 'contacts only']}{window} "
          f"({seeds} seeds)",
          "fuzzynav track worlds/trajectories/spin-fast.yaml --assembly {longitudinal,lateral}")
 
@@ -141,10 +158,16 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--figure", choices=[*FIGURES, "all"], default="all")
     parser.add_argument("--seeds", type=int, default=20, help="repeated runs (seeds 0..N-1)")
+    parser.add_argument("--window-error", type=float, default=0.0, metavar="DEG",
+                        help="rotation figure: also run with photosensor windows DEG degrees "
+                             "of shaft angle wider than the contact windows (default: off)")
     args = parser.parse_args()
+    figures = dict(FIGURES)
+    if args.window_error:
+        figures["rotation"] = functools.partial(rotation, window_error_deg=args.window_error)
     print("| figure | paper | fuzzynav | command |")
     print("|---|---|---|---|")
-    for name, figure in FIGURES.items():
+    for name, figure in figures.items():
         if args.figure in (name, "all"):
             figure(args.seeds)
 

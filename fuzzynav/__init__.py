@@ -26,43 +26,52 @@ __version__ = "0.1.0"
 
 # public name -> the module that defines it
 _LAZY: dict[str, str] = {
-    # fuzzy engine and rule bases
-    **dict.fromkeys(("RuleBase", "Mode", "BoardConfig", "InputVariable", "OutputVariable",
-                     "Rule", "Source", "SourceKind"), "fuzzynav.fuzzy.model"),
+    **dict.fromkeys(("RuleBase", "Mode", "BoardConfig", "InputVariable", "OutputVariable", "Rule",
+                    "Source", "SourceKind"), "fuzzynav.fuzzy.model"),
     **dict.fromkeys(("Triangle", "Trapezoid", "Gaussian", "Points"), "fuzzynav.fuzzy.membership"),
     **dict.fromkeys(("Engine", "InferenceResult", "BatchResult"), "fuzzynav.fuzzy.engine"),
     **dict.fromkeys(("load_rulebase", "rulebase_from_dict"), "fuzzynav.rulebase.loader"),
     "parse_rule": "fuzzynav.rulebase.grammar",
     **dict.fromkeys(("analyze", "Analysis"), "fuzzynav.rulebase.analysis"),
-    # platform
     **dict.fromkeys(("shaft_speeds", "body_velocity", "shaft_speeds_polar",
-                     "cartesian_from_polar", "polar_from_cartesian", "saturate",
-                     "saturation_scale"), "fuzzynav.robot.kinematics"),
+                    "cartesian_from_polar", "polar_from_cartesian", "saturate",
+                    "saturation_scale", "kinematic_matrix", "inverse_kinematic_matrix"),
+                    "fuzzynav.robot.kinematics"),
+    **dict.fromkeys(("contact_sector", "lever_arms"), "fuzzynav.robot.contacts"),
     **dict.fromkeys(("AssemblyKind", "DriveParams", "OdometryScheme", "PlatformGeometry",
-                     "PlatformParams", "SensorParams"), "fuzzynav.robot.params"),
+                    "PlatformParams", "SensorParams"), "fuzzynav.robot.params"),
     "Platform": "fuzzynav.robot.platform",
     "PlatformBatch": "fuzzynav.robot.platform_batch",
     "Estimate": "fuzzynav.robot.odometry",
     "PlatformTrace": "fuzzynav.robot.trace",
-    # worlds and sensing
     **dict.fromkeys(("load_world", "World"), "fuzzynav.world"),
     "random_world_yaml": "fuzzynav.world.generate",
     "SonarRing": "fuzzynav.sensors.sonar",
-    # control
     **dict.fromkeys(("Follower", "FollowerParams"), "fuzzynav.control.follower"),
     **dict.fromkeys(("ViaPointPath", "load_via_points", "framed_path", "path_length"),
                     "fuzzynav.control.paths"),
     **dict.fromkeys(("JoystickScript", "read_joystick_csv", "drive_platform"),
                     "fuzzynav.control.joystick"),
-    # simulation
+    **dict.fromkeys(("Navigator", "NAVIGATOR_OUTPUTS"), "fuzzynav.control.navigator"),
     **dict.fromkeys(("Simulation", "Outcome"), "fuzzynav.sim.loop"),
     "TimeLimit": "fuzzynav.sim.observers",
     "TraceRecorder": "fuzzynav.sim.trace",
-    **dict.fromkeys(("run_tracking", "TrackingResult", "realistic_platform"),
+    **dict.fromkeys(("run_tracking", "TrackingResult", "realistic_platform", "error_series"),
                     "fuzzynav.sim.track"),
+    "RunConfig": "fuzzynav.sim.runconfig",
+    **dict.fromkeys(("run_navigation", "NavigationResult"), "fuzzynav.sim.navigation"),
+    "run_teleop": "fuzzynav.sim.teleop",
+    "shipped_rulebase": "fuzzynav.sim.shipped",
+    **dict.fromkeys(("load_sweep", "run_sweep", "expand", "Sweep", "RunSpec", "SweepReport"),
+                    "fuzzynav.batch"),
+    "text_path": "fuzzynav.viz.handwriting",
+    **dict.fromkeys(("plot_rulebase", "plot_membership", "surface_grid"), "fuzzynav.viz.rulebase"),
+    **dict.fromkeys(("plot_paths", "plot_errors"), "fuzzynav.viz.track"),
+    "plot_navigation": "fuzzynav.viz.navigation",
 }
 
 __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api.py
+    "NAVIGATOR_OUTPUTS",
     "Analysis",
     "AssemblyKind",
     "BatchResult",
@@ -81,6 +90,8 @@ __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api
     "InputVariable",
     "JoystickScript",
     "Mode",
+    "NavigationResult",
+    "Navigator",
     "OdometryScheme",
     "Outcome",
     "OutputVariable",
@@ -96,11 +107,15 @@ __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api
     "Rule",
     "RuleBase",
     "RuleBaseError",
+    "RunConfig",
+    "RunSpec",
     "SensorParams",
     "Simulation",
     "SonarRing",
     "Source",
     "SourceKind",
+    "Sweep",
+    "SweepReport",
     "TimeLimit",
     "TraceRecorder",
     "TrackingResult",
@@ -113,23 +128,41 @@ __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api
     "analyze",
     "body_velocity",
     "cartesian_from_polar",
+    "contact_sector",
     "drive_platform",
+    "error_series",
+    "expand",
     "framed_path",
+    "inverse_kinematic_matrix",
+    "kinematic_matrix",
+    "lever_arms",
     "load_rulebase",
+    "load_sweep",
     "load_via_points",
     "load_world",
     "parse_rule",
     "path_length",
+    "plot_errors",
+    "plot_membership",
+    "plot_navigation",
+    "plot_paths",
+    "plot_rulebase",
     "polar_from_cartesian",
     "random_world_yaml",
     "read_joystick_csv",
     "realistic_platform",
     "rulebase_from_dict",
+    "run_navigation",
+    "run_sweep",
+    "run_teleop",
     "run_tracking",
     "saturate",
     "saturation_scale",
     "shaft_speeds",
     "shaft_speeds_polar",
+    "shipped_rulebase",
+    "surface_grid",
+    "text_path",
 ]
 
 
@@ -147,8 +180,10 @@ def __dir__() -> list[str]:
 
 
 if TYPE_CHECKING:  # what type checkers and editors see; mirrors _LAZY
+    from fuzzynav.batch import RunSpec, Sweep, SweepReport, expand, load_sweep, run_sweep
     from fuzzynav.control.follower import Follower, FollowerParams
     from fuzzynav.control.joystick import JoystickScript, drive_platform, read_joystick_csv
+    from fuzzynav.control.navigator import NAVIGATOR_OUTPUTS, Navigator
     from fuzzynav.control.paths import ViaPointPath, framed_path, load_via_points, path_length
     from fuzzynav.fuzzy.engine import BatchResult, Engine, InferenceResult
     from fuzzynav.fuzzy.membership import Gaussian, Points, Trapezoid, Triangle
@@ -162,9 +197,12 @@ if TYPE_CHECKING:  # what type checkers and editors see; mirrors _LAZY
         Source,
         SourceKind,
     )
+    from fuzzynav.robot.contacts import contact_sector, lever_arms
     from fuzzynav.robot.kinematics import (
         body_velocity,
         cartesian_from_polar,
+        inverse_kinematic_matrix,
+        kinematic_matrix,
         polar_from_cartesian,
         saturate,
         saturation_scale,
@@ -188,8 +226,16 @@ if TYPE_CHECKING:  # what type checkers and editors see; mirrors _LAZY
     from fuzzynav.rulebase.loader import load_rulebase, rulebase_from_dict
     from fuzzynav.sensors.sonar import SonarRing
     from fuzzynav.sim.loop import Outcome, Simulation
+    from fuzzynav.sim.navigation import NavigationResult, run_navigation
     from fuzzynav.sim.observers import TimeLimit
+    from fuzzynav.sim.runconfig import RunConfig
+    from fuzzynav.sim.shipped import shipped_rulebase
+    from fuzzynav.sim.teleop import run_teleop
     from fuzzynav.sim.trace import TraceRecorder
-    from fuzzynav.sim.track import TrackingResult, realistic_platform, run_tracking
+    from fuzzynav.sim.track import TrackingResult, error_series, realistic_platform, run_tracking
+    from fuzzynav.viz.handwriting import text_path
+    from fuzzynav.viz.navigation import plot_navigation
+    from fuzzynav.viz.rulebase import plot_membership, plot_rulebase, surface_grid
+    from fuzzynav.viz.track import plot_errors, plot_paths
     from fuzzynav.world import World, load_world
     from fuzzynav.world.generate import random_world_yaml

@@ -21,21 +21,9 @@ if TYPE_CHECKING:
     from fuzzynav.sim.loop import Simulation
     from fuzzynav.sim.track import TrackingResult
 
-__all__ = ["text_path", "track"]
+__all__ = ["track"]
 
-#: Follower settings of the handwriting test: points ~3 cm apart, switch within 1 cm.
-TEXT_LIMITS = {"speed_max_mps": 0.2, "accel_mps2": 0.5, "r_slow_m": 0.03, "r_new_m": 0.01}
 _INTERRUPTED_EXIT = 130
-
-
-def text_path(text: str, *, length_m: float = 6.0, spacing_m: float = 0.03) -> ViaPointPath:
-    """The paper's handwriting test for ``text``: outlines, framed, back to the start."""
-    from fuzzynav.control.follower import FollowerParams
-    from fuzzynav.control.paths import ViaPointPath, framed_path
-    from fuzzynav.viz.handwriting import text_strokes
-
-    points = framed_path(text_strokes(text), length_m=length_m, spacing_m=spacing_m)
-    return ViaPointPath(f"text '{text}'", points, FollowerParams(**TEXT_LIMITS))
 
 
 class _ViaPointBar:
@@ -86,6 +74,7 @@ def track(path: str | None, *, text: str | None, assembly: str | None, seed: int
     from fuzzynav.robot.params import AssemblyKind, PlatformParams, SensorParams
     from fuzzynav.sim.loop import Outcome
     from fuzzynav.sim.track import realistic_platform, run_tracking
+    from fuzzynav.viz.handwriting import text_path
 
     via = load_via_points(path) if path is not None else text_path(str(text))
     kind = AssemblyKind(assembly or via.assembly or "longitudinal")

@@ -17,9 +17,14 @@ from matplotlib.path import Path
 from matplotlib.textpath import TextPath
 
 from fuzzynav._types import FloatArray
+from fuzzynav.control.follower import FollowerParams
+from fuzzynav.control.paths import ViaPointPath, framed_path
 from fuzzynav.errors import ParameterError
 
-__all__ = ["text_strokes"]
+__all__ = ["TEXT_LIMITS", "text_path", "text_strokes"]
+
+#: Follower settings of the handwriting test: points ~3 cm apart, switch within 1 cm.
+TEXT_LIMITS = {"speed_max_mps": 0.2, "accel_mps2": 0.5, "r_slow_m": 0.03, "r_new_m": 0.01}
 
 _POINTS_PER_CURVE = 12
 
@@ -61,3 +66,9 @@ def text_strokes(text: str, *, family: str = "DejaVu Sans") -> list[FloatArray]:
 def _flush(current: list[FloatArray], strokes: list[FloatArray]) -> None:
     if len(current) > 1:
         strokes.append(np.vstack(current).astype(np.float64))
+
+
+def text_path(text: str, *, length_m: float = 6.0, spacing_m: float = 0.03) -> ViaPointPath:
+    """The paper's handwriting test for ``text``: outlines, framed, back to the start."""
+    points = framed_path(text_strokes(text), length_m=length_m, spacing_m=spacing_m)
+    return ViaPointPath(f"text '{text}'", points, FollowerParams(**TEXT_LIMITS))
