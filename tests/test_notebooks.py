@@ -6,14 +6,18 @@ exception in any cell fails the test). Each must finish within its time budget.
 
 from __future__ import annotations
 
+import ast
 from pathlib import Path
 
 import nbclient
 import nbformat
 import pytest
 
+import fuzzynav
+
 NOTEBOOKS = sorted((Path(__file__).resolve().parents[1] / "notebooks").glob("*.ipynb"))
 BUDGET_S = 60  # per notebook (issue 7)
+PUBLIC = {*fuzzynav.__all__, "__file__"}
 EXPECTED = {"01-kinematics", "02-trajectory-tracking", "03-rulebases", "04-navigation-sweep"}
 
 
@@ -47,3 +51,20 @@ def test_runs_within_budget(path: Path, tmp_path: Path, monkeypatch: pytest.Monk
     errors = [out for cell in book.cells for out in cell.get("outputs", [])
               if out.get("output_type") == "error"]
     assert not errors
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=_ids)
+def test_uses_only_the_public_api(path: Path) -> None:
+    book = nbformat.read(path, as_version=4)
+    private = []
+    for cell in book.cells:
+        if cell.cell_type != "code":
+            continue
+        for node in ast.walk(ast.parse(cell.source)):
+            modules = ([node.module or ""] if isinstance(node, ast.ImportFrom)
+                       else [a.name for a in node.names] if isinstance(node, ast.Import) else [])
+            private += [m for m in modules if m.startswith("fuzzynav.")]
+            if isinstance(node, ast.Attribute) and isinstance(node.value, ast.Name) \
+                    and node.value.id == "fuzzynav" and node.attr not in PUBLIC:
+                private.append(f"fuzzynav.{node.attr}")
+    assert private == []
