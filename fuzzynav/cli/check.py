@@ -1,4 +1,4 @@
-"""``fuzzynav check FILE...``: validate rule bases (and worlds) without running anything.
+"""``fuzzynav check FILE...``: validate rule bases, worlds, via-point and sweep files.
 
 Prints "FILE: ok" on stdout for every good file (its warnings on stderr), and every problem
 of every bad file on stderr, then exits 0 when all are fine and 1 when any has a problem.
@@ -21,24 +21,34 @@ __all__ = ["FileKind", "check", "file_kind", "unknown_kind_problem"]
 
 RULEBASE_KEYS = ("inputs", "outputs", "rules")
 WORLD_KEYS = ("bounds", "obstacles")
+VIA_POINT_KEYS = ("via_points",)
+SWEEP_KEYS = ("worlds", "rulebases")
 
 
 class FileKind(enum.Enum):
     RULEBASE = "rule base"
     WORLD = "world"
+    VIA_POINTS = "via-point list"
+    SWEEP = "sweep"
 
 
 def file_kind(path: str | Path, data: Any) -> FileKind | None:
-    """What a file holds: a ``.geojson`` or a mapping with bounds/obstacles is a world,
-    one with inputs/outputs/rules a rule base; None when neither."""
-    if Path(path).suffix.lower() == ".geojson":
+    """What a file holds, told by its keys (a ``.geojson`` or GeoJSON FeatureCollection is a
+    world, a ``.csv`` a via-point list); None when it is none of them."""
+    suffix = Path(path).suffix.lower()
+    if suffix == ".geojson":
         return FileKind.WORLD
+    if suffix == ".csv":
+        return FileKind.VIA_POINTS
     if not isinstance(data, dict):
         return None
-    if any(key in data for key in WORLD_KEYS):
+    by_keys = ((WORLD_KEYS, FileKind.WORLD), (RULEBASE_KEYS, FileKind.RULEBASE),
+               (VIA_POINT_KEYS, FileKind.VIA_POINTS), (SWEEP_KEYS, FileKind.SWEEP))
+    if data.get("type") == "FeatureCollection":
         return FileKind.WORLD
-    if any(key in data for key in RULEBASE_KEYS):
-        return FileKind.RULEBASE
+    for keys, kind in by_keys:
+        if any(key in data for key in keys):
+            return kind
     return None
 
 
@@ -48,8 +58,10 @@ def unknown_kind_problem(doc: Document) -> Problem:
     found = (f"keys: {', '.join(sorted(map(str, data)))}" if isinstance(data, dict) and data
              else "no keys")
     return doc.problem((), f"cannot tell what this file is: expected a rule base (keys "
-                           f"{', '.join(RULEBASE_KEYS)}) or a world (keys "
-                           f"{', '.join(WORLD_KEYS)}, or a .geojson file), but got {found}")
+                           f"{', '.join(RULEBASE_KEYS)}), a world (keys "
+                           f"{', '.join(WORLD_KEYS)}, or GeoJSON), a via-point list (key "
+                           f"{', '.join(VIA_POINT_KEYS)}) or a sweep (keys "
+                           f"{', '.join(SWEEP_KEYS)}), but got {found}")
 
 
 @click.command()
@@ -91,6 +103,8 @@ def _check_file(file: str) -> tuple[list[Problem], list[Problem]]:
     """(errors, warnings) of one file."""
     from fuzzynav.yamlsource import load_document
 
+    if file.lower().endswith(".csv"):
+        return _check_loader(file, FileKind.VIA_POINTS), []
     loaded = load_document(file)
     if isinstance(loaded, list):
         return loaded, []
@@ -99,7 +113,23 @@ def _check_file(file: str) -> tuple[list[Problem], list[Problem]]:
         return _check_rulebase(file, loaded)
     if kind is FileKind.WORLD:
         return _check_world(loaded), []
+    if kind is not None:
+        return _check_loader(file, kind), []
     return [unknown_kind_problem(loaded)], []
+
+
+def _check_loader(file: str, kind: FileKind) -> list[Problem]:
+    """Problems of a via-point or sweep file, through its own loader."""
+    from fuzzynav.batch import load_sweep
+    from fuzzynav.control.paths import load_via_points
+    from fuzzynav.errors import InputFileError
+
+    loader = load_via_points if kind is FileKind.VIA_POINTS else load_sweep
+    try:
+        loader(file)
+    except InputFileError as exc:
+        return list(exc.problems)
+    return []
 
 
 def _check_world(doc: Document) -> list[Problem]:

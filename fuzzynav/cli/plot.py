@@ -44,6 +44,10 @@ def plot(file: str, out: str, surface: str | None, output: str | None,
     if kind is FileKind.WORLD:
         _plot_world(loaded, out, pose)
         return
+    if kind in (FileKind.VIA_POINTS, FileKind.SWEEP):
+        hint = "fuzzynav track PATH --plot" if kind is FileKind.VIA_POINTS else "notebook 04"
+        raise RuleBaseError([loaded.problem((), f"plot draws rule bases and worlds, but this "
+                                                f"is a {kind.value}; see {hint}")])
     if kind is not FileKind.RULEBASE:
         raise RuleBaseError([unknown_kind_problem(loaded)])
     _plot_rulebase(file, out, pair, output, mode)

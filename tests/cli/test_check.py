@@ -92,8 +92,9 @@ def test_unknown_kind(tmp_path: Path) -> None:
     result = _run(path)
     assert result.exit_code == 1
     assert ("what.yaml:1:1: cannot tell what this file is: expected a rule base (keys inputs, "
-            "outputs, rules) or a world (keys bounds, obstacles, or a .geojson file), but got "
-            "keys: name, terms") in result.stderr
+            "outputs, rules), a world (keys bounds, obstacles, or GeoJSON), a via-point list "
+            "(key via_points) or a sweep (keys worlds, rulebases), but got keys: name, terms"
+            ) in result.stderr
 
 
 def test_usage_error_is_exit_2() -> None:
@@ -109,3 +110,30 @@ def test_file_kind() -> None:
     assert file_kind("a.yaml", {"rules": []}) is FileKind.RULEBASE
     assert file_kind("a.yaml", {"name": "x"}) is None
     assert file_kind("a.yaml", [1, 2]) is None
+
+
+def test_via_point_sweep_and_geojson_files_are_checked_too(tmp_path: Path) -> None:
+    root = Path(__file__).resolve().parents[2]
+    good = [root / "worlds" / "trajectories" / "square.yaml", root / "worlds" / "doorway.geojson",
+            root / "tests" / "data" / "sweeps" / "small.yaml"]
+    renamed = tmp_path / "doorway.json"  # GeoJSON under another extension
+    renamed.write_text((root / "worlds" / "doorway.geojson").read_text())
+    result = _run(*good, renamed)
+    assert result.exit_code == 0, result.stderr
+    assert result.stdout.count(": ok") == 4
+
+
+def test_bad_via_point_and_sweep_files_list_every_problem(tmp_path: Path) -> None:
+    via = tmp_path / "via.yaml"
+    via.write_text("via_points:\n  - [0, 0]\nfolower: {}\n")
+    sweep = tmp_path / "sweep.yaml"
+    sweep.write_text("name: s\nworlds: [nope.yaml]\nrulebases: []\nseeds: 1\nmodes: [bord]\n")
+    result = _run(via, sweep)
+    assert result.exit_code == 1
+    assert f"{via}:2:5: via_points[0]: expected at least 3 items, but got 2" in result.stderr
+    assert f"{via}:3:1: folower: unknown key 'folower'" in result.stderr
+    assert "did you mean 'follower'?" in result.stderr
+    assert f"{sweep}:2:10: worlds[0]: no such file: 'nope.yaml'" in result.stderr
+    assert f"{sweep}:5:9: modes[0]: expected one of: board, float, but got text 'bord'; " \
+           "did you mean 'board'?" in result.stderr
+    assert "Traceback" not in result.stderr

@@ -64,3 +64,11 @@ def test_surface_is_the_engine_on_a_grid() -> None:
     assert np.all((Z >= 0) & (Z <= 0.5))
     with pytest.raises(ParameterError, match="surface: unknown output 'sped'; did you mean"):
         surface_grid(rb, "front", "left", "sped")
+
+
+def test_a_via_point_file_is_not_plotted_but_pointed_to_track(tmp_path: Path) -> None:
+    square = Path(__file__).resolve().parents[2] / "worlds" / "trajectories" / "square.yaml"
+    result = CliRunner().invoke(main, ["plot", str(square), "--out", str(tmp_path / "x.png")])
+    assert result.exit_code == 1
+    assert "square.yaml:2:1: plot draws rule bases and worlds, but this is a via-point list; " \
+           "see fuzzynav track PATH --plot" in result.stderr
