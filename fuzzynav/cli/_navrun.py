@@ -10,14 +10,14 @@ from typing import TYPE_CHECKING, Any
 
 import click
 
+from fuzzynav.cli._output import exit_if_interrupted, write_run
+
 if TYPE_CHECKING:
     from fuzzynav.sim.loop import Observer, Outcome, Simulation
     from fuzzynav.sim.navigation import NavigationResult
     from fuzzynav.world.model import World
 
-__all__ = ["INTERRUPTED_EXIT", "finish", "parse_sets", "progress_observers"]
-
-INTERRUPTED_EXIT = 130  # as a shell reports a process stopped by Ctrl-C (128 + SIGINT)
+__all__ = ["finish", "parse_sets", "progress_observers"]
 
 
 def parse_sets(items: Sequence[str]) -> dict[str, Any]:
@@ -69,36 +69,21 @@ def progress_observers(total_s: float, desc: str, *, quiet: bool) -> list[Observ
 def finish(result: NavigationResult, world: World, out: Path, *, plot: bool, gif: bool,
            wall_s: float, quiet: bool) -> None:
     """Write the files, print the report, and exit 130 if the run was interrupted."""
-    from fuzzynav.sim.loop import Outcome
 
-    _write(result, world, out, plot=plot, gif=gif)
+    def draw() -> None:
+        from fuzzynav.viz.navigation import animate_navigation, plot_navigation
+
+        s = result.summary
+        title = f"{s['world']}: {s['rulebase'] or 'teleop'} ({s['mode']}, seed {s['seed']})"
+        if plot:
+            plot_navigation(result, world, out / "path.png", title)
+        if gif:
+            animate_navigation(result, world, out / "run.gif")
+
+    write_run(out, result.summary, result.trace, draw if plot or gif else None)
     if not quiet:
         _report(result, out, wall_s)
-    if result.outcome is Outcome.INTERRUPTED:
-        click.echo("interrupted: wrote what was simulated", err=True)
-        raise click.exceptions.Exit(INTERRUPTED_EXIT)
-
-
-def _write(result: NavigationResult, world: World, out: Path, *, plot: bool,
-           gif: bool) -> None:
-    from fuzzynav.errors import ParameterError
-
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-        (out / "summary.json").write_text(json.dumps(result.summary, indent=2) + "\n",
-                                          encoding="utf-8")
-        result.trace.write_parquet(out / "trace.parquet")
-        if plot or gif:
-            from fuzzynav.viz.navigation import animate_navigation, plot_navigation
-
-            s = result.summary
-            title = f"{s['world']}: {s['rulebase'] or 'teleop'} ({s['mode']}, seed {s['seed']})"
-            if plot:
-                plot_navigation(result, world, out / "path.png", title)
-            if gif:
-                animate_navigation(result, world, out / "run.gif")
-    except OSError as exc:
-        raise ParameterError(f"cannot write to {out}: {exc.strerror or exc}") from None
+    exit_if_interrupted(result.outcome)
 
 
 def _report(result: NavigationResult, out: Path, wall_s: float) -> None:

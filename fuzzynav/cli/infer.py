@@ -14,20 +14,16 @@ import json
 import math
 from collections.abc import Sequence
 from pathlib import Path
-from typing import IO, TYPE_CHECKING
+from typing import TYPE_CHECKING
 
 import click
 
 if TYPE_CHECKING:
     from fuzzynav._types import FloatArray
-    from fuzzynav.errors import Problem
     from fuzzynav.fuzzy.engine import Engine
     from fuzzynav.fuzzy.result import BatchResult
 
 __all__ = ["infer"]
-
-_MAX_CELL_PROBLEMS = 20   # then "... and N more": a broken file need not print every cell
-
 
 @click.command()
 @click.argument("rulebase", type=click.Path(dir_okay=False))
@@ -103,91 +99,9 @@ def _parse_assignments(assignments: Sequence[str]) -> dict[str, float]:
 
 def read_input_csv(path: str, names: Sequence[str]) -> dict[str, FloatArray]:
     """The columns ``names`` of a CSV file as float arrays; `PathFileError` on problems."""
-    import numpy as np
+    from fuzzynav.csvsource import read_numeric_csv
 
-    from fuzzynav.errors import PathFileError, Problem
-
-    try:
-        with Path(path).open(newline="", encoding="utf-8") as handle:
-            rows = [(n, row) for n, row in _numbered(handle) if row]
-    except FileNotFoundError:
-        raise PathFileError([Problem(path, None, None, "", "no such file")]) from None
-    except (OSError, UnicodeDecodeError, csv.Error) as exc:
-        raise PathFileError([Problem(path, None, None, "", f"cannot read CSV: {exc}")]) from None
-    if not rows:
-        raise PathFileError([Problem(path, None, None, "", "expected a header row naming the "
-                                     f"inputs ({', '.join(names)}), but the file is empty")])
-    header = [h.strip() for h in rows[0][1]]
-    problems = _header_problems(path, rows[0][0], header, names)
-    if problems:
-        raise PathFileError(problems)
-    index = {name: header.index(name) for name in names}
-    data = rows[1:]
-    columns = {name: np.empty(len(data)) for name in names}
-    cells: list[Problem] = []
-    for r, (line, row) in enumerate(data):
-        for name, k in index.items():
-            columns[name][r], wrong = _cell(row, k)
-            if wrong:
-                cells.append(Problem(path, line, None, name, f"row {r + 1}: {wrong}"))
-    if cells:
-        raise PathFileError(_trimmed(cells))
-    return columns
-
-
-def _numbered(handle: IO[str]) -> list[tuple[int, list[str]]]:
-    """Rows with the line each starts on (quoted cells may span lines)."""
-    reader = csv.reader(handle)
-    out = []
-    start = 1
-    for row in reader:
-        out.append((start, row))
-        start = reader.line_num + 1
-    return out
-
-
-def _header_problems(path: str, line: int, header: list[str],
-                     names: Sequence[str]) -> list[Problem]:
-    from fuzzynav.errors import Problem, did_you_mean
-
-    problems = []
-    for name in names:
-        if name not in header:
-            others = [h for h in header if h not in names]
-            hint = did_you_mean(name, others)
-            problems.append(Problem(path, line, None, "header",
-                                    f"missing column '{name}'{hint}; the rule base's inputs "
-                                    f"are: {', '.join(names)}"))
-        elif header.count(name) > 1:
-            problems.append(Problem(path, line, None, "header",
-                                    f"column '{name}' appears {header.count(name)} times"))
-    return problems
-
-
-def _cell(cells: list[str], k: int) -> tuple[float, str]:
-    """Cell ``k`` of a row as a float, or NaN and what is wrong with it."""
-    if k >= len(cells):
-        return math.nan, f"missing cell (the row ends after {len(cells)} of them)"
-    text = cells[k].strip()
-    try:
-        value = float(text)
-    except ValueError:
-        found = f"'{text}'" if text else "an empty cell"
-        return math.nan, f"expected a number, but got {found}"
-    if not math.isfinite(value):
-        return value, f"expected a finite number, but got '{text}'"
-    return value, ""
-
-
-def _trimmed(problems: list[Problem]) -> list[Problem]:
-    from fuzzynav.errors import Problem
-
-    if len(problems) <= _MAX_CELL_PROBLEMS:
-        return problems
-    rest = len(problems) - _MAX_CELL_PROBLEMS
-    last = problems[_MAX_CELL_PROBLEMS - 1]
-    return [*problems[:_MAX_CELL_PROBLEMS],
-            Problem(last.file, last.line, None, "", f"... and {rest} more bad cells")]
+    return read_numeric_csv(path, names, allow_extra=True).columns
 
 
 def write_output_csv(path: str, engine: Engine, columns: dict[str, FloatArray],

@@ -18,7 +18,6 @@ import click
 
 if TYPE_CHECKING:
     from fuzzynav._types import FloatArray
-    from fuzzynav.errors import Problem
 
 __all__ = ["parse_pose", "read_pose_csv", "scan"]
 
@@ -92,71 +91,12 @@ def read_pose_csv(path: str | Path) -> FloatArray:
 
     `PathFileError` lists every bad cell with its line and column.
     """
-    import csv
-
     import numpy as np
 
-    from fuzzynav.errors import PathFileError, Problem
+    from fuzzynav.csvsource import read_numeric_csv
 
-    name = str(path)
-    try:
-        text = Path(path).read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise PathFileError([Problem(name, None, None, "", f"cannot read file: {exc}")]) \
-            from None
-    rows = list(csv.reader(text.splitlines()))
-    if not rows:
-        raise PathFileError([Problem(name, 1, 1, "", "empty file: expected a header "
-                                                     "x,y,psi_deg")])
-    header = [h.strip() for h in rows[0]]
-    problems = _header_problems(name, header)
-    if problems:
-        raise PathFileError(problems)
-    cols = [header.index(c) for c in POSE_COLUMNS]
-    out = np.empty((len(rows) - 1, 3))
-    for i, row in enumerate(rows[1:]):
-        for j, col in enumerate(cols):
-            value = _cell(name, row, i + 2, col, POSE_COLUMNS[j], problems=problems)
-            out[i, j] = value
-    if problems:
-        raise PathFileError(problems)
-    out[:, 2] = np.radians(out[:, 2])
-    return out
-
-
-def _header_problems(name: str, header: list[str]) -> list[Problem]:
-    from fuzzynav.errors import Problem, did_you_mean
-
-    problems = []
-    for col, key in enumerate(header):
-        if key not in POSE_COLUMNS and key:
-            problems.append(Problem(name, 1, col + 1, key,
-                                    f"unknown column '{key}'; expected "
-                                    f"{', '.join(POSE_COLUMNS)}" + did_you_mean(key,
-                                                                                POSE_COLUMNS)))
-    for key in POSE_COLUMNS:
-        if key not in header:
-            problems.append(Problem(name, 1, 1, key, f"missing column '{key}'"))
-    return problems
-
-
-def _cell(name: str, row: list[str], line: int, col: int, key: str, *,
-          problems: list[Problem]) -> float:
-    from fuzzynav.errors import Problem
-
-    if col >= len(row):
-        problems.append(Problem(name, line, len(row) + 1, key,
-                                f"expected a number, but the row has only {len(row)} cells"))
-        return math.nan
-    text = row[col].strip()
-    try:
-        value = float(text)
-    except ValueError:
-        value = math.nan
-    if not math.isfinite(value):
-        problems.append(Problem(name, line, col + 1, key,
-                                f"expected a finite number, but got '{text}'"))
-    return value
+    table = read_numeric_csv(path, POSE_COLUMNS)
+    return np.column_stack([table["x"], table["y"], np.radians(table["psi_deg"])])
 
 
 def _write_csv(output: str, table: FloatArray, n: int) -> None:

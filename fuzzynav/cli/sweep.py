@@ -17,12 +17,12 @@ from typing import TYPE_CHECKING, Any
 
 import click
 
+from fuzzynav.cli._output import INTERRUPTED_EXIT
+
 if TYPE_CHECKING:
     from fuzzynav.batch import Progress, SweepReport
 
 __all__ = ["sweep"]
-
-_INTERRUPTED_EXIT = 130
 
 
 class _Bar:
@@ -84,7 +84,7 @@ def sweep(sweep_file: str, *, out_dir: str, workers: int | None, scheduler: str 
     except KeyboardInterrupt:
         click.echo(f"\ninterrupted: finished runs are kept in {out_dir}; run the same "
                    "command again to go on", err=True)
-        raise click.exceptions.Exit(_INTERRUPTED_EXIT) from None
+        raise click.exceptions.Exit(INTERRUPTED_EXIT) from None
     finally:
         bar.close()
         if executor is not None:

@@ -7,14 +7,16 @@ Ctrl-C stops the run and still writes the files for the part that ran (exit 130)
 
 from __future__ import annotations
 
-import json
 import math
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import click
+
+from fuzzynav.cli._output import exit_if_interrupted, write_run
 
 if TYPE_CHECKING:
     from fuzzynav.control.paths import ViaPointPath
@@ -22,8 +24,6 @@ if TYPE_CHECKING:
     from fuzzynav.sim.track import TrackingResult
 
 __all__ = ["track"]
-
-_INTERRUPTED_EXIT = 130
 
 
 class _ViaPointBar:
@@ -72,7 +72,6 @@ def track(path: str | None, *, text: str | None, assembly: str | None, seed: int
         raise click.UsageError("give either PATH or --text STRING, not both and not neither")
     from fuzzynav.control.paths import load_via_points
     from fuzzynav.robot.params import AssemblyKind, PlatformParams, SensorParams
-    from fuzzynav.sim.loop import Outcome
     from fuzzynav.sim.track import realistic_platform, run_tracking
     from fuzzynav.viz.handwriting import text_path
 
@@ -88,33 +87,27 @@ def track(path: str | None, *, text: str | None, assembly: str | None, seed: int
                           observers=observers)
     wall_s = time.perf_counter() - started
     out = Path(out_dir)
-    _write(result, via, out, plot=plot, gif=gif)
+    write_run(out, result.summary, result.trace,
+              _drawer(result, via, out, plot=plot, gif=gif) if plot or gif else None)
     _report(result, out, wall_s)
-    if result.outcome is Outcome.INTERRUPTED:
-        click.echo("interrupted: wrote what was simulated", err=True)
-        raise click.exceptions.Exit(_INTERRUPTED_EXIT)
+    exit_if_interrupted(result.outcome)
 
 
-def _write(result: TrackingResult, via: ViaPointPath, out: Path, *, plot: bool,
-           gif: bool) -> None:
-    from fuzzynav.errors import ParameterError
+def _drawer(result: TrackingResult, via: ViaPointPath, out: Path, *, plot: bool,
+            gif: bool) -> Callable[[], None]:
+    """What writes the plots into OUT (run by `write_run` after the data files)."""
 
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-        (out / "summary.json").write_text(json.dumps(result.summary, indent=2) + "\n",
-                                          encoding="utf-8")
-        result.trace.write_parquet(out / "trace.parquet")
-        if plot or gif:
-            from fuzzynav.viz.track import animate_tracking, plot_errors, plot_paths
+    def draw() -> None:
+        from fuzzynav.viz.track import animate_tracking, plot_errors, plot_paths
 
-            title = f"{via.name} ({result.summary['assembly']}, seed {result.summary['seed']})"
-            if plot:
-                plot_paths(result.trace, via.points, out / "path.png", title)
-                plot_errors(result.trace, via.points, out / "errors.png", title)
-            if gif:
-                animate_tracking(result.trace, via.points, out / "track.gif")
-    except OSError as exc:
-        raise ParameterError(f"cannot write to {out}: {exc.strerror or exc}") from None
+        title = f"{via.name} ({result.summary['assembly']}, seed {result.summary['seed']})"
+        if plot:
+            plot_paths(result.trace, via.points, out / "path.png", title)
+            plot_errors(result.trace, via.points, out / "errors.png", title)
+        if gif:
+            animate_tracking(result.trace, via.points, out / "track.gif")
+
+    return draw
 
 
 def _report(result: TrackingResult, out: Path, wall_s: float) -> None:

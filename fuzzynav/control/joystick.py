@@ -21,7 +21,8 @@ from pathlib import Path
 import numpy as np
 
 from fuzzynav._types import FloatArray
-from fuzzynav.errors import ParameterError, PathFileError, Problem, did_you_mean
+from fuzzynav.csvsource import NumericTable, read_numeric_csv
+from fuzzynav.errors import ParameterError, Problem
 from fuzzynav.robot.platform import Platform
 from fuzzynav.robot.trace import PlatformTrace
 
@@ -29,7 +30,6 @@ __all__ = ["JoystickScript", "drive_platform", "read_joystick_csv"]
 
 _REQUIRED = ("t", "vx", "vy")
 _RATE_COLUMNS = ("psidot", "psidot_deg")
-_KNOWN = (*_REQUIRED, *_RATE_COLUMNS)
 
 
 @dataclass(frozen=True)
@@ -93,99 +93,25 @@ def drive_platform(
 
 def read_joystick_csv(path: str | Path) -> JoystickScript:
     """Read a joystick script (module docstring); raises PathFileError with every problem."""
-    name = str(path)
-    try:
-        text = Path(path).read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise PathFileError([Problem(name, None, None, "", "no such file")]) from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise PathFileError([Problem(name, None, None, "", f"cannot read file: {exc}")]) from None
-    lines = [(n, line) for n, line in enumerate(text.splitlines(), start=1)
-             if line.strip() and not line.lstrip().startswith("#")]
-    if not lines:
-        raise PathFileError([Problem(name, 1, 1, "", "expected a header 't,vx,vy,psidot', "
-                                     "but the file is empty")])
-    header_no, header = lines[0]
-    columns, problems = _header(name, header_no, header)
-    if problems:
-        raise PathFileError(problems)
-    rows: list[list[float]] = []
-    for line_no, line in lines[1:]:
-        rows.append(_row(name, line_no, line, columns, problems))
-    if not rows:
-        problems.append(Problem(name, header_no, 1, "", "expected at least one joystick "
-                                "reading after the header, but got none"))
-    problems += _time_problems(name, lines[1:], columns, rows)
-    if problems:
-        raise PathFileError(problems)
-    table = np.array(rows, dtype=np.float64)
-    return JoystickScript(times_s=table[:, 0].copy(), commands=table[:, 1:].copy())
+    table = read_numeric_csv(path, _REQUIRED, one_of=_RATE_COLUMNS, check=_time_problems)
+    rate = table["psidot"] if "psidot" in table else np.radians(table["psidot_deg"])
+    return JoystickScript(times_s=table["t"].copy(),
+                          commands=np.column_stack([table["vx"], table["vy"], rate]))
 
 
-def _fields(line: str) -> list[tuple[int, str]]:
-    """Split on commas: (1-based column of the field's first non-blank, stripped text)."""
-    out, start = [], 0
-    for part in line.split(","):
-        lead = len(part) - len(part.lstrip())
-        out.append((start + lead + 1, part.strip()))
-        start += len(part) + 1
-    return out
-
-
-def _header(file: str, line_no: int, line: str) -> tuple[list[str], list[Problem]]:
-    fields = _fields(line)
-    columns = [text for _, text in fields]
-    problems = [Problem(file, line_no, col, text, f"unknown column '{text}'; expected "
-                        f"{', '.join(_KNOWN)}" + did_you_mean(text, _KNOWN))
-                for col, text in fields if text not in _KNOWN]
-    problems += [Problem(file, line_no, 1, "", f"missing column '{c}'")
-                 for c in _REQUIRED if c not in columns]
-    rates = [c for c in _RATE_COLUMNS if c in columns]
-    if len(rates) != 1 and not [p for p in problems if p.key_path in _KNOWN]:
-        found = " and ".join(f"'{c}'" for c in rates) or "neither"
-        problems.append(Problem(file, line_no, 1, "", "expected exactly one of the columns "
-                                f"'psidot' [rad/s] or 'psidot_deg' [deg/s], but got {found}"))
-    problems += [Problem(file, line_no, 1, c, f"column '{c}' appears more than once")
-                 for c in _KNOWN if columns.count(c) > 1]
-    return columns, problems
-
-
-def _row(file: str, line_no: int, line: str, columns: list[str],
-         problems: list[Problem]) -> list[float]:
-    """(t, vx, vy, psidot [rad/s]) of one line; its problems go to ``problems``."""
-    fields = _fields(line)
-    if len(fields) != len(columns):
-        problems.append(Problem(file, line_no, 1, "", f"expected {len(columns)} fields, "
-                                f"but got {len(fields)}"))
-        return [math.nan] * 4
-    values: dict[str, float] = {}
-    for (col, text), column in zip(fields, columns, strict=True):
-        try:
-            value = float(text)
-        except ValueError:
-            value = math.nan
-        if not math.isfinite(value):
-            problems.append(Problem(file, line_no, col, column,
-                                    f"expected a finite number, but got '{text}'"))
-        values[column] = value
-    rate = values["psidot"] if "psidot" in values else math.radians(values["psidot_deg"])
-    return [values["t"], values["vx"], values["vy"], rate]
-
-
-def _time_problems(file: str, lines: list[tuple[int, str]], columns: list[str],
-                   rows: list[list[float]]) -> list[Problem]:
-    col_index = columns.index("t")
+def _time_problems(table: NumericTable) -> list[Problem]:
+    """At least one reading; times >= 0 that increase strictly (bad cells, NaN, skipped)."""
+    if not len(table):
+        return [table.problem(None, "", "expected at least one joystick reading after the "
+                              "header, but got none")]
     problems, previous = [], -math.inf
-    for (line_no, line), row in zip(lines, rows, strict=True):
-        t = row[0]
+    for row, t in enumerate(table["t"].tolist()):
         if not math.isfinite(t):
             continue
-        col = _fields(line)[col_index][0] if len(_fields(line)) == len(columns) else 1
         if t < 0.0:
-            problems.append(Problem(file, line_no, col, "t", f"expected a time >= 0 s, "
-                                    f"but got {t:g}"))
+            problems.append(table.problem(row, "t", f"expected a time >= 0 s, but got {t:g}"))
         elif t <= previous:
-            problems.append(Problem(file, line_no, col, "t", "expected times that increase "
-                                    f"strictly, but got {t:g} after {previous:g}"))
+            problems.append(table.problem(row, "t", "expected times that increase strictly, "
+                                          f"but got {t:g} after {previous:g}"))
         previous = max(previous, t)
     return problems

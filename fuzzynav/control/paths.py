@@ -29,6 +29,7 @@ import numpy as np
 
 from fuzzynav._types import ArrayLike, FloatArray
 from fuzzynav.control.follower import FollowerParams
+from fuzzynav.csvsource import NumericTable, read_numeric_csv
 from fuzzynav.errors import ParameterError, PathFileError, Problem, did_you_mean
 from fuzzynav.yamlsource import Document, load_document, schema_problems
 
@@ -169,77 +170,14 @@ def _from_document(doc: Document) -> ViaPointPath:
 
 
 def _load_csv(path: Path) -> ViaPointPath:
-    name = str(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise PathFileError([Problem(name, None, None, "", "no such file")]) from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise PathFileError([Problem(name, None, None, "", f"cannot read file: {exc}")]) from None
-    lines = [(n, line) for n, line in enumerate(text.splitlines(), start=1)
-             if line.strip() and not line.lstrip().startswith("#")]
-    if not lines:
-        raise PathFileError([Problem(name, 1, 1, "", "expected a header "
-                                     f"'{','.join(_CSV_COLUMNS)}', but the file is empty")])
-    header_no, header = lines[0]
-    columns, problems = _csv_header(name, header_no, header)
-    if problems:
-        raise PathFileError(problems)
-    rows: list[list[float]] = []
-    for line_no, line in lines[1:]:
-        row, row_problems = _csv_row(name, line_no, line, columns)
-        rows.append(row)
-        problems += row_problems
-    if not rows:
-        problems.append(Problem(name, header_no, 1, "", "expected at least one via point "
-                                "after the header, but got none"))
-    if problems:
-        raise PathFileError(problems)
-    points = np.array(rows, dtype=np.float64)
-    points[:, 2] = np.radians(points[:, 2])
+    table = read_numeric_csv(path, _CSV_COLUMNS, check=_at_least_one_point)
+    points = np.column_stack([table["x"], table["y"], np.radians(table["psi_deg"])])
     return ViaPointPath(name=path.stem, points=points)
 
 
-def _fields(line: str) -> list[tuple[int, str]]:
-    """Split on commas: (1-based column of the field's first non-blank, stripped text)."""
-    out, start = [], 0
-    for part in line.split(","):
-        lead = len(part) - len(part.lstrip())
-        out.append((start + lead + 1, part.strip()))
-        start += len(part) + 1
-    return out
-
-
-def _csv_header(file: str, line_no: int, line: str) -> tuple[list[str], list[Problem]]:
-    columns = [text for _, text in _fields(line)]
-    problems = [Problem(file, line_no, col, text, f"unknown column '{text}'; expected "
-                        f"{', '.join(_CSV_COLUMNS)}" + did_you_mean(text, _CSV_COLUMNS))
-                for col, text in _fields(line) if text not in _CSV_COLUMNS]
-    problems += [Problem(file, line_no, 1, "", f"missing column '{c}'")
-                 for c in _CSV_COLUMNS if c not in columns]
-    problems += [Problem(file, line_no, 1, c, f"column '{c}' appears more than once")
-                 for c in _CSV_COLUMNS if columns.count(c) > 1]
-    return columns, problems
-
-
-def _csv_row(file: str, line_no: int, line: str,
-             columns: Sequence[str]) -> tuple[list[float], list[Problem]]:
-    fields = _fields(line)
-    if len(fields) != len(columns):
-        return [0.0, 0.0, 0.0], [Problem(file, line_no, 1, "", f"expected {len(columns)} "
-                                         f"fields, but got {len(fields)}")]
-    values: dict[str, float] = {}
-    problems = []
-    for (col, text), column in zip(fields, columns, strict=True):
-        try:
-            value = float(text)
-        except ValueError:
-            value = math.nan
-        if not math.isfinite(value):
-            problems.append(Problem(file, line_no, col, column,
-                                    f"expected a finite number, but got '{text}'"))
-        values[column] = value
-    return [values.get(c, 0.0) for c in _CSV_COLUMNS], problems
+def _at_least_one_point(table: NumericTable) -> list[Problem]:
+    return [] if len(table) else [table.problem(None, "", "expected at least one via point "
+                                                "after the header, but got none")]
 
 
 def framed_path(

@@ -144,8 +144,8 @@ def test_csv_missing_column_with_did_you_mean(tmp_path: Path) -> None:
     src = _csv(tmp_path / "in.csv", ["servce", "food"], [[1, 2]])
     result = _run(TIPPING, "--input", src, "--output", tmp_path / "out.csv")
     assert result.exit_code == 1
-    assert (f"{src}:1: header: missing column 'service'; did you mean 'servce'?; the rule "
-            "base's inputs are: service, food") in result.stderr
+    assert (f"{src}:1:1: missing column 'service'; expected service, food; did you mean "
+            "'servce'?") in result.stderr
     assert not (tmp_path / "out.csv").exists()
 
 
@@ -155,10 +155,10 @@ def test_csv_bad_cells_are_all_reported(tmp_path: Path) -> None:
     result = _run(TIPPING, "--input", src, "--output", tmp_path / "out.csv")
     assert result.exit_code == 1
     assert result.stderr.splitlines() == [
-        f"{src}:3: service: row 2: expected a number, but got 'abc'",
-        f"{src}:3: food: row 2: expected a number, but got an empty cell",
-        f"{src}:4: food: row 3: missing cell (the row ends after 1 of them)",
-        f"{src}:5: service: row 4: expected a finite number, but got 'inf'",
+        f"{src}:3:1: service: expected a number, but got 'abc'",
+        f"{src}:3:5: food: expected a number, but got an empty cell",
+        f"{src}:4:2: expected 2 cells, but got 1",
+        f"{src}:5:1: service: expected a finite number, but got 'inf'",
         f"Error: 4 problems in {src}",
     ]
 
@@ -170,8 +170,8 @@ def test_csv_missing_and_empty_files(tmp_path: Path) -> None:
     (tmp_path / "empty.csv").write_text("")
     result = _run(TIPPING, "--input", tmp_path / "empty.csv", "--output", tmp_path / "o.csv")
     assert result.exit_code == 1
-    assert "expected a header row naming the inputs (service, food), but the file is empty" \
-        in result.stderr
+    assert f"{tmp_path / 'empty.csv'}:1:1: expected a header 'service,food', but the file is " \
+        "empty" in result.stderr
 
 
 def test_csv_unwritable_output(tmp_path: Path) -> None:

@@ -64,9 +64,8 @@ def test_bad_csv_names_rows_and_columns(tmp_path: Path) -> None:
     result = CliRunner().invoke(main, ["scan", OFFICE, "--poses", str(poses),
                                        "--output", str(tmp_path / "o.csv")])
     assert result.exit_code == 1
-    assert f"{poses}:3:2: y: expected a finite number, but got 'abc'" in result.stderr
-    assert f"{poses}:4:3: psi_deg: expected a number, but the row has only 2 cells" \
-        in result.stderr
+    assert f"{poses}:3:3: y: expected a number, but got 'abc'" in result.stderr
+    assert f"{poses}:4:4: expected 3 cells, but got 2" in result.stderr
     assert "Traceback" not in result.output
     header = tmp_path / "h.csv"
     header.write_text("x,y,psi\n1,2,3\n")

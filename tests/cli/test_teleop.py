@@ -63,7 +63,7 @@ def test_a_bad_script_exits_1_with_its_line_and_a_missing_one_2(tmp_path: Path) 
     script.write_text("t,vx,vy,psidot\n0,0.1,0,0\n1,fast,0,0\n")
     r = _teleop(EMPTY, "--script", str(script), "--out", str(tmp_path))
     assert r.exit_code == 1
-    assert f"{script}:3:3: vx: expected a finite number, but got 'fast'" in r.stderr
+    assert f"{script}:3:3: vx: expected a number, but got 'fast'" in r.stderr
     assert "Traceback" not in r.stderr
     r = _teleop(EMPTY, "--out", str(tmp_path))
     assert r.exit_code == 2 and "--script" in r.stderr

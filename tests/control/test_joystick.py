@@ -39,9 +39,9 @@ def test_every_problem_is_reported_with_file_line_and_column(tmp_path: Path) -> 
         read_joystick_csv(path)
     lines = str(info.value).splitlines()
     assert lines == [
-        f"{path}:3:5: vx: expected a finite number, but got 'abc'",
+        f"{path}:3:5: vx: expected a number, but got 'abc'",
         f"{path}:4:1: t: expected times that increase strictly, but got 0.4 after 0.5",
-        f"{path}:5:1: expected 4 fields, but got 3",
+        f"{path}:5:8: expected 4 cells, but got 3",
     ]
 
 
@@ -55,9 +55,13 @@ def test_unknown_column_suggests_the_nearest_name(tmp_path: Path) -> None:
 def test_missing_and_doubled_rate_columns(tmp_path: Path) -> None:
     with pytest.raises(PathFileError, match=r"1:1: missing column 'vy'"):
         read_joystick_csv(_write(tmp_path, "t,vx,psidot\n0,0,0\n"))
-    with pytest.raises(PathFileError, match=r"expected exactly one of the columns 'psidot' "
-                       r"\[rad/s\] or 'psidot_deg' \[deg/s\], but got 'psidot' and 'psidot_deg'"):
+    with pytest.raises(PathFileError, match=r"stick\.csv:1:16: psidot_deg: expected exactly one "
+                       r"of the columns 'psidot' or 'psidot_deg', but got 'psidot' and "
+                       r"'psidot_deg'$"):
         read_joystick_csv(_write(tmp_path, "t,vx,vy,psidot,psidot_deg\n0,0,0,0,0\n"))
+    with pytest.raises(PathFileError, match=r"stick\.csv:1:1: expected exactly one of the "
+                       r"columns 'psidot' or 'psidot_deg', but got neither"):
+        read_joystick_csv(_write(tmp_path, "t,vx,vy\n0,0,0\n"))
 
 
 def test_empty_missing_and_negative_time(tmp_path: Path) -> None:

@@ -117,8 +117,8 @@ def test_csv_reports_every_problem_with_columns(tmp_path: Path) -> None:
         load_via_points(path)
     got = [str(p) for p in info.value.problems]
     assert got == [
-        f"{path}:3:4: y: expected a finite number, but got 'abc'",
-        f"{path}:4:1: expected 3 fields, but got 2",
+        f"{path}:3:4: y: expected a number, but got 'abc'",
+        f"{path}:4:4: expected 3 cells, but got 2",
         f"{path}:5:5: psi_deg: expected a finite number, but got 'inf'",
     ]
 
@@ -130,7 +130,7 @@ def test_csv_header_problems(tmp_path: Path) -> None:
     got = [str(p) for p in info.value.problems]
     assert f"{path}:1:3: yy: unknown column 'yy'; expected x, y, psi_deg; did you mean 'y'?" in got
     assert any("unknown column 'psi'" in g and "did you mean 'psi_deg'?" in g for g in got)
-    assert f"{path}:1:1: missing column 'y'" in got
+    assert f"{path}:1:1: missing column 'y'; expected x, y, psi_deg; did you mean 'yy'?" in got
     with pytest.raises(PathFileError, match=r"e\.csv:1:1: expected a header 'x,y,psi_deg', "
                                             r"but the file is empty"):
         load_via_points(_write(tmp_path, "e.csv", "# nothing\n"))

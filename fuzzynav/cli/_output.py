@@ -1,0 +1,49 @@
+"""What every simulating command does at its end: write OUT, then exit 130 if interrupted."""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable, Mapping
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, Protocol
+
+import click
+
+if TYPE_CHECKING:
+    from fuzzynav.sim.loop import Outcome
+
+__all__ = ["INTERRUPTED_EXIT", "exit_if_interrupted", "write_run"]
+
+INTERRUPTED_EXIT = 130  # as a shell reports a process stopped by Ctrl-C (128 + SIGINT)
+
+
+class _Trace(Protocol):
+    def write_parquet(self, path: str | Path) -> None: ...
+
+
+def write_run(out: Path, summary: Mapping[str, Any], trace: _Trace,
+              draw: Callable[[], None] | None = None) -> None:
+    """OUT/summary.json and OUT/trace.parquet, then ``draw()`` (the plots, into OUT).
+
+    A directory or file that cannot be written is a `ParameterError` (exit 1).
+    """
+    from fuzzynav.errors import ParameterError
+
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n",
+                                          encoding="utf-8")
+        trace.write_parquet(out / "trace.parquet")
+        if draw is not None:
+            draw()
+    except OSError as exc:
+        raise ParameterError(f"cannot write to {out}: {exc.strerror or exc}") from None
+
+
+def exit_if_interrupted(outcome: Outcome) -> None:
+    """After Ctrl-C (files written for the part that ran): say so, and exit 130."""
+    from fuzzynav.sim.loop import Outcome
+
+    if outcome is Outcome.INTERRUPTED:
+        click.echo("interrupted: wrote what was simulated", err=True)
+        raise click.exceptions.Exit(INTERRUPTED_EXIT)
