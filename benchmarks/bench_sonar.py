@@ -8,6 +8,8 @@ the size; the ring's reach (10.7 m + 0.3 m) sees about as much as in A.
 Anchors, on the same 24 x 5 rays: naive shapely (one LineString a ray intersected with the
 walls), shapely with an STRtree of the wall segments, and plain numpy over every edge.
 Targets (issue 4): A scan <= 60 us; B scan <= 3 x A; a batch >= 5,000,000 rays/s.
+Also timed: one firing group (`scan_group`, 4 transducers x 5 rays), the call the navigation
+loop makes every 62 ms of simulated time (issue 6 needs it well under 60 us).
 """
 
 from __future__ import annotations
@@ -47,7 +49,7 @@ def _world(n_polygons: int, size_m: float, seed: int) -> World:
 def _poses(world: World, n: int, seed: int) -> np.ndarray:
     rng = np.random.default_rng(seed)
     xmin, ymin, xmax, ymax = world.bounds
-    out = []
+    out: list[tuple[float, float, float]] = []
     while len(out) < n:
         x, y = rng.uniform(xmin + 0.5, xmax - 0.5), rng.uniform(ymin + 0.5, ymax - 0.5)
         if world.clearance(x, y) > 0.45:
@@ -84,7 +86,7 @@ def _strtree(world: World, ring: SonarRing) -> Callable[[np.ndarray], object]:
     def scan(pose: np.ndarray) -> list[float]:
         origins, heading = _rays(ring, pose)
         ends = origins + ring.max_range_m * np.stack([np.cos(heading), np.sin(heading)], 1)
-        rays = shapely.linestrings(np.stack([origins, ends], axis=1))
+        rays = np.asarray(shapely.linestrings(np.stack([origins, ends], axis=1)))
         ray_idx, seg_idx = tree.query(rays, predicate="intersects")
         hits = shapely.intersection(rays[ray_idx], segments[seg_idx])
         dist = shapely.distance(shapely.points(origins[ray_idx]), hits)
@@ -142,12 +144,17 @@ def main() -> None:
                  _per_call_us(lambda p: rng_ring.scan(world_a, p, gen), poses_a, reps)))
     ours_b = _per_call_us(lambda p: plain.scan(world_b, p), poses_b, reps)
     rows.append(("fuzzynav scan, B 20k edges (no specular)", ours_b))
+    rows.append(("fuzzynav scan_group, A (no specular)",
+                 _per_call_us(lambda p: plain.scan_group(world_a, p, 2), poses_a, reps)))
+    group = _per_call_us(lambda p: rng_ring.scan_group(world_a, p, 2, gen), poses_a, reps)
+    rows.append(("fuzzynav scan_group, A (default ring, rng)", group))
     anchor = rows[2][1]
-    print(f"\n{'one scan (24 x 5 rays)':44s} {'us':>10s} {'vs numpy':>9s}")
+    print(f"\n{'one call (24 x 5 rays; a group: 4 x 5)':44s} {'us':>10s} {'vs numpy':>9s}")
     for name, us in rows:
         print(f"{name:44s} {us:10.1f} {anchor / us:8.2f}x")
     print(f"\nB / A scan time: {ours_b / ours_a:.2f} (target <= 3)")
     print(f"A scan: {ours_a:.1f} us (target <= 60 us)")
+    print(f"A group scan (default ring): {group:.1f} us (target: well under 60 us)")
     batch = _poses(world_a, 2000 if quick else 10_000, seed=5)
     times = []
     for _ in range(1 if quick else 3):

@@ -37,6 +37,8 @@ import numpy as np
 from fuzzynav._types import ArrayLike, FloatArray, IntArray
 from fuzzynav.errors import ParameterError
 from fuzzynav.geometry import check_pose
+from fuzzynav.sensors._kernel import cast_one
+from fuzzynav.sensors._tables import wall_tables
 from fuzzynav.sensors.raycast import RayFan, cast_fan
 from fuzzynav.world.model import World
 
@@ -114,6 +116,10 @@ class SonarRing:
     fan: RayFan = field(init=False, repr=False)
     schedule: FiringSchedule = field(init=False, repr=False)
     _group_fans: tuple[RayFan, ...] = field(init=False, repr=False)
+    _members: IntArray = field(init=False, repr=False)
+    _group_members: tuple[IntArray, ...] = field(init=False, repr=False)
+    _reach_m: float = field(init=False, repr=False)  # ring radius + max range
+    _min_cos: float = field(init=False, repr=False)  # cos(critical angle); 0: no specular
 
     def __post_init__(self) -> None:
         self._check()
@@ -124,6 +130,11 @@ class SonarRing:
         object.__setattr__(self, "schedule", FiringSchedule(groups, period))
         object.__setattr__(self, "fan", self._fan(range(n)))
         object.__setattr__(self, "_group_fans", tuple(self._fan(g) for g in groups))
+        object.__setattr__(self, "_members", np.arange(n))
+        object.__setattr__(self, "_group_members", tuple(np.array(g) for g in groups))
+        object.__setattr__(self, "_reach_m", self.ring_radius_m + self.max_range_m)
+        object.__setattr__(self, "_min_cos", math.cos(math.radians(self.critical_angle_deg))
+                           if self.specular else 0.0)
 
     @classmethod
     def ideal(cls, n_transducers: int = 24, ring_radius_m: float = 0.30,
@@ -163,13 +174,11 @@ class SonarRing:
         ``pose`` is (x [m], y [m], psi [rad]). Without ``rng`` the random effects (noise,
         dropout, crosstalk) are left out; specular loss and blanking always apply.
         """
-        p = _pose(pose)
-        rays = self._cast_one(world, self.fan, p)
-        readings = self._readings(rays[None, :])[0]
+        readings = self._readings(self._cast_one(world, self.fan, _pose(pose))[None, :])
         if rng is not None:
-            readings = self._randomise(readings[None, :], np.arange(self.n_transducers),
-                                       rng)[0]
-        return np.asarray(readings, dtype=np.float64)
+            readings = self._randomise(readings, self._members, rng)
+        out: FloatArray = readings[0]
+        return out
 
     def scan_batch(self, world: World, poses: ArrayLike,
                    rng: np.random.Generator | None = None) -> FloatArray:
@@ -196,13 +205,12 @@ class SonarRing:
         """
         if not 0 <= group < self.n_groups:
             raise ParameterError(f"group: expected 0..{self.n_groups - 1}, but got {group}")
-        p = check_pose(pose)
-        rays = self._cast_one(world, self._group_fans[group], p)
-        readings = self._readings(rays[None, :])
-        members = np.array(self.schedule.groups[group])
+        readings = self._readings(self._cast_one(world, self._group_fans[group],
+                                                 _pose(pose))[None, :])
         if rng is not None:
-            readings = self._randomise(readings, members, rng)
-        return np.asarray(readings[0], dtype=np.float64)
+            readings = self._randomise(readings, self._group_members[group], rng)
+        out: FloatArray = readings[0]
+        return out
 
     def ray_ranges(self, world: World, pose: ArrayLike) -> FloatArray:
         """Echo distance of every ray (n_transducers, rays_per_beam) [m]; inf: no echo."""
@@ -212,19 +220,11 @@ class SonarRing:
 
     def _cast_one(self, world: World, fan: RayFan, pose: FloatArray) -> FloatArray:
         """First hits (n_rays,) of ``fan`` from one pose; +inf where nothing is hit."""
-        chains = world.scene(self._reach_m, self.ring_radius_m).chains_at(pose[0], pose[1])
-        first: FloatArray = cast_fan(fan, chains, pose, self._min_cos)[0]
-        return first
+        x, y, psi = pose.tolist()
+        chains = world.scene(self._reach_m, self.ring_radius_m).chains_at(x, y)
+        return cast_one(fan.tables, wall_tables(chains), x, y, psi, min_cos=self._min_cos)
 
     # ------------------------------------------------------------------ reading model
-
-    @property
-    def _reach_m(self) -> float:
-        return self.ring_radius_m + self.max_range_m
-
-    @property
-    def _min_cos(self) -> float:
-        return math.cos(math.radians(self.critical_angle_deg)) if self.specular else 0.0
 
     def _echoes(self, rays: FloatArray) -> FloatArray:
         echo = np.where(rays <= self.max_range_m, rays, np.inf)
@@ -238,8 +238,8 @@ class SonarRing:
     def _readings(self, rays: FloatArray) -> FloatArray:
         if self.blanking is Blanking.CLAMP:
             # min over rays of max(echo, min range), clipped: the same, in two steps
-            nearest = rays if self.rays_per_beam == 1 else rays.reshape(
-                rays.shape[0], -1, self.rays_per_beam).min(axis=2)
+            nearest = rays if self.rays_per_beam == 1 else np.minimum.reduce(
+                rays.reshape(rays.shape[0], -1, self.rays_per_beam), axis=2)
             np.maximum(nearest, self.min_range_m, out=nearest)
             return np.minimum(nearest, self.max_range_m, out=nearest)
         echo = self._echoes(rays)
@@ -250,10 +250,13 @@ class SonarRing:
                    rng: np.random.Generator) -> FloatArray:
         """Noise, dropouts and crosstalk on readings (N, k) of transducers ``members``."""
         out = readings.copy()
-        echo = out < self.max_range_m
         if self.noise > 0.0:
-            gain = 1.0 + rng.uniform(-self.noise, self.noise, size=out.shape)
-            out = np.where(echo, np.clip(out * gain, self.min_range_m, self.max_range_m), out)
+            gain = rng.uniform(-self.noise, self.noise, size=out.shape)
+            gain += 1.0
+            gain *= out
+            np.maximum(gain, self.min_range_m, out=gain)
+            np.minimum(gain, self.max_range_m, out=gain)
+            np.copyto(out, gain, where=out < self.max_range_m)  # no echo stays max range
         if self.crosstalk > 0.0:
             out = self._crosstalk(out, members, rng)
         if self.dropout > 0.0:

@@ -1,0 +1,192 @@
+"""The ray-casting kernel behind `cast_fan`: few, fused numpy operations per call.
+
+One call handles P poses (P = 1 for a scan, a chunk for a batch):
+
+1. vertices into each platform frame; their bearing bins (lower and upper padded bin);
+2. per segment: the arc of bins it spans (orientation and back-face culling come from
+   one cross product with the platform centre), hence one contiguous range of candidate
+   entries in the fan's flat bin lists;
+3. every (segment, candidate ray) pair is intersected in closed form in the ray's frame
+   (the same arithmetic, operation for operation, as the reference it replaced: readings
+   are bit for bit those of earlier versions), and each ray keeps its nearest hit.
+
+The per-call cost is dominated by numpy's call overhead, hence the layout: tables are
+precomputed (`_tables`), pairs are flat 1-D arrays, and the specular test is a second reduction.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from fuzzynav._types import FloatArray, IntArray
+from fuzzynav.sensors._tables import ComplexArray, FanTables, WallTables
+
+__all__ = ["cast_many", "cast_one"]
+
+CROSS_TOL = 1e-12  # [m^2] a ray through a vertex hits it despite rounding
+_ARANGE = np.arange(1 << 16, dtype=np.intp)  # read-only: slices are added, never written
+_ARANGE.setflags(write=False)
+_DENSE_PAIRS = 3_000  # up to this many (ray, segment) pairs, test them all: fewer calls
+_CHUNK_SEGMENTS = 8_192  # poses x segments per batch chunk: the work arrays stay in cache
+
+
+def cast_one(ft: FanTables, wt: WallTables, x: float, y: float, psi: float, *,
+             min_cos: float) -> FloatArray:
+    """First-hit distance [m] of every ray of the fan from one pose; +inf: no echo."""
+    if wt.n_segments <= 0:
+        return np.full(ft.n_rays, np.inf)
+    rot = complex(math.cos(psi), -math.sin(psi))
+    c = complex(x, y)
+    buf = np.empty((wt.vertices.size, 2), dtype=np.complex128)  # vertex, edge: platform
+    z = buf[:, 0]
+    np.subtract(wt.vertices, c, out=z)
+    z *= rot
+    np.subtract(z[1:], z[:-1], out=buf[:-1, 1])
+    buf[-1, 1] = 0.0
+    if ft.n_rays * wt.n_segments <= _DENSE_PAIRS:
+        return _dense(ft, wt, buf, min_cos)
+    u = np.arctan2(z.imag, z.real)
+    u *= ft.scale
+    w = (wt.edges * c.conjugate()).imag
+    counts, slot = _slots(ft, wt, u, w, (wt.arc_ccw, wt.arc_cw))
+    pairs = buf.repeat(counts, axis=0)
+    length = wt.length.repeat(counts) if min_cos > 0.0 else None
+    frame = ft.frame.take(slot, axis=0)
+    return _hits(pairs, frame, ft.rays.take(slot), ft.n_rays, length=length, min_cos=min_cos)
+
+
+def cast_many(ft: FanTables, wt: WallTables, pose: FloatArray, *, min_cos: float,
+              out: FloatArray) -> None:
+    """`cast_one` for poses (P, 3), in chunks, into ``out`` (P, n_rays)."""
+    if wt.n_segments <= 0:
+        out.fill(np.inf)
+        return
+    per_chunk = max(1, _CHUNK_SEGMENTS // wt.vertices.size)
+    arcs: dict[int, tuple[IntArray, IntArray]] = {}
+    for lo in range(0, pose.shape[0], per_chunk):
+        hi = min(lo + per_chunk, pose.shape[0])
+        if hi - lo not in arcs:
+            arcs[hi - lo] = _chunk_arcs(wt, hi - lo)
+        out[lo:hi] = _cast_chunk(ft, wt, arcs[hi - lo], pose[lo:hi], min_cos=min_cos)
+
+
+def _chunk_arcs(wt: WallTables, n_poses: int) -> tuple[IntArray, IntArray]:
+    """`WallTables.arc_ccw` and ``arc_cw`` for P poses: flat indices into (2, P, N)."""
+    n = wt.vertices.size
+    row = np.array([[[0]], [[n_poses - 1]]]) * n  # upper-bin entries skip P - 1 poses more
+    shift = (np.arange(n_poses, dtype=np.intp) * n)[:, None]
+    ccw = wt.arc_ccw[:, None, :]
+    cw = wt.arc_cw[:, None, :]
+    return ccw + shift + (ccw >= n) * row, cw + shift + (cw >= n) * row
+
+
+def _cast_chunk(ft: FanTables, wt: WallTables, arcs: tuple[IntArray, IntArray],
+                pose: FloatArray, *, min_cos: float) -> FloatArray:
+    n_poses, n = pose.shape[0], wt.vertices.size
+    rot = np.exp(-1j * pose[:, 2])[:, None]
+    c = (pose[:, 0] + 1j * pose[:, 1])[:, None]
+    buf = np.empty((n_poses, n, 2), dtype=np.complex128)
+    z = buf[:, :, 0]
+    np.subtract(wt.vertices, c, out=z)
+    z *= rot
+    np.subtract(z[:, 1:], z[:, :-1], out=buf[:, :-1, 1])
+    buf[:, -1, 1] = 0.0
+    u = np.arctan2(z.imag, z.real)
+    u *= ft.scale
+    w = (wt.edges * c.conj()).imag
+    counts, slot = _slots(ft, wt, u, w, arcs)
+    pairs = buf.reshape(-1, 2).repeat(counts, axis=0)
+    length = np.tile(wt.length, n_poses).repeat(counts) if min_cos > 0.0 else None
+    target = ft.rays.take(slot)
+    per_pose = np.add.reduce(counts.reshape(n_poses, n), axis=1)
+    target += (np.arange(n_poses, dtype=np.intp) * ft.n_rays).repeat(per_pose)
+    hits = _hits(pairs, ft.frame.take(slot, axis=0), target, n_poses * ft.n_rays,
+                 length=length, min_cos=min_cos)
+    return hits.reshape(n_poses, ft.n_rays)
+
+
+def _slots(ft: FanTables, wt: WallTables, u: FloatArray, w: FloatArray,
+           arcs: tuple[IntArray, IntArray]) -> tuple[IntArray, IntArray]:
+    """Candidate entries per segment (flat counts) and the fan-list entry of every pair.
+
+    ``u`` holds vertex bearings [bins] (..., N), ``w`` = Im(conj(c) e) per segment,
+    ``arcs`` the (ccw, cw) flat indices of each segment's (first, last) bin in lohi.
+    """
+    lohi = np.empty((2, *u.shape), dtype=np.intp)
+    bins = ft.pad.reshape((2,) + (1,) * u.ndim)
+    np.add(u, bins, out=lohi, casting="unsafe")  # truncation is floor: values are > 0
+    ends_bins = lohi.take(np.where(w < wt.cross0, arcs[0], arcs[1]))
+    first = ends_bins[0].reshape(-1)
+    lo = ft.offsets.take(first)
+    first += ft.count_of.take(ends_bins[1].reshape(-1) - first)
+    counts = ft.offsets.take(first)
+    counts -= lo
+    np.multiply(counts, (w < wt.cull).reshape(-1), out=counts)
+    ends = np.add.accumulate(counts)
+    total = int(ends[-1])
+    lo -= ends
+    lo += counts
+    slot = lo.repeat(counts)
+    slot += _ARANGE[:total] if total <= _ARANGE.size else np.arange(total)
+    return counts, slot
+
+
+def _dense(ft: FanTables, wt: WallTables, buf: ComplexArray, min_cos: float) -> FloatArray:
+    """Every ray against every wall (a small scene or fan), the arithmetic of `_hits`."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        a = buf[:-1, :1] - ft.ray_origin
+        a *= ft.ray_turn
+        b = buf[:-1, 1:] * wt.wall  # junctions: a zero edge, by = 0, t = nan: no hit
+        b = b * ft.ray_turn
+        ay = a.imag
+        by = b.imag
+        t = ay * b.real
+        t /= by
+        np.subtract(a.real, t, out=t)
+        crosses = ay + by
+        crosses *= ay
+        ok = t >= 0.0
+        ok &= crosses <= CROSS_TOL
+        np.putmask(t, ~ok, np.inf)
+        best: FloatArray = np.minimum.reduce(t, axis=0)
+        if min_cos <= 0.0:
+            return best
+        np.putmask(t, np.abs(by) < min_cos * wt.length[:-1, None], np.inf)
+        echo: FloatArray = np.minimum.reduce(t, axis=0)
+        np.putmask(echo, echo != best, np.inf)
+        return echo
+
+
+def _hits(pairs: ComplexArray, frame: ComplexArray, target: IntArray, n_out: int, *,
+          length: FloatArray | None, min_cos: float) -> FloatArray:
+    """Nearest hit per output slot from (segment start, edge) ``pairs`` (M, 2) and the
+    candidate rays' ``frame`` (M, 2): exp(-i heading), origin."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        turn = frame[:, 0]
+        a = pairs[:, 0] - frame[:, 1]  # segment start and edge in the ray's frame
+        a *= turn
+        b = pairs[:, 1] * turn
+        ay = a.imag
+        by = b.imag
+        t = ay * b.real
+        t /= by
+        np.subtract(a.real, t, out=t)  # x where the segment crosses the ray's line
+        crosses = ay + by
+        crosses *= ay  # <= 0 when the end points lie on both sides of the ray
+        ok = t >= 0.0  # (a collinear edge gives nan: no hit)
+        ok &= crosses <= CROSS_TOL
+        np.putmask(t, ~ok, np.inf)
+        best = np.empty(n_out)
+        best.fill(np.inf)
+        np.minimum.at(best, target, t)
+        if length is None:
+            return best
+        # Specular: the ray echoes only if its nearest surface is not grazed.
+        np.putmask(t, np.abs(by) < min_cos * length, np.inf)
+        echo = np.empty(n_out)
+        echo.fill(np.inf)
+        np.minimum.at(echo, target, t)
+        np.putmask(echo, echo != best, np.inf)
+        return echo

@@ -1,0 +1,126 @@
+"""Pose-independent lookup tables for the ray-casting kernel, built once and kept.
+
+`fan_tables` builds, for a `RayFan` (which keeps them), the rays whose sweep crosses each
+bearing bin as one flat list with offsets (so that the candidate rays of a run of bins are
+one contiguous range), the ray constants exp(-i heading) and origin of every list entry,
+and the lookup turning a (lower, upper) bin pair into a bin count.
+`wall_tables` holds, for a `Chains`, the complex vertices and edges and the two
+cross-product thresholds that decide a segment's arc orientation and its back-face culling
+from the platform centre alone.
+
+Wall tables are cached on the chains they describe (weak keys: an entry goes with its
+world), so a scan does no per-world or per-fan set-up.
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+import weakref
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from fuzzynav._types import FloatArray, IntArray
+from fuzzynav.world._chains import Chains
+
+__all__ = ["ComplexArray", "FanTables", "WallTables", "fan_tables", "wall_tables"]
+
+ComplexArray = npt.NDArray[np.complex128]
+
+PAD_BINS = 1e-7  # bearing padding [bins] against rounding at bin edges (~1e-8 rad)
+TILES = 3  # bins are offset into [0.5, 2.5) * n_bins: no modulo on the hot path
+
+
+@dataclass(frozen=True, eq=False)
+class FanTables:
+    """Per-fan tables (see the module text). Bins are numbered in the tiled range."""
+
+    n_bins: int
+    n_rays: int
+    scale: float           # [bins/rad]
+    pad: FloatArray        # (2, 1): offsets of the lower and upper padded bin
+    count_of: IntArray     # (2 * n_bins,): upper - lower bin -> bins in the arc
+    offsets: IntArray      # (TILES * n_bins + 1,): start of each bin's rays in `rays`
+    rays: IntArray         # ray index of each list entry
+    frame: ComplexArray    # (entries, 2): exp(-i heading), origin [m]
+    ray_turn: ComplexArray   # (n_rays,): exp(-i heading), for the all-pairs test
+    ray_origin: ComplexArray  # (n_rays,) [m]
+
+
+@dataclass(frozen=True, eq=False)
+class WallTables:
+    """Per-chains tables: vertices, edges and the orientation and back-face thresholds.
+
+    With w = Im(conj(c) e_k) for centre c, the cross product (p - c) x (q - c) equals
+    ``cross0 - w``: the arc turns counter-clockwise when w < cross0, and the segment is
+    a back face (or a junction) when w >= ``cull``.
+    """
+
+    vertices: ComplexArray   # (N,)
+    edges: ComplexArray      # (N,): segment k joins vertex k to k + 1; the last is padding
+    cross0: FloatArray       # (N,)
+    cull: FloatArray         # (N,)
+    length: FloatArray       # (N,) [m]
+    arc_ccw: IntArray        # (2, N) flat indices into the (2, N) bin table
+    arc_cw: IntArray
+    n_segments: int          # N - 1 (walls and junctions)
+    wall: FloatArray         # (N - 1, 1): 1 for a wall, 0 for a junction
+
+
+_walls: weakref.WeakKeyDictionary[Chains, WallTables] = weakref.WeakKeyDictionary()
+_lock = threading.Lock()
+
+
+def wall_tables(chains: Chains) -> WallTables:
+    """The tables of ``chains`` (built on first use, then kept)."""
+    found = _walls.get(chains)
+    if found is None:
+        found = _build_walls(chains)
+        with _lock:
+            found = _walls.setdefault(chains, found)
+    return found
+
+
+def fan_tables(per_bin: list[list[int]], origins: ComplexArray,
+               headings_rad: FloatArray) -> FanTables:
+    """The tables of a fan with rays ``per_bin[b]`` crossing bin b (a fan keeps them)."""
+    n_bins = len(per_bin)
+    flat: list[int] = []
+    offsets = [0]
+    for _ in range(TILES):
+        for rays in per_bin:
+            flat.extend(rays)
+            offsets.append(len(flat))
+    rays_arr = np.array(flat, dtype=np.intp)
+    turn = np.exp(-1j * headings_rad)
+    frame = np.ascontiguousarray(np.stack([turn[rays_arr], origins[rays_arr]], 1))
+    diff = np.arange(2 * n_bins)
+    # Lower bins come offset by n_bins, upper by 2 n_bins: the difference is in (0, 2 n).
+    count_of = (diff - n_bins) % n_bins + 1
+    pad = np.array([[n_bins - PAD_BINS], [2 * n_bins + PAD_BINS]])
+    return FanTables(n_bins, int(origins.size), n_bins / (2.0 * math.pi), pad,
+                     count_of.astype(np.intp), np.array(offsets, dtype=np.intp), rays_arr,
+                     frame, turn, np.ascontiguousarray(origins))
+
+
+def _build_walls(chains: Chains) -> WallTables:
+    v = np.ascontiguousarray(chains.vertices, dtype=np.complex128)
+    n = v.size
+    # Segment k joins vertex k to k + 1; a last, always culled, segment pads the per-segment
+    # arrays to one entry a vertex, so that (vertex, edge) rows are one contiguous table.
+    e = np.zeros(n, dtype=np.complex128)
+    e[:-1] = v[1:] - v[:-1]
+    cross0 = np.zeros(n)
+    cross0[:-1] = (v[:-1].conj() * v[1:]).imag
+    cull = np.full(n, -np.inf)
+    # cross <= back_limit (junctions: +inf) is a back face: cross0 - w <= back_limit.
+    with np.errstate(invalid="ignore"):
+        cull[:-1] = cross0[:-1] - chains.back_limit
+    k = np.arange(n, dtype=np.intp)
+    last = np.minimum(k + 1, n - 1)
+    arc_ccw = np.stack([k, n + last])
+    arc_cw = np.stack([last, n + k])
+    wall = np.isfinite(chains.back_limit).astype(np.float64)[:, None]
+    return WallTables(v, e, cross0, cull, np.abs(e), arc_ccw, arc_cw, n - 1, wall)
