@@ -5,14 +5,15 @@
 A 40-rule, 5-input, 2-output obstacle rule base with 64-element universes (board elements and
 float resolution both 64): single ``infer`` calls, ``infer_batch`` on 100,000 rows, and the
 compile of a 250-rule base. Medians of repeats on one core. Requirements (issue 2): single call
-board <= 20 us, float <= 40 us; batch board >= 3e6 rows/s, float >= 5e5 rows/s; compile of
-250 rules <= 50 ms. ``--skfuzzy-compile`` also times scikit-fuzzy building the 250-rule base
-(tens of seconds).
+board <= 20 us, float <= 40 us (also with inputs out of range: clipping costs nothing extra);
+batch board >= 3e6 rows/s, float >= 5e5 rows/s; compile of 250 rules <= 50 ms.
+``--skfuzzy-compile`` also times scikit-fuzzy building the 250-rule base (tens of seconds).
 """
 
 from __future__ import annotations
 
 import argparse
+import functools
 import os
 import statistics
 import time
@@ -145,11 +146,17 @@ def _skfuzzy_batch_rate(rb: RuleBase, rows: dict[str, np.ndarray]) -> float:
             sim.input[name] = x
         sim.compute()
 
-    n = next(iter(rows.values())).shape[0]
+    n = int(next(iter(rows.values())).shape[0])
     return n / _median_time(call, repeats=3, number=1)
 
 
 _Row = tuple[str, str, float, float, str]
+
+
+def _single_call_s(eng: Engine, rows: list[dict[str, float]], reps: int) -> float:
+    """Median time [s] of one ``eng.infer`` call, cycling through ``rows``."""
+    it = iter(rows * 10_000)
+    return _median_time(lambda: eng.infer(next(it)), 5 * reps, 400)
 
 
 def _measure_calls(rb: RuleBase, reps: int) -> list[_Row]:
@@ -157,17 +164,22 @@ def _measure_calls(rb: RuleBase, reps: int) -> list[_Row]:
     rng = np.random.default_rng(SEED)
     probe = _rows(rb, 200, rng)
     singles = [{n: float(probe[n][i]) for n in rb.inputs} for i in range(200)]
+    # The same rows with every input outside its range half of the time (as sonar inputs
+    # are when nothing echoes within the universe): clipping must cost nothing extra.
+    wide = {name: rng.uniform(v.lo - (v.hi - v.lo), v.hi + (v.hi - v.lo), 200)
+            for name, v in rb.inputs.items()}
+    outside = [{n: float(wide[n][i]) for n in rb.inputs} for i in range(200)]
     batch = _rows(rb, 100_000, rng)
     sk_single = _skfuzzy_single(rb, singles)
     sk_rows = _skfuzzy_batch_rate(rb, {n: v[:300] for n, v in batch.items()})
     table: list[_Row] = []
     for mode, need_us, need_rows in (("board", 20.0, 3e6), ("float", 40.0, 5e5)):
         eng = Engine(rb, mode)
-        it = iter(singles * 10_000)
-        t = _median_time(lambda eng=eng, it=it: eng.infer(next(it)), 5 * reps, 400)
-        table.append((f"infer ({mode}) [us]", f"<= {need_us:g}", t * 1e6, sk_single * 1e6,
-                      f"{sk_single / t:,.0f}x faster"))
-        tb = _median_time(lambda eng=eng: eng.infer_batch(batch), reps, 1)
+        for label, rows in (("", singles), (", inputs out of range", outside)):
+            t = _single_call_s(eng, rows, reps)
+            table.append((f"infer ({mode}){label} [us]", f"<= {need_us:g}", t * 1e6,
+                          sk_single * 1e6, f"{sk_single / t:,.0f}x faster"))
+        tb = _median_time(functools.partial(eng.infer_batch, batch), reps, 1)
         table.append((f"infer_batch ({mode}) [rows/s]", f">= {need_rows:,.0f}", 1e5 / tb,
                       sk_rows, f"{1e5 / tb / sk_rows:,.0f}x faster"))
     return table
@@ -186,7 +198,7 @@ def _measure_compile(reps: int, with_skfuzzy: bool) -> list[_Row]:
         sk_t = time.perf_counter() - t0
     table: list[_Row] = []
     for mode in ("board", "float"):
-        tc = _median_time(lambda mode=mode: Engine(big, mode), reps, 1)
+        tc = _median_time(functools.partial(Engine, big, mode), reps, 1)
         ratio = f"{sk_t / tc:,.0f}x faster" if with_skfuzzy else "-"
         table.append((f"compile 250 rules ({mode}) [ms]", "<= 50", tc * 1e3, sk_t * 1e3, ratio))
     return table

@@ -52,12 +52,17 @@ NAVIGATOR_OUTPUTS = {"speed": "m/s", "heading": "deg", "turn_rate": "deg/s"}
 Command = tuple[float, float, float]
 _ZERO: Command = (0.0, 0.0, 0.0)
 _TWO_PI = 2.0 * math.pi
-_SONAR_MIN, _SONAR_MEAN, _BEARING, _DISTANCE, _RANGE, _FREE, _PREVIOUS, _NAMED = range(8)
+_BEARING, _DISTANCE, _RANGE, _FREE, _PREVIOUS, _NAMED = range(6)
 _CODES = {SourceKind.GOAL_BEARING: _BEARING, SourceKind.GOAL_DISTANCE: _DISTANCE,
           SourceKind.GOAL_RANGE: _RANGE, SourceKind.GOAL_FREE: _FREE,
           SourceKind.PREVIOUS: _PREVIOUS, SourceKind.NAMED: _NAMED}
-#: (code, picker of sonar readings, their count, constant, fed-back output name)
-_FastInput = tuple[int, Callable[[list[float]], Sequence[float]], int, float, str]
+_Picker = Callable[[list[float]], Sequence[float]]
+#: Input positions by source kind: (position, picker) of sonar mins, (position, picker,
+#: count) of sonar means, positions of goal bearing, distance, range and free, and
+#: (position, output) of fed-back outputs.
+_KindPlan = tuple[tuple[tuple[int, _Picker], ...], tuple[tuple[int, _Picker, int], ...],
+                  tuple[int, ...], tuple[int, ...], tuple[int, ...], tuple[int, ...],
+                  tuple[tuple[int, str], ...]]
 
 
 @dataclass(frozen=True)
@@ -98,9 +103,9 @@ class Navigator:
             where = f" ({rb.file})" if rb.file else ""
             raise ParameterError(f"rule base '{rb.name}'{where} cannot drive a navigator: "
                                  + "; ".join(problems))
-        self._fast_plan = [_compile(p) for p in self.plan]
-        self._wants_range = any(p.kind in (SourceKind.GOAL_RANGE, SourceKind.GOAL_FREE)
-                                for p in self.plan)
+        self._kind_plan = _kind_plan(self.plan)
+        #: Named inputs' constants in place, the other places overwritten per inference.
+        self._constants = [p.value if p.kind is SourceKind.NAMED else 0.0 for p in self.plan]
         #: Always None: the simulator, which knows the truth, judges goal and collision.
         self.outcome: None = None
         self.reset()
@@ -150,31 +155,35 @@ class Navigator:
                         strict=True))
 
     def _input_values(self, x_m: float, y_m: float, psi_rad: float) -> list[float]:
-        # Per-inference code: one pass over a precompiled plan, the goal geometry once.
+        # Per-inference code: the goal geometry once, then the inputs kind by kind from a
+        # precompiled plan (no per-input dispatch), into a copy of the constants.
         readings = self.readings
         dx = self.goal_xy[0] - x_m
         dy = self.goal_xy[1] - y_m
         bearing_rad = math.remainder(math.atan2(dy, dx) - psi_rad, _TWO_PI)
         distance_m = math.hypot(dx, dy)
-        range_m = self._range_toward(bearing_rad) if self._wants_range else math.nan
-        values = []
-        for code, pick, n, constant, previous in self._fast_plan:
-            if code == _SONAR_MIN:
-                values.append(min(pick(readings)))
-            elif code == _SONAR_MEAN:
-                values.append(sum(pick(readings)) / n)
-            elif code == _BEARING:
-                values.append(math.degrees(bearing_rad))
-            elif code == _DISTANCE:
-                values.append(distance_m)
-            elif code == _RANGE:
-                values.append(range_m)
-            elif code == _FREE:
-                values.append(range_m - distance_m)
-            elif code == _PREVIOUS:
-                values.append(self.previous[previous])
-            else:
-                values.append(constant)
+        mins, means, bearings, distances, ranges, frees, previous = self._kind_plan
+        values = self._constants.copy()
+        for k, pick in mins:
+            values[k] = min(pick(readings))
+        for k, pick, n in means:
+            values[k] = sum(pick(readings)) / n
+        if bearings:
+            bearing_deg = math.degrees(bearing_rad)
+            for k in bearings:
+                values[k] = bearing_deg
+        for k in distances:
+            values[k] = distance_m
+        if ranges or frees:
+            range_m = self._range_toward(bearing_rad)
+            for k in ranges:
+                values[k] = range_m
+            for k in frees:
+                values[k] = range_m - distance_m
+        if previous:
+            fed_back = self.previous
+            for k, name in previous:
+                values[k] = fed_back[name]
         return values
 
     def _range_toward(self, bearing_rad: float) -> float:
@@ -188,7 +197,7 @@ class Navigator:
 
     def _infer(self, x_m: float, y_m: float, psi_rad: float) -> None:
         values = self._input_values(x_m, y_m, psi_rad)
-        result = self.engine.infer(dict(zip(self.engine.input_names, values, strict=True)))
+        result = self.engine.infer_row(values)
         out = result.outputs
         self.command = (out["speed"], math.radians(out["heading"]),
                         math.radians(out["turn_rate"]))
@@ -247,17 +256,25 @@ def _input_plan(engine: Engine, n_transducers: int,
     return tuple(plan), problems
 
 
-def _compile(p: InputPlan) -> _FastInput:
-    """The per-inference form of one input's plan (see `_FastInput`)."""
-    if p.kind is SourceKind.SONAR:
-        idx = p.indices
-        pick = operator.itemgetter(*idx) if len(idx) > 1 else _one(idx[0])
-        return (_SONAR_MEAN if p.mean else _SONAR_MIN, pick, len(idx), 0.0, "")
-    return (_CODES[p.kind], _no_readings, 0, p.value, p.previous)
-
-
-def _no_readings(readings: list[float]) -> Sequence[float]:
-    return ()
+def _kind_plan(plan: Sequence[InputPlan]) -> _KindPlan:
+    """The per-inference form of the plan: the input positions of each source kind."""
+    mins, means = [], []
+    by_code: dict[int, list[int]] = {code: [] for code in (_BEARING, _DISTANCE, _RANGE, _FREE)}
+    previous = []
+    for k, p in enumerate(plan):
+        if p.kind is SourceKind.SONAR:
+            idx = p.indices
+            pick = operator.itemgetter(*idx) if len(idx) > 1 else _one(idx[0])
+            if p.mean:
+                means.append((k, pick, len(idx)))
+            else:
+                mins.append((k, pick))
+        elif p.kind is SourceKind.PREVIOUS:
+            previous.append((k, p.previous))
+        elif p.kind is not SourceKind.NAMED:
+            by_code[_CODES[p.kind]].append(k)
+    return (tuple(mins), tuple(means), tuple(by_code[_BEARING]), tuple(by_code[_DISTANCE]),
+            tuple(by_code[_RANGE]), tuple(by_code[_FREE]), tuple(previous))
 
 
 def _one(index: int) -> Callable[[list[float]], Sequence[float]]:

@@ -40,6 +40,18 @@ _OutPlan = tuple[str, tuple[int, int], Centroid, float, int | None]
 _CHUNK_ROWS = 4096      # batch rows per pass: keeps the (rules, rows) blocks in cache
 
 
+_INF = math.inf
+_NEG_INF = -math.inf
+
+
+class _NonFiniteError(Exception):
+    """Raised inside the clipping pass; turned into an `InferenceInputError` naming the input."""
+
+
+def _non_finite() -> float:
+    raise _NonFiniteError
+
+
 def _parse_mode(mode: Mode | str) -> Mode:
     if isinstance(mode, Mode):
         return mode
@@ -90,7 +102,6 @@ class Engine:
         self._names = self._compiled.input_names
         self._lo = [v.lo for v in rulebase.inputs.values()]
         self._hi = [v.hi for v in rulebase.inputs.values()]
-        self._bounds = list(zip(self._lo, self._hi, strict=True))
         outs = list(rulebase.outputs.values())
         self._defaults = [o.default for o in outs]
         self._relative = self._compiled.relative_to
@@ -150,18 +161,38 @@ class Engine:
             raise self._not_numbers(inputs) from None
         if len(inputs) != len(raw):
             self._check_names(inputs)
-        xs = raw
-        clipped = _NOTHING
-        for x, (lo, hi) in zip(raw, self._bounds, strict=True):
-            if not lo <= x <= hi:
-                xs, clipped = self._clip_row(raw)
-                break
+        return self._infer_raw(raw)
+
+    def infer_row(self, values: Sequence[float]) -> InferenceResult:
+        """Infer one row given positionally, in `input_names` order (no name look-ups:
+        the per-step form for a controller that computes its inputs in that order)."""
+        if len(values) != len(self._names):
+            raise InferenceInputError(
+                f"inputs: expected {len(self._names)} values ({', '.join(self._names)}), "
+                f"but got {len(values)}", input_name=None)
+        try:
+            raw = [float(v) for v in values]
+        except (TypeError, ValueError):
+            raise self._not_numbers(dict(zip(self._names, values, strict=True))) from None
+        return self._infer_raw(raw)
+
+    def _infer_raw(self, raw: list[float]) -> InferenceResult:
+        # Clipping costs what the in-range path costs: one pass of comparisons, NaN and the
+        # infinities fail them all and end in _non_finite. (strict=False: every list here
+        # has one entry per input or output by construction, and the check costs ~0.5 us.)
+        try:
+            xs = [x if lo <= x <= hi else lo if _NEG_INF < x < lo else
+                  hi if hi < x < _INF else _non_finite()
+                  for x, lo, hi in zip(raw, self._lo, self._hi, strict=False)]
+        except _NonFiniteError:
+            self._check_finite(raw)
+            raise   # pragma: no cover (_check_finite raises)
         arith = self._arith
         sums, state = arith.row(xs)
         outputs: dict[str, float] = {}
         empty = _NOTHING
         for (name, default, rel, base, step, vmin, vmax), (den, num) in zip(
-                self._row_plan, sums, strict=True):
+                self._row_plan, sums, strict=False):
             if den > 0:
                 value = base + step * (num / den)
                 if value < vmin:            # rounding guard (float mode only)
@@ -172,22 +203,15 @@ class Engine:
                 value = default
                 empty = empty | {name}
             outputs[name] = value if rel is None else raw[rel] + value
-        return InferenceResult(outputs, empty, clipped, self._mode, arith.full_scale,
-                               self._compiled, arith, state)
+        return InferenceResult(outputs, empty, (self._names, raw, xs), self._mode,
+                               arith.full_scale, self._compiled, arith, state)
 
-    def _clip_row(self, raw: list[float]) -> tuple[list[float], frozenset[str]]:
-        xs = [self._clip(k, x, row=None) for k, x in enumerate(raw)]
-        names = self._names
-        return xs, frozenset(names[k] for k, (a, b) in enumerate(zip(raw, xs, strict=True))
-                             if a != b)
-
-    def _clip(self, k: int, x: float, row: int | None) -> float:
-        if not math.isfinite(x):
-            where = "" if row is None else f" at row {row}"
-            raise InferenceInputError(
-                f"input '{self._names[k]}' is {x}{where}: expected a finite number in "
-                f"[{self._lo[k]}, {self._hi[k]}]", input_name=self._names[k], row=row)
-        return min(max(x, self._lo[k]), self._hi[k])
+    def _check_finite(self, raw: Sequence[float]) -> None:
+        for k, x in enumerate(raw):
+            if not math.isfinite(x):
+                raise InferenceInputError(
+                    f"input '{self._names[k]}' is {x}: expected a finite number in "
+                    f"[{self._lo[k]}, {self._hi[k]}]", input_name=self._names[k], row=None)
 
     def _check_names(self, inputs: Mapping[str, Any]) -> None:
         valid = ", ".join(self._names)

@@ -19,11 +19,16 @@ class _Source(Protocol):
     def activations(self, state: Any) -> Sequence[float]: ...
 
 
+#: (input names, the values given, the values used): an input was clipped where they differ.
+_Clipping = tuple[Sequence[str], Sequence[float], Sequence[float]]
+
+
 class InferenceResult:
     """One inference: ``outputs`` by name, flags, and introspection (read-only).
 
     ``no_rule_fired``: outputs that took their declared default (the aggregate was empty).
-    ``clipped``: inputs that were outside their range and were clipped to it.
+    ``clipped``: inputs that were outside their range and were clipped to it (found when
+    first asked for, from the given and the clipped values).
     ``firing``: per rule (rule-base order) the firing strength after its weight, in [0, 1]
     (board grades divided by the maximum grade). ``activation``: per output and term, the
     strongest firing of the rules that conclude it. Both are computed when first asked for.
@@ -34,8 +39,8 @@ class InferenceResult:
 
     def __init__(  # noqa: PLR0917 (positional: this runs once per inference)
             self, outputs: dict[str, float], no_rule_fired: frozenset[str],
-            clipped: frozenset[str], mode: Mode, scale: float, compiled: CompiledRuleBase,
-            source: _Source, state: Any) -> None:
+            clipped: frozenset[str] | _Clipping, mode: Mode, scale: float,
+            compiled: CompiledRuleBase, source: _Source, state: Any) -> None:
         self._outputs = outputs
         self._empty = no_rule_fired
         self._clipped = clipped
@@ -56,7 +61,12 @@ class InferenceResult:
 
     @property
     def clipped(self) -> frozenset[str]:
-        return self._clipped
+        clipped = self._clipped
+        if not isinstance(clipped, frozenset):
+            names, given, used = clipped
+            clipped = frozenset(n for n, a, b in zip(names, given, used, strict=True) if a != b)
+            self._clipped = clipped
+        return clipped
 
     @property
     def mode(self) -> Mode:
@@ -90,7 +100,7 @@ class InferenceResult:
             "mode": self._mode.value,
             "outputs": dict(self._outputs),
             "no_rule_fired": sorted(self._empty),
-            "clipped": sorted(self._clipped),
+            "clipped": sorted(self.clipped),
             "activation": self.activation,
             "fired": [{"rule": r, "strength": s, "text": texts[r]}
                       for r, s in self.fired_rules()],
@@ -98,7 +108,7 @@ class InferenceResult:
 
     def __repr__(self) -> str:
         return (f"InferenceResult(outputs={self._outputs!r}, no_rule_fired="
-                f"{set(self._empty) or '{}'}, clipped={set(self._clipped) or '{}'})")
+                f"{set(self._empty) or '{}'}, clipped={set(self.clipped) or '{}'})")
 
 
 @dataclass(frozen=True, eq=False)

@@ -96,8 +96,11 @@ class NavigationSimulation(Simulation):
         self.sonar = sonar
         self.trace: NavigationTrace | None = None
         self._truth = plant.platform.truth
-        self._estimate = plant.estimate
-        self._plant_step = plant.step
+        self._estimate = plant.platform.estimate
+        # Bound once: the per-step code makes no attribute look-ups it can avoid.
+        self._plant_step = plant.platform.step_polar
+        self._act = controller.act
+        self._sense = controller.sense
         self._scan = sonar.scan_group
         self._rng = sonar_rng if (sonar.noise or sonar.dropout or sonar.crosstalk) else None
         self._schedule = sonar.schedule
@@ -105,6 +108,7 @@ class NavigationSimulation(Simulation):
         self._next_firing = 0
         self._next_firing_s = self._schedule.time_of(0)
         self._pending: collections.deque[_Pending] = collections.deque()
+        self._next_ready_s = math.inf       # ready time of the first pending firing
         # No goal: one that is never reached.
         self._goal = goal_xy if goal_xy is not None else (math.inf, math.inf)
         self._goal_r2 = goal_radius_m * goal_radius_m
@@ -121,15 +125,16 @@ class NavigationSimulation(Simulation):
 
     def step(self) -> Outcome | None:
         """One control cycle; the outcome when the run ends here, else None."""
-        nav = self.controller
         steps = self.steps
-        t0 = steps * self.dt_s
-        x, y, psi = self._estimate()
-        command = nav.act(t0, x, y, psi)
+        dt_s = self.dt_s
+        t0 = steps * dt_s
+        x, y, psi = self._estimate.pose
+        command = self._act(t0, x, y, psi)
+        nav = self.controller
         if nav.inferences != self._inferences:
             self._inferences = nav.inferences
             self._log_inference(steps + 1, nav)
-        t1 = (steps + 1) * self.dt_s
+        t1 = (steps + 1) * dt_s
         if self._next_firing_s < t1 - _EPS_S:  # a group fires during this period
             start = self._truth.pose
             self._plant_step(*command)
@@ -137,14 +142,35 @@ class NavigationSimulation(Simulation):
         else:
             self._plant_step(*command)
         self.command = command
-        self.steps = steps = steps + 1
+        self.steps = steps + 1
+        if self._next_ready_s <= t1 + _EPS_S:
+            self._deliver(t1, steps + 1)
+        # Judge the true pose: the goal, and a collision only when the platform may have
+        # moved out of the disc known to be clear (see _recheck).
+        x, y, _ = self._truth.pose
+        cx, cy = self._checked
+        if math.hypot(x - cx, y - cy) >= self._safe_m and self._recheck(x, y):
+            return Outcome.COLLISION
+        gx, gy = self._goal
+        if (x - gx) ** 2 + (y - gy) ** 2 <= self._goal_r2:
+            return Outcome.GOAL_REACHED
+        return None
+
+    def _deliver(self, t1: float, row: int) -> None:
+        """Hand the navigator every firing whose echoes are back by ``t1``."""
         pending = self._pending
         while pending and pending[0][0] <= t1 + _EPS_S:
             _, group, ranges, t_fire, pose = pending.popleft()
-            nav.sense(self._groups[group], ranges)
+            self._sense(self._groups[group], ranges)
             if self.trace is not None:
-                self.trace.firings.append((t_fire, group, steps, *pose, *ranges))
-        return self._judge()
+                self.trace.firings.append((t_fire, group, row, *pose, *ranges))
+        self._next_ready_s = pending[0][0] if pending else math.inf
+
+    def _recheck(self, x: float, y: float) -> bool:
+        """Moved as far as the margin of the last check: measure again; True: collision."""
+        self._checked = (x, y)
+        self._safe_m = self._clearance(x, y) - self._footprint_m
+        return self._safe_m <= 0.0
 
     def _fire(self, t0: float, t1: float, start: tuple[float, float, float]) -> None:
         """Fire every group due in [t0, t1) at the true pose of its firing time."""
@@ -158,22 +184,9 @@ class NavigationSimulation(Simulation):
             group = schedule.group_of(self._next_firing)
             ranges = self._scan(self.world, pose, group, self._rng).tolist()
             self._pending.append((t_fire + schedule.period_s, group, ranges, t_fire, pose))
+            self._next_ready_s = self._pending[0][0]
             self._next_firing += 1
             self._next_firing_s = schedule.time_of(self._next_firing)
-
-    def _judge(self) -> Outcome | None:
-        x, y, _ = self._truth.pose
-        cx, cy = self._checked
-        if math.hypot(x - cx, y - cy) >= self._safe_m:
-            # Moved farther than the margin of the last check: look again.
-            self._checked = (x, y)
-            self._safe_m = self._clearance(x, y) - self._footprint_m
-            if self._safe_m <= 0.0:
-                return Outcome.COLLISION
-        gx, gy = self._goal
-        if (x - gx) ** 2 + (y - gy) ** 2 <= self._goal_r2:
-            return Outcome.GOAL_REACHED
-        return None
 
     def _clearance(self, x: float, y: float) -> float:
         return float(self.world.clearance(x, y))

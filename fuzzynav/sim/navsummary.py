@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 
+from fuzzynav._types import FloatArray
 from fuzzynav.sim.loop import Outcome
 from fuzzynav.sim.navtrace import NavigationTrace
 from fuzzynav.world.model import World
@@ -20,6 +21,8 @@ from fuzzynav.world.model import World
 __all__ = ["navigation_summary"]
 
 _CHUNK = 65_536
+_STRIDE = 16        # rows between the exact clearances the minimum search starts from
+_SLACK_M = 1e-9     # [m] against rounding in the lower bounds (far above it, far below mm)
 
 
 def navigation_summary(trace: NavigationTrace, world: World, outcome: Outcome, *,
@@ -31,9 +34,7 @@ def navigation_summary(trace: NavigationTrace, world: World, outcome: Outcome, *
     ex, ey, epsi = col("est_x_m"), col("est_y_m"), col("est_psi_rad")
     time_s = float(col("time_s")[-1])
     path_m = float(np.sum(np.hypot(np.diff(x), np.diff(y))))
-    # in chunks: shapely makes one Point object a row
-    clearance = min(float(np.min(world.clearance(x[i:i + _CHUNK], y[i:i + _CHUNK])))
-                    for i in range(0, len(x), _CHUNK)) - footprint_radius_m
+    clearance = _min_clearance(world, x, y) - footprint_radius_m
     defaults = trace.inferences.column("default")
     return {
         "outcome": outcome.value,
@@ -55,3 +56,35 @@ def navigation_summary(trace: NavigationTrace, world: World, outcome: Outcome, *
         "inferences": trace.inferences.rows,
         "inferences_with_default": int(np.sum(defaults)),
     }
+
+
+def _min_clearance(world: World, x: FloatArray, y: FloatArray) -> float:
+    """min over the rows of ``world.clearance`` (signed), exactly, without evaluating most
+    rows: the signed distance is 1-Lipschitz, so from exact values at every `_STRIDE`-th
+    row, a row ``d`` metres from one has at least that value minus ``d``. Only rows whose
+    bound falls below the least exact value are evaluated too (in chunks: an hour is
+    360,000 rows)."""
+    n = len(x)
+    anchors = np.unique(np.r_[np.arange(0, n, _STRIDE), n - 1])
+    at = _clearance(world, x[anchors], y[anchors])
+    least = float(np.min(at))
+    candidates = []
+    for start in range(0, n, _CHUNK):
+        rows = np.arange(start, min(start + _CHUNK, n))
+        # each row against the anchors before and after it (the better bound of the two)
+        before = np.minimum(rows // _STRIDE, len(anchors) - 1)
+        after = np.minimum(before + 1, len(anchors) - 1)
+        bound = np.maximum(
+            at[before] - np.hypot(x[rows] - x[anchors[before]], y[rows] - y[anchors[before]]),
+            at[after] - np.hypot(x[rows] - x[anchors[after]], y[rows] - y[anchors[after]]))
+        candidates.append(rows[bound - _SLACK_M < least])
+    rows = np.concatenate(candidates)
+    if len(rows):
+        least = min(least, float(np.min(_clearance(world, x[rows], y[rows]))))
+    return least
+
+
+def _clearance(world: World, x: FloatArray, y: FloatArray) -> FloatArray:
+    """``world.clearance`` of many points, in chunks (shapely makes one Point a row)."""
+    return np.concatenate([np.atleast_1d(world.clearance(x[i:i + _CHUNK], y[i:i + _CHUNK]))
+                           for i in range(0, len(x), _CHUNK)])

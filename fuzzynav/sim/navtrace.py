@@ -36,27 +36,55 @@ if TYPE_CHECKING:
 __all__ = ["EventLog", "NavigationTrace"]
 
 _CHUNK_ROWS = 65_536  # rows per Parquet row group (~17 MB of columns at a time)
+_EVENT_CHUNK = 256    # events gathered before they go into the numpy buffer
 
 
 class EventLog:
-    """A growing table of float64 rows (preallocated, doubled when full)."""
+    """A growing table of float64 rows (preallocated, doubled when full).
+
+    Rows are gathered in a list and go into the numpy buffer a chunk at a time (as in
+    `TraceRecorder`: cheaper than assigning a numpy row per event).
+    """
 
     def __init__(self, columns: Sequence[str], capacity: int = 1024) -> None:
         self.columns = tuple(columns)
         self._buf: FloatArray = np.empty((max(capacity, 2), len(self.columns)))
-        self.rows = 0
+        self._stored = 0
+        self._pending: list[Sequence[float]] = []
+
+    @property
+    def rows(self) -> int:
+        """Rows so far."""
+        return self._stored + len(self._pending)
 
     def append(self, row: Sequence[float]) -> None:
         """Add one row (values in ``columns`` order)."""
-        if self.rows == len(self._buf):
-            self._buf = np.concatenate([self._buf, np.empty_like(self._buf)])
-        self._buf[self.rows] = row
-        self.rows += 1
+        if len(row) != len(self.columns):
+            raise ValueError(f"EventLog.append: expected {len(self.columns)} values "
+                             f"({', '.join(self.columns)}), but got {len(row)}")
+        pending = self._pending
+        pending.append(row)
+        if len(pending) >= _EVENT_CHUNK:
+            self._flush()
+
+    def _flush(self) -> None:
+        pending = self._pending
+        if not pending:
+            return
+        end = self._stored + len(pending)
+        if end > len(self._buf):
+            grown = np.empty((max(end, 2 * len(self._buf)), len(self.columns)))
+            grown[: self._stored] = self._buf[: self._stored]
+            self._buf = grown
+        self._buf[self._stored:end] = np.array(pending, dtype=np.float64)
+        self._stored = end
+        pending.clear()
 
     @property
     def data(self) -> FloatArray:
         """The rows so far (a read-only view)."""
-        view = self._buf[: self.rows]
+        self._flush()
+        view = self._buf[: self._stored]
         view.flags.writeable = False
         return view
 

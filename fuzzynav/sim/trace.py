@@ -2,9 +2,12 @@
 
 The rows come from whatever takes part in the run and says what it can report: the
 simulation's command, the plant's truth and estimate, the controller's target (each a
-`Traceable`). The buffer grows by doubling when a run outlives its capacity, so a
-Ctrl-C or a long run never loses rows; `frame` and `write_parquet` hand the part that ran
-to pandas/pyarrow.
+`Traceable`). A step appends its floats to a Python list (a C-level extend); every
+`_CHUNK_ROWS` rows the list goes into the numpy buffer in one conversion (assigning a
+numpy row from a tuple each step costs about 2.5 times what the list and its share of the
+chunk's conversion cost). The buffer grows by doubling when a run outlives its capacity,
+so a Ctrl-C or a long run never loses rows; `data`, `frame` and `write_parquet` hand the
+part that ran to numpy, pandas and pyarrow.
 """
 
 from __future__ import annotations
@@ -25,6 +28,7 @@ __all__ = ["COMMAND_COLUMNS", "TraceRecorder", "Traceable"]
 
 #: The command applied over the step that ended at the row's time.
 COMMAND_COLUMNS = ("cmd_speed_mps", "cmd_theta_rad", "cmd_psidot_radps")
+_CHUNK_ROWS = 1024      # rows gathered in the list before they go into the numpy buffer
 
 
 class Traceable(Protocol):
@@ -59,10 +63,19 @@ class TraceRecorder:
             raise ValueError(f"trace columns repeat: {self.columns}")
         self.int_columns = frozenset(c for s in self.sources for c in s.trace_int_columns)
         self._buf: FloatArray = np.empty((max(capacity, 2), len(self.columns)))
-        self.rows = 0
+        self._stored = 0                            # rows in _buf
+        self._pending: list[float] = []             # rows not yet in _buf, flat
+        self._flush_at = _CHUNK_ROWS * len(self.columns)
+        self._row_fns = tuple(s.trace_row for s in self.sources)
+
+    @property
+    def rows(self) -> int:
+        """Rows recorded so far."""
+        return self._stored + len(self._pending) // len(self.columns)
 
     def start(self, sim: Simulation) -> None:
-        self.rows = 0
+        self._stored = 0
+        self._pending.clear()
         self._record(sim.time_s, (0.0, 0.0, 0.0))
 
     def after_step(self, sim: Simulation) -> Outcome | None:
@@ -70,21 +83,39 @@ class TraceRecorder:
         return None
 
     def finish(self, sim: Simulation, outcome: Outcome) -> None:
-        """Nothing to do: the rows are already in memory."""
+        """Move the last rows into the numpy buffer."""
+        self._flush()
 
     def _record(self, t_s: float, command: tuple[float, float, float]) -> None:
-        if self.rows == len(self._buf):
-            self._buf = np.concatenate([self._buf, np.empty_like(self._buf)])
-        row: tuple[float, ...] = (t_s, *command)
-        for source in self.sources:
-            row += source.trace_row()
-        self._buf[self.rows] = row
-        self.rows += 1
+        pending = self._pending
+        pending.append(t_s)
+        pending += command
+        for row in self._row_fns:
+            pending += row()
+        if len(pending) >= self._flush_at:
+            self._flush()
+
+    def _flush(self) -> None:
+        pending = self._pending
+        if not pending:
+            return
+        n = len(pending) // len(self.columns)
+        end = self._stored + n
+        if end > len(self._buf):
+            grown = np.empty((max(end, 2 * len(self._buf)), len(self.columns)))
+            grown[: self._stored] = self._buf[: self._stored]
+            self._buf = grown
+        # fromiter: np.array would first look at every item's type (ints among floats)
+        flat = np.fromiter(pending, np.float64, len(pending))
+        self._buf[self._stored:end] = flat.reshape(n, len(self.columns))
+        self._stored = end
+        pending.clear()
 
     @property
     def data(self) -> FloatArray:
         """The recorded rows (a read-only view, rows x columns)."""
-        view = self._buf[: self.rows]
+        self._flush()
+        view = self._buf[: self._stored]
         view.flags.writeable = False
         return view
 
