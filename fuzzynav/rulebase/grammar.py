@@ -42,10 +42,10 @@ NAME_PATTERN = r"^[A-Za-z_][A-Za-z0-9_]*$"
 
 # One match per token, leading blanks skipped; the last group catches anything else.
 _TOKEN = re.compile(
-    r"\s*(?:([A-Za-z_][A-Za-z0-9_]*)"
+    r"([A-Za-z_][A-Za-z0-9_]*)"
     r"|([()])"
     r"|([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?(?![A-Za-z0-9_]))"
-    r"|(\S))"
+    r"|(\S)"
 )
 
 
@@ -69,8 +69,7 @@ class Token(NamedTuple):
         return "the end of the rule" if self.kind == "end" else f"'{self.text}'"
 
 
-@dataclass(frozen=True)
-class Reference:
+class Reference(NamedTuple):
     """A ``variable is term`` in the text, with the columns a checker needs to point at."""
 
     variable: str
@@ -91,19 +90,40 @@ class ParsedRule:
 
 def tokenize(text: str) -> list[Token]:
     """Split rule text into tokens, ending with an "end" token."""
+    tokens = _plain_tokens(text)
+    if tokens is None:
+        tokens = _regex_tokens(text)
+    tokens.append(Token("end", "", len(text) + 1))
+    return tokens
+
+
+def _plain_tokens(text: str) -> list[Token] | None:
+    """The common case, words between blanks, without the regex (4x faster: a 250-rule
+    file loads within its budget); None when a word needs the full tokenizer."""
+    tokens: list[Token] = []
+    new = tuple.__new__  # Token(...) costs a Python-level __new__ per token
+    pos = 0
+    for word in text.split():
+        if not (word.isascii() and word.isidentifier()):
+            return None  # parentheses, numbers, stray characters
+        col = text.index(word, pos)
+        pos = col + len(word)
+        tokens.append(new(Token, (word if word in KEYWORDS else "name", word, col + 1)))
+    return tokens
+
+
+def _regex_tokens(text: str) -> list[Token]:
     tokens: list[Token] = []
     for match in _TOKEN.finditer(text):
-        name, paren, number, other = match.groups()
-        if name is not None:
-            kind = name if name in KEYWORDS else "name"
-            tokens.append(Token(kind, name, match.start(1) + 1))
-        elif paren is not None:
-            tokens.append(Token(paren, paren, match.start(2) + 1))
-        elif number is not None:
-            tokens.append(Token("number", number, match.start(3) + 1))
+        group, word, col = match.lastindex, match.group(), match.start() + 1
+        if group == 1:
+            tokens.append(Token(word if word in KEYWORDS else "name", word, col))
+        elif group == 2:
+            tokens.append(Token(word, word, col))
+        elif group == 3:
+            tokens.append(Token("number", word, col))
         else:
-            raise RuleSyntaxError(f"unexpected character '{other}'", match.start(4) + 1)
-    tokens.append(Token("end", "", len(text) + 1))
+            raise RuleSyntaxError(f"unexpected character '{word}'", col)
     return tokens
 
 
@@ -137,10 +157,12 @@ class _Parser:
         return token
 
     def expect(self, kind: str, what: str) -> Token:
-        token = self.peek
+        token = self.tokens[self.pos]
         if token.kind != kind:
             raise self.error(what, token)
-        return self.advance()
+        if kind != "end":
+            self.pos += 1
+        return token
 
     def error(self, expected: str, token: Token) -> RuleSyntaxError:
         found = token.describe()

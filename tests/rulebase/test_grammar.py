@@ -153,3 +153,15 @@ def _normal(expr: Expr) -> Expr:
 @given(_EXPR)
 def test_printed_trees_parse_back(expr: Expr) -> None:
     assert _ant(_write(expr)) == _normal(expr)
+
+
+@settings(deadline=None, max_examples=200)
+@given(st.lists(st.sampled_from(["if", "x", "is", "not", "T_1", "and", "or", "then", "(", ")",
+                                 "0.5", "with", " ", "\t", "-", "é"]), max_size=12))
+def test_the_fast_tokenizer_agrees_with_the_regex_one(words: list[str]) -> None:
+    from fuzzynav.rulebase.grammar import _plain_tokens, _regex_tokens
+
+    text = " ".join(words)
+    fast = _plain_tokens(text)
+    if fast is not None:
+        assert fast == _regex_tokens(text)
