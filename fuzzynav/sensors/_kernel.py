@@ -30,6 +30,24 @@ _ARANGE = np.arange(1 << 16, dtype=np.intp)  # read-only: slices are added, neve
 _ARANGE.setflags(write=False)
 _DENSE_PAIRS = 3_000  # up to this many (ray, segment) pairs, test them all: fewer calls
 _CHUNK_SEGMENTS = 8_192  # poses x segments per batch chunk: the work arrays stay in cache
+# Parallel edges divide by zero (inf, or nan for a collinear one: no hit either way). The
+# decorator form sets numpy's error state at half the cost of a `with` block a call.
+_QUIET = np.errstate(divide="ignore", invalid="ignore")
+_INFS = np.full(1 << 12, np.inf)  # read-only: `_no_hits` copies a slice
+_INFS.setflags(write=False)
+
+
+def _no_hits(n: int) -> FloatArray:
+    """A fresh array of n times +inf (one copy: cheaper than empty and fill)."""
+    return _INFS[:n].copy() if n <= _INFS.size else np.full(n, np.inf)
+
+
+def _graze(wt: WallTables, min_cos: float) -> FloatArray:
+    """min_cos * length [m] of each segment (cached): a smaller |cross| is a grazing ray."""
+    found = wt.graze.get(min_cos)
+    if found is None:
+        found = wt.graze.setdefault(min_cos, min_cos * wt.length)
+    return found
 
 
 def cast_one(ft: FanTables, wt: WallTables, x: float, y: float, psi: float, *,
@@ -39,12 +57,11 @@ def cast_one(ft: FanTables, wt: WallTables, x: float, y: float, psi: float, *,
         return np.full(ft.n_rays, np.inf)
     rot = complex(math.cos(psi), -math.sin(psi))
     c = complex(x, y)
-    buf = np.empty((wt.vertices.size, 2), dtype=np.complex128)  # vertex, edge: platform
+    buf = np.zeros((wt.vertices.size, 2), dtype=np.complex128)  # vertex, edge: platform
     z = buf[:, 0]
     np.subtract(wt.vertices, c, out=z)
     z *= rot
-    np.subtract(z[1:], z[:-1], out=buf[:-1, 1])
-    buf[-1, 1] = 0.0
+    np.subtract(z[1:], z[:-1], out=buf[:-1, 1])  # the last (padding) edge stays 0
     if ft.n_rays * wt.n_segments <= _DENSE_PAIRS:
         return _dense(ft, wt, buf, min_cos)
     u = np.arctan2(z.imag, z.real)
@@ -52,7 +69,7 @@ def cast_one(ft: FanTables, wt: WallTables, x: float, y: float, psi: float, *,
     w = (wt.edges * c.conjugate()).imag
     counts, slot = _slots(ft, wt, u, w, (wt.arc_ccw, wt.arc_cw))
     pairs = buf.repeat(counts, axis=0)
-    length = wt.length.repeat(counts) if min_cos > 0.0 else None
+    length = _graze(wt, min_cos).repeat(counts) if min_cos > 0.0 else None
     frame = ft.frame.take(slot, axis=0)
     return _hits(pairs, frame, ft.rays.take(slot), ft.n_rays, length=length, min_cos=min_cos)
 
@@ -98,7 +115,7 @@ def _cast_chunk(ft: FanTables, wt: WallTables, arcs: tuple[IntArray, IntArray],
     w = (wt.edges * c.conj()).imag
     counts, slot = _slots(ft, wt, u, w, arcs)
     pairs = buf.reshape(-1, 2).repeat(counts, axis=0)
-    length = np.tile(wt.length, n_poses).repeat(counts) if min_cos > 0.0 else None
+    length = np.tile(_graze(wt, min_cos), n_poses).repeat(counts) if min_cos > 0.0 else None
     target = ft.rays.take(slot)
     per_pose = np.add.reduce(counts.reshape(n_poses, n), axis=1)
     target += (np.arange(n_poses, dtype=np.intp) * ft.n_rays).repeat(per_pose)
@@ -114,9 +131,8 @@ def _slots(ft: FanTables, wt: WallTables, u: FloatArray, w: FloatArray,
     ``u`` holds vertex bearings [bins] (..., N), ``w`` = Im(conj(c) e) per segment,
     ``arcs`` the (ccw, cw) flat indices of each segment's (first, last) bin in lohi.
     """
-    lohi = np.empty((2, *u.shape), dtype=np.intp)
     bins = ft.pad.reshape((2,) + (1,) * u.ndim)
-    np.add(u, bins, out=lohi, casting="unsafe")  # truncation is floor: values are > 0
+    lohi = (u + bins).astype(np.intp)  # truncation is floor: values are > 0
     ends_bins = lohi.take(np.where(w < wt.cross0, arcs[0], arcs[1]))
     first = ends_bins[0].reshape(-1)
     lo = ft.offsets.take(first)
@@ -133,60 +149,61 @@ def _slots(ft: FanTables, wt: WallTables, u: FloatArray, w: FloatArray,
     return counts, slot
 
 
+@_QUIET
 def _dense(ft: FanTables, wt: WallTables, buf: ComplexArray, min_cos: float) -> FloatArray:
     """Every ray against every wall (a small scene or fan), the arithmetic of `_hits`."""
-    with np.errstate(divide="ignore", invalid="ignore"):
-        a = buf[:-1, :1] - ft.ray_origin
-        a *= ft.ray_turn
-        b = buf[:-1, 1:] * wt.wall  # junctions: a zero edge, by = 0, t = nan: no hit
-        b = b * ft.ray_turn
-        ay = a.imag
-        by = b.imag
-        t = ay * b.real
-        t /= by
-        np.subtract(a.real, t, out=t)
-        crosses = ay + by
-        crosses *= ay
-        ok = t >= 0.0
-        ok &= crosses <= CROSS_TOL
-        np.putmask(t, ~ok, np.inf)
-        best: FloatArray = np.minimum.reduce(t, axis=0)
-        if min_cos <= 0.0:
-            return best
-        np.putmask(t, np.abs(by) < min_cos * wt.length[:-1, None], np.inf)
-        echo: FloatArray = np.minimum.reduce(t, axis=0)
-        np.putmask(echo, echo != best, np.inf)
-        return echo
+    a = buf[:-1, :1] - ft.ray_origin
+    a *= ft.ray_turn
+    b = buf[:-1, 1:] * wt.wall  # junctions: a zero edge, by = 0, t = nan: no hit
+    b = b * ft.ray_turn
+    ay = a.imag
+    by = b.imag
+    t = ay * b.real
+    t /= by
+    np.subtract(a.real, t, out=t)
+    crosses = ay + by
+    crosses *= ay
+    ok = t >= 0.0
+    ok &= crosses <= CROSS_TOL
+    t = np.where(ok, t, np.inf)
+    best: FloatArray = np.minimum.reduce(t, axis=0)
+    if min_cos <= 0.0:
+        return best
+    np.putmask(t, np.abs(by) < _graze(wt, min_cos)[:-1, None], np.inf)
+    echo: FloatArray = np.minimum.reduce(t, axis=0)
+    np.putmask(echo, echo != best, np.inf)
+    return echo
 
 
+@_QUIET
 def _hits(pairs: ComplexArray, frame: ComplexArray, target: IntArray, n_out: int, *,
           length: FloatArray | None, min_cos: float) -> FloatArray:
     """Nearest hit per output slot from (segment start, edge) ``pairs`` (M, 2) and the
-    candidate rays' ``frame`` (M, 2): exp(-i heading), origin."""
-    with np.errstate(divide="ignore", invalid="ignore"):
-        turn = frame[:, 0]
-        a = pairs[:, 0] - frame[:, 1]  # segment start and edge in the ray's frame
-        a *= turn
-        b = pairs[:, 1] * turn
-        ay = a.imag
-        by = b.imag
-        t = ay * b.real
-        t /= by
-        np.subtract(a.real, t, out=t)  # x where the segment crosses the ray's line
-        crosses = ay + by
-        crosses *= ay  # <= 0 when the end points lie on both sides of the ray
-        ok = t >= 0.0  # (a collinear edge gives nan: no hit)
-        ok &= crosses <= CROSS_TOL
-        np.putmask(t, ~ok, np.inf)
-        best = np.empty(n_out)
-        best.fill(np.inf)
-        np.minimum.at(best, target, t)
-        if length is None:
-            return best
-        # Specular: the ray echoes only if its nearest surface is not grazed.
-        np.putmask(t, np.abs(by) < min_cos * length, np.inf)
-        echo = np.empty(n_out)
-        echo.fill(np.inf)
-        np.minimum.at(echo, target, t)
-        np.putmask(echo, echo != best, np.inf)
-        return echo
+    candidate rays' ``frame`` (M, 2): exp(-i heading), origin.
+
+    ``length`` is min_cos * segment length per pair (`_graze`), None without specular.
+    """
+    turn = frame[:, 0]
+    a = pairs[:, 0] - frame[:, 1]  # segment start and edge in the ray's frame
+    a *= turn
+    b = pairs[:, 1] * turn
+    ay = a.imag
+    by = b.imag
+    t = ay * b.real
+    t /= by
+    np.subtract(a.real, t, out=t)  # x where the segment crosses the ray's line
+    crosses = ay + by
+    crosses *= ay  # <= 0 when the end points lie on both sides of the ray
+    ok = t >= 0.0  # (a collinear edge gives nan: no hit)
+    ok &= crosses <= CROSS_TOL
+    t = np.where(ok, t, np.inf)
+    best = _no_hits(n_out)
+    np.minimum.at(best, target, t)
+    if length is None:
+        return best
+    # Specular: the ray echoes only if its nearest surface is not grazed.
+    np.putmask(t, np.abs(by) < length, np.inf)  # length: min_cos * length
+    echo = _no_hits(n_out)
+    np.minimum.at(echo, target, t)
+    np.putmask(echo, echo != best, np.inf)
+    return echo

@@ -17,7 +17,7 @@ from __future__ import annotations
 import math
 import threading
 import weakref
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import numpy.typing as npt
@@ -67,6 +67,8 @@ class WallTables:
     arc_cw: IntArray
     n_segments: int          # N - 1 (walls and junctions)
     wall: FloatArray         # (N - 1, 1): 1 for a wall, 0 for a junction
+    # min_cos -> min_cos * length, filled by the kernel on first use of a critical angle
+    graze: dict[float, FloatArray] = field(default_factory=dict, repr=False)
 
 
 _walls: weakref.WeakKeyDictionary[Chains, WallTables] = weakref.WeakKeyDictionary()

@@ -45,6 +45,7 @@ from fuzzynav.world.model import World
 __all__ = ["Blanking", "Firing", "FiringSchedule", "SonarRing"]
 
 SPEED_OF_SOUND_M_S = 343.0  # in air at 20 C
+_FLOAT_PATH_MAX = 8  # up to this many transducers a scan, the reading model runs on floats
 
 
 class Blanking(enum.Enum):
@@ -174,11 +175,7 @@ class SonarRing:
         ``pose`` is (x [m], y [m], psi [rad]). Without ``rng`` the random effects (noise,
         dropout, crosstalk) are left out; specular loss and blanking always apply.
         """
-        readings = self._readings(self._cast_one(world, self.fan, _pose(pose))[None, :])
-        if rng is not None:
-            readings = self._randomise(readings, self._members, rng)
-        out: FloatArray = readings[0]
-        return out
+        return self._scan_one(world, self.fan, self._members, pose, rng)
 
     def scan_batch(self, world: World, poses: ArrayLike,
                    rng: np.random.Generator | None = None) -> FloatArray:
@@ -205,12 +202,8 @@ class SonarRing:
         """
         if not 0 <= group < self.n_groups:
             raise ParameterError(f"group: expected 0..{self.n_groups - 1}, but got {group}")
-        readings = self._readings(self._cast_one(world, self._group_fans[group],
-                                                 _pose(pose))[None, :])
-        if rng is not None:
-            readings = self._randomise(readings, self._group_members[group], rng)
-        out: FloatArray = readings[0]
-        return out
+        return self._scan_one(world, self._group_fans[group], self._group_members[group], pose,
+                              rng)
 
     def ray_ranges(self, world: World, pose: ArrayLike) -> FloatArray:
         """Echo distance of every ray (n_transducers, rays_per_beam) [m]; inf: no echo."""
@@ -221,8 +214,30 @@ class SonarRing:
     def _cast_one(self, world: World, fan: RayFan, pose: FloatArray) -> FloatArray:
         """First hits (n_rays,) of ``fan`` from one pose; +inf where nothing is hit."""
         x, y, psi = pose.tolist()
+        return self._cast_xy(world, fan, x, y, psi)
+
+    def _cast_xy(self, world: World, fan: RayFan, x: float, y: float, psi: float) -> FloatArray:
         chains = world.scene(self._reach_m, self.ring_radius_m).chains_at(x, y)
         return cast_one(fan.tables, wall_tables(chains), x, y, psi, min_cos=self._min_cos)
+
+    def _scan_one(self, world: World, fan: RayFan, members: IntArray, pose: ArrayLike,
+                  rng: np.random.Generator | None) -> FloatArray:
+        """One pose's readings of ``fan``'s transducers (``members``).
+
+        A firing group reads a handful of values: its reading model runs on Python floats,
+        the same IEEE operations as the numpy path (bit for bit) without numpy's per-call
+        overhead. A whole ring is faster in numpy.
+        """
+        x, y, psi = _pose_xy(pose)
+        rays = self._cast_xy(world, fan, x, y, psi)
+        if members.size > _FLOAT_PATH_MAX or (rng is not None and self.crosstalk > 0.0):
+            readings = self._readings(rays[None, :])
+            if rng is not None:
+                readings = self._randomise(readings, members, rng)
+            out: FloatArray = readings[0]
+            return out
+        nearest = self._nearest(rays.tolist())
+        return np.array(nearest if rng is None else self._noisy(nearest, rng))
 
     # ------------------------------------------------------------------ reading model
 
@@ -246,10 +261,40 @@ class SonarRing:
         nearest = echo.reshape(rays.shape[0], -1, self.rays_per_beam).min(axis=2)
         return np.asarray(np.minimum(nearest, self.max_range_m), dtype=np.float64)
 
+    def _nearest(self, rays: list[float]) -> list[float]:
+        """`_readings` of one pose, on floats."""
+        k, lo, hi = self.rays_per_beam, self.min_range_m, self.max_range_m
+        if self.blanking is Blanking.CLAMP:
+            return [min(max(min(rays[i:i + k]), lo), hi) for i in range(0, len(rays), k)]
+        # LOST: echoes outside [lo, hi] are dropped; those kept are <= hi already
+        return [min([r for r in rays[i:i + k] if lo <= r <= hi], default=hi)
+                for i in range(0, len(rays), k)]
+
+    def _noisy(self, readings: list[float], rng: np.random.Generator) -> list[float]:
+        """`_randomise` without crosstalk, on floats: the same draws in the same order.
+
+        ``rng.uniform(-n, n)`` is numpy's ``-n + (n - -n) * rng.random()``: written out
+        here, one draw call fewer; `_randomise` is the reference it must match.
+        """
+        lo, hi = self.min_range_m, self.max_range_m
+        if self.noise > 0.0:
+            low, span = -self.noise, self.noise - -self.noise
+            draw = rng.random(len(readings)).tolist()
+            readings = [min(max(((low + span * d) + 1.0) * r, lo), hi) if r < hi else r
+                        for d, r in zip(draw, readings, strict=True)]
+        if self.dropout > 0.0:
+            draw = rng.random(len(readings)).tolist()
+            readings = [hi if d < self.dropout else r
+                        for d, r in zip(draw, readings, strict=True)]
+        return readings
+
     def _randomise(self, readings: FloatArray, members: IntArray,
                    rng: np.random.Generator) -> FloatArray:
-        """Noise, dropouts and crosstalk on readings (N, k) of transducers ``members``."""
-        out = readings.copy()
+        """Noise, dropouts and crosstalk on readings (N, k) of transducers ``members``.
+
+        In place (every caller passes a fresh array); returns the result.
+        """
+        out = readings
         if self.noise > 0.0:
             gain = rng.uniform(-self.noise, self.noise, size=out.shape)
             gain += 1.0
@@ -261,7 +306,7 @@ class SonarRing:
             out = self._crosstalk(out, members, rng)
         if self.dropout > 0.0:
             out[rng.random(out.shape) < self.dropout] = self.max_range_m
-        return np.asarray(out, dtype=np.float64)
+        return out
 
     def _crosstalk(self, out: FloatArray, members: IntArray,
                    rng: np.random.Generator) -> FloatArray:
@@ -310,12 +355,19 @@ class SonarRing:
             raise ParameterError("SonarRing: " + "; ".join(problems))
 
 
-def _pose(pose: ArrayLike) -> FloatArray:
-    """`check_pose`, with a quick path for the common good case (a scan is ~100 us)."""
-    p = np.asarray(pose, dtype=np.float64)
-    if p.shape == (3,) and math.isfinite(p[0] + p[1] + p[2]):
-        return p
-    return check_pose(pose)
+def _pose_xy(pose: ArrayLike) -> tuple[float, float, float]:
+    """`check_pose` as floats, with a quick path for the common good case."""
+    if isinstance(pose, tuple) and len(pose) == 3:  # the simulation's poses
+        x, y, psi = pose
+        if type(x) is float and type(y) is float and type(psi) is float and math.isfinite(
+                x + y + psi):
+            return x, y, psi
+    elif isinstance(pose, np.ndarray) and pose.shape == (3,) and pose.dtype == np.float64:
+        x, y, psi = pose.tolist()
+        if math.isfinite(x + y + psi):
+            return x, y, psi
+    x, y, psi = check_pose(pose).tolist()  # raises the usual error
+    return x, y, psi
 
 
 def _blanking(value: Blanking | str) -> Blanking:
