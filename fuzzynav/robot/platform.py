@@ -202,6 +202,20 @@ class Platform:
         """The contacts the photosensors reported at the last loop instant."""
         return self.estimate.contacts
 
+    def state_row(self) -> tuple[float, ...]:
+        """The whole state at the last loop instant as one flat tuple, for recorders.
+
+        In this order: true pose (x [m], y [m], ψ [rad]); estimated pose (x, y, ψ);
+        commanded shaft speeds (w1, w2, w3 [rad/s]: `command`, as handed to the drives);
+        true shaft speeds (w1, w2, w3); measured shaft speeds (w1, w2, w3); the contact
+        state the photosensors reported (an int, 0..7). Read straight from the state
+        lists: one call instead of sixteen property reads (this is per-step code).
+        """
+        x, y, psi, _, _, _, _, w0, w1, w2 = self._tv
+        ex, ey, epsi, _, m0, m1, m2 = self._ev
+        c0, c1, c2 = self.command
+        return (x, y, psi, ex, ey, epsi, c0, c1, c2, w0, w1, w2, m0, m1, m2, self._detected[0])
+
     def saturation_factor(self, vx_m_s: float, vy_m_s: float, psidot_rad_s: float) -> float:
         """The paper's saturation factor for body command (Vx, Vy [m/s], ψ̇ [rad/s]) now.
 

@@ -128,11 +128,14 @@ def run(sim: Simulation, observers: Sequence[Observer] = ()) -> Outcome:
     outcome: Outcome | None = None
     for observer in observers:
         observer.start(sim)
+    # Bound once: a method look-up per observer and step is a good part of a step's cost.
+    step = sim.step
+    after_steps = tuple(observer.after_step for observer in observers)
     try:
         while outcome is None:
-            outcome = sim.step()
-            for observer in observers:
-                said = observer.after_step(sim)
+            outcome = step()
+            for after_step in after_steps:
+                said = after_step(sim)
                 if outcome is None:
                     outcome = said
     except KeyboardInterrupt:

@@ -7,6 +7,8 @@ carries the truth beside the estimate.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 from fuzzynav.robot.platform import Platform
 
 __all__ = ["PLANT_COLUMNS", "PlatformPlant"]
@@ -36,6 +38,9 @@ class PlatformPlant:
         self._est = platform.estimate
         self._step = platform.step_polar
         self._saturation = platform.saturation_factor_polar
+        #: Values in `PLANT_COLUMNS` order (the recorder's `Traceable.trace_row`): the
+        #: platform's `Platform.state_row`, bound here so a step costs one call, not two.
+        self.trace_row: Callable[[], tuple[float, ...]] = platform.state_row
 
     def estimate(self) -> tuple[float, float, float]:
         """Dead-reckoned (x [m], y [m], psi [rad]); psi is not wrapped."""
@@ -52,9 +57,3 @@ class PlatformPlant:
         commanded (`fuzzynav.control.follower.SaturationLimit`)."""
         return self._saturation(speed_mps, theta_rad, psidot_radps)
 
-    def trace_row(self) -> tuple[float, ...]:
-        """Values in `PLANT_COLUMNS` order."""
-        p = self.platform
-        e = self._est
-        return (*p.truth.pose, *e.pose, *p.command, *p.truth.w_rad_s, *e.shaft_speeds_rad_s,
-                e.contact_state)

@@ -79,7 +79,14 @@ class TraceRecorder:
         self._record(sim.time_s, (0.0, 0.0, 0.0))
 
     def after_step(self, sim: Simulation) -> Outcome | None:
-        self._record(sim.time_s, sim.command)
+        # `_record` inlined: this runs every step.
+        pending = self._pending
+        pending.append(sim.time_s)
+        pending += sim.command
+        for row in self._row_fns:
+            pending += row()
+        if len(pending) >= self._flush_at:
+            self._flush()
         return None
 
     def finish(self, sim: Simulation, outcome: Outcome) -> None:
