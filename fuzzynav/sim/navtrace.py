@@ -26,7 +26,7 @@ import numpy as np
 import numpy.typing as npt
 
 from fuzzynav._types import FloatArray, IntArray
-from fuzzynav.sim.trace import TraceRecorder
+from fuzzynav.sim.trace import RowBuffer, TraceRecorder
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -40,53 +40,31 @@ _EVENT_CHUNK = 256    # events gathered before they go into the numpy buffer
 
 
 class EventLog:
-    """A growing table of float64 rows (preallocated, doubled when full).
-
-    Rows are gathered in a list and go into the numpy buffer a chunk at a time (as in
-    `TraceRecorder`: cheaper than assigning a numpy row per event).
-    """
+    """A growing table of float64 rows, one per event (a `RowBuffer` with a width check)."""
 
     def __init__(self, columns: Sequence[str], capacity: int = 1024) -> None:
         self.columns = tuple(columns)
-        self._buf: FloatArray = np.empty((max(capacity, 2), len(self.columns)))
-        self._stored = 0
-        self._pending: list[Sequence[float]] = []
+        self._rows = RowBuffer(len(self.columns), capacity, _EVENT_CHUNK)
 
     @property
     def rows(self) -> int:
         """Rows so far."""
-        return self._stored + len(self._pending)
+        return self._rows.rows
 
     def append(self, row: Sequence[float]) -> None:
         """Add one row (values in ``columns`` order)."""
         if len(row) != len(self.columns):
             raise ValueError(f"EventLog.append: expected {len(self.columns)} values "
                              f"({', '.join(self.columns)}), but got {len(row)}")
-        pending = self._pending
-        pending.append(row)
-        if len(pending) >= _EVENT_CHUNK:
-            self._flush()
-
-    def _flush(self) -> None:
-        pending = self._pending
-        if not pending:
-            return
-        end = self._stored + len(pending)
-        if end > len(self._buf):
-            grown = np.empty((max(end, 2 * len(self._buf)), len(self.columns)))
-            grown[: self._stored] = self._buf[: self._stored]
-            self._buf = grown
-        self._buf[self._stored:end] = np.array(pending, dtype=np.float64)
-        self._stored = end
-        pending.clear()
+        rows = self._rows
+        rows.pending += row
+        if len(rows.pending) >= rows.flush_at:
+            rows.flush()
 
     @property
     def data(self) -> FloatArray:
         """The rows so far (a read-only view)."""
-        self._flush()
-        view = self._buf[: self._stored]
-        view.flags.writeable = False
-        return view
+        return self._rows.data
 
     def column(self, name: str) -> FloatArray:
         """One column by name."""

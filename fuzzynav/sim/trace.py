@@ -24,11 +24,58 @@ from fuzzynav.sim.loop import Outcome, Simulation
 if TYPE_CHECKING:
     import pandas as pd
 
-__all__ = ["COMMAND_COLUMNS", "TraceRecorder", "Traceable"]
+__all__ = ["COMMAND_COLUMNS", "RowBuffer", "TraceRecorder", "Traceable"]
 
 #: The command applied over the step that ended at the row's time.
 COMMAND_COLUMNS = ("cmd_speed_mps", "cmd_theta_rad", "cmd_psidot_radps")
 _CHUNK_ROWS = 1024      # rows gathered in the list before they go into the numpy buffer
+
+
+class RowBuffer:
+    """A growing float64 table fed through a flat Python list, a chunk at a time.
+
+    Callers extend ``pending`` (row after row, flat) and call `flush` once it holds
+    ``flush_at`` values; the numpy buffer doubles when full, so no row is ever lost.
+    """
+
+    def __init__(self, n_columns: int, capacity_rows: int, chunk_rows: int) -> None:
+        self.n_columns = n_columns
+        self.pending: list[float] = []
+        self.flush_at = chunk_rows * n_columns
+        self._buf: FloatArray = np.empty((max(capacity_rows, 2), n_columns))
+        self._stored = 0
+
+    @property
+    def rows(self) -> int:
+        return self._stored + len(self.pending) // self.n_columns
+
+    def clear(self) -> None:
+        self._stored = 0
+        self.pending.clear()
+
+    def flush(self) -> None:
+        pending = self.pending
+        if not pending:
+            return
+        n = len(pending) // self.n_columns
+        end = self._stored + n
+        if end > len(self._buf):
+            grown = np.empty((max(end, 2 * len(self._buf)), self.n_columns))
+            grown[: self._stored] = self._buf[: self._stored]
+            self._buf = grown
+        # fromiter: np.array would first look at every item's type (ints among floats)
+        flat = np.fromiter(pending, np.float64, len(pending))
+        self._buf[self._stored:end] = flat.reshape(n, self.n_columns)
+        self._stored = end
+        pending.clear()
+
+    @property
+    def data(self) -> FloatArray:
+        """The rows so far (a read-only view, rows x columns)."""
+        self.flush()
+        view = self._buf[: self._stored]
+        view.flags.writeable = False
+        return view
 
 
 class Traceable(Protocol):
@@ -62,20 +109,19 @@ class TraceRecorder:
         if len(set(self.columns)) != len(self.columns):
             raise ValueError(f"trace columns repeat: {self.columns}")
         self.int_columns = frozenset(c for s in self.sources for c in s.trace_int_columns)
-        self._buf: FloatArray = np.empty((max(capacity, 2), len(self.columns)))
-        self._stored = 0                            # rows in _buf
-        self._pending: list[float] = []             # rows not yet in _buf, flat
-        self._flush_at = _CHUNK_ROWS * len(self.columns)
+        self._rows = RowBuffer(len(self.columns), capacity, _CHUNK_ROWS)
+        self._pending = self._rows.pending          # the same list, bound for the hot path
+        self._flush = self._rows.flush
+        self._flush_at = self._rows.flush_at
         self._row_fns = tuple(s.trace_row for s in self.sources)
 
     @property
     def rows(self) -> int:
         """Rows recorded so far."""
-        return self._stored + len(self._pending) // len(self.columns)
+        return self._rows.rows
 
     def start(self, sim: Simulation) -> None:
-        self._stored = 0
-        self._pending.clear()
+        self._rows.clear()
         self._record(sim.time_s, (0.0, 0.0, 0.0))
 
     def after_step(self, sim: Simulation) -> Outcome | None:
@@ -102,29 +148,10 @@ class TraceRecorder:
         if len(pending) >= self._flush_at:
             self._flush()
 
-    def _flush(self) -> None:
-        pending = self._pending
-        if not pending:
-            return
-        n = len(pending) // len(self.columns)
-        end = self._stored + n
-        if end > len(self._buf):
-            grown = np.empty((max(end, 2 * len(self._buf)), len(self.columns)))
-            grown[: self._stored] = self._buf[: self._stored]
-            self._buf = grown
-        # fromiter: np.array would first look at every item's type (ints among floats)
-        flat = np.fromiter(pending, np.float64, len(pending))
-        self._buf[self._stored:end] = flat.reshape(n, len(self.columns))
-        self._stored = end
-        pending.clear()
-
     @property
     def data(self) -> FloatArray:
         """The recorded rows (a read-only view, rows x columns)."""
-        self._flush()
-        view = self._buf[: self._stored]
-        view.flags.writeable = False
-        return view
+        return self._rows.data
 
     def column(self, name: str) -> FloatArray:
         """One recorded column by name."""
