@@ -25,6 +25,7 @@ Triple = tuple[float, float, float]
 
 __all__ = [
     "Estimate",
+    "PoseRecord",
     "advance_pose",
     "advance_pose_arrays",
     "advance_pose_rotating",
@@ -120,34 +121,26 @@ def advance_pose_rotating(
     pose[2] += dpsi
 
 
-class Estimate:
-    """What a controller may know: the dead-reckoned pose and the last sensor readings.
+class PoseRecord:
+    """The pose part of a platform record: ``_v`` starts with x [m], y [m], psi [rad]
+    (unwrapped) and time [s]; subclasses add the rest (written by the platform)."""
 
-    ``x_m``, ``y_m``, ``psi_rad`` (unwrapped) at time ``t_s``; ``shaft_speeds_rad_s`` the last
-    tachometer readings; ``contact_state`` (0..7) the photosensor reading at the last loop
-    instant. The platform writes the values into one list (fast per-step code); read them
-    through the properties.
-    """
-
-    __slots__ = ("_c", "_v")
-
-    def __init__(self, pose: Triple, shaft_speeds_rad_s: Triple, contact_state: int) -> None:
-        self._v: list[float] = [*pose, 0.0, *shaft_speeds_rad_s]  # x, y, psi, t, w1, w2, w3
-        self._c: list[int] = [contact_state]  # detected contact state
+    __slots__ = ("_v",)
+    _v: list[float]
 
     @property
     def x_m(self) -> float:
-        """Estimated x [m]."""
+        """x [m]."""
         return self._v[0]
 
     @property
     def y_m(self) -> float:
-        """Estimated y [m]."""
+        """y [m]."""
         return self._v[1]
 
     @property
     def psi_rad(self) -> float:
-        """Estimated heading [rad], unwrapped."""
+        """Heading [rad], unwrapped."""
         return self._v[2]
 
     @property
@@ -157,9 +150,25 @@ class Estimate:
 
     @property
     def pose(self) -> Triple:
-        """(x [m], y [m], ψ [rad]) as estimated."""
+        """(x [m], y [m], psi [rad])."""
         v = self._v
         return (v[0], v[1], v[2])
+
+
+class Estimate(PoseRecord):
+    """What a controller may know: the dead-reckoned pose and the last sensor readings.
+
+    ``x_m``, ``y_m``, ``psi_rad`` (unwrapped) at time ``t_s``; ``shaft_speeds_rad_s`` the last
+    tachometer readings; ``contact_state`` (0..7) the photosensor reading at the last loop
+    instant. The platform writes the values into one list (fast per-step code); read them
+    through the properties.
+    """
+
+    __slots__ = ("_c",)
+
+    def __init__(self, pose: Triple, shaft_speeds_rad_s: Triple, contact_state: int) -> None:
+        self._v: list[float] = [*pose, 0.0, *shaft_speeds_rad_s]  # x, y, psi, t, w1, w2, w3
+        self._c: list[int] = [contact_state]  # detected contact state
 
     @property
     def shaft_speeds_rad_s(self) -> Triple:

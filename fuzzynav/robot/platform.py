@@ -33,7 +33,7 @@ from fuzzynav.robot.contacts import (
     split_cycle,
     wheels_of_state,
 )
-from fuzzynav.robot.odometry import Estimate, chord_factor
+from fuzzynav.robot.odometry import Estimate, PoseRecord, chord_factor
 from fuzzynav.robot.params import AssemblyKind, OdometryScheme, PlatformParams, Wheel
 
 __all__ = ["Platform", "TrueState"]
@@ -61,46 +61,20 @@ def _sector_bounds(sectors: list[int]) -> tuple[float, ...]:
     return tuple(out)
 
 
-class TrueState:
+class TrueState(PoseRecord):
     """What only the simulator knows: true pose, shaft angles and speeds, true contacts.
 
     The platform writes the values into one list (fast per-step code); read them through
     the properties. ``sectors`` are the contact sectors of the shafts (contacts.py).
     """
 
-    __slots__ = ("_v", "sectors", "state")
+    __slots__ = ("sectors", "state")
 
     def __init__(self, pose: Triple, phi_rad: Triple, w_rad_s: Triple) -> None:
         # x, y, psi, t, phi1, phi2, phi3, w1, w2, w3
         self._v: list[float] = [*pose, 0.0, *phi_rad, *w_rad_s]
         self.sectors = [contact_sector_scalar(p) for p in phi_rad]
         self.state = contact_state_scalar(self.sectors)
-
-    @property
-    def x_m(self) -> float:
-        """True x [m]."""
-        return self._v[0]
-
-    @property
-    def y_m(self) -> float:
-        """True y [m]."""
-        return self._v[1]
-
-    @property
-    def psi_rad(self) -> float:
-        """True heading [rad], unwrapped."""
-        return self._v[2]
-
-    @property
-    def pose(self) -> Triple:
-        """(x [m], y [m], ψ [rad]) of the real platform (ψ unwrapped)."""
-        v = self._v
-        return (v[0], v[1], v[2])
-
-    @property
-    def t_s(self) -> float:
-        """Simulated time [s]."""
-        return self._v[3]
 
     @property
     def phi_rad(self) -> Triple:
