@@ -111,6 +111,12 @@ def _replace(obj: Any, parts: list[str], value: Any, key: str) -> Any:
 
 def _coerce(current: Any, value: Any, key: str) -> Any:
     """``value`` in the type of ``current`` (the value it replaces)."""
+    if isinstance(value, str) and "," in value and (current is None or isinstance(current, tuple)):
+        try:  # a point from the command line: --set goal=6,4
+            value = tuple(float(part) for part in value.split(","))
+        except ValueError:
+            raise ParameterError(f"run parameter '{key}': expected numbers separated by "
+                                 f"commas, but got {value!r}") from None
     if isinstance(current, enum.Enum):
         return value if isinstance(value, type(current)) else _enum(type(current), value, key)
     if isinstance(current, bool):

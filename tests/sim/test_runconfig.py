@@ -75,3 +75,12 @@ def test_to_dict_lists_every_leaf_and_round_trips() -> None:
 def test_bad_overrides_are_refused_clearly(overrides: dict[str, object], message: str) -> None:
     with pytest.raises(ParameterError, match=message):
         RunConfig().with_overrides(overrides)
+
+
+def test_a_point_can_be_given_as_text_from_the_command_line() -> None:
+    from fuzzynav.sim.runconfig import RunConfig
+
+    assert RunConfig().with_overrides({"goal": "6, 4.5"}).goal == (6.0, 4.5)
+    with pytest.raises(ParameterError, match=r"run parameter 'goal': expected numbers "
+                                             r"separated by commas, but got '6,x'"):
+        RunConfig().with_overrides({"goal": "6,x"})
