@@ -146,14 +146,20 @@ class _Draft:
         return ""
 
 
-# --------------------------------------------------------------------------- YAML
-
-
-def _read_yaml(draft: _Draft) -> None:
+def _read_header(draft: _Draft) -> dict[str, Any]:
+    """Name and description, the same in both formats; the document's data."""
     data: dict[str, Any] = draft.doc.data
     draft.name = data["name"] if isinstance(data.get("name"), str) else ""
     draft.description = data["description"] if isinstance(data.get("description"), str) \
         else ""
+    return data
+
+
+# --------------------------------------------------------------------------- YAML
+
+
+def _read_yaml(draft: _Draft) -> None:
+    data = _read_header(draft)
     draft.set_bounds(data.get("bounds"), ("bounds",))
     obstacles = data.get("obstacles")
     for i, item in enumerate(obstacles if isinstance(obstacles, list) else []):
@@ -230,10 +236,7 @@ def _valid_area(draft: _Draft, geom: BaseGeometry, path: KeyPath,
 
 
 def _read_geojson(draft: _Draft) -> None:
-    data: dict[str, Any] = draft.doc.data
-    draft.name = data["name"] if isinstance(data.get("name"), str) else ""
-    draft.description = data["description"] if isinstance(data.get("description"), str) \
-        else ""
+    data = _read_header(draft)
     draft.set_bounds(data.get("bbox"), ("bbox",))
     features = data.get("features")
     for i, feature in enumerate(features if isinstance(features, list) else []):

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -21,7 +21,8 @@ from fuzzynav.fuzzy.model import And, BoardConfig, Expr, Is, Mode, Or, RuleBase,
 from fuzzynav.rulebase.loader import rulebase_from_document
 from fuzzynav.yamlsource import Document, KeyPath
 
-__all__ = ["ConversionError", "Draft", "as_points", "build", "common_limits", "leaves", "num",
+__all__ = ["ConversionError", "Draft", "as_points", "build", "common_limits", "feed", "leaves",
+           "num",
            "number", "points_or_shape", "push_not"]
 
 
@@ -54,6 +55,15 @@ class Draft:
     def warn(self, line: int | None, message: str) -> None:
         where = f"{self.file}:{line}: " if line is not None else f"{self.file}: "
         self.warnings.append(where + message)
+
+
+def feed(text: str, line: Callable[[int, str], None]) -> list[str]:
+    """Hand each line of ``text`` (1-based number, raw text) to ``line``; the lines, for
+    `build`."""
+    lines = text.splitlines()
+    for no, raw in enumerate(lines, start=1):
+        line(no, raw)
+    return lines
 
 
 def build(draft: Draft, lines: list[str]) -> RuleBase:

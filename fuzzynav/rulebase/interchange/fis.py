@@ -24,6 +24,7 @@ from fuzzynav.rulebase.interchange._common import (
     Draft,
     build,
     common_limits,
+    feed,
     num,
     number,
 )
@@ -217,9 +218,7 @@ def read_fis(text: str, file: str = "<fis>") -> tuple[RuleBase, list[str]]:
     """Parse FIS text into a rule base; (rule base, warnings). `RuleBaseError` on problems."""
     draft = Draft(file)
     reader = _Reader(draft)
-    lines = text.splitlines()
-    for no, raw in enumerate(lines, start=1):
-        reader.line(no, raw)
+    lines = feed(text, reader.line)
     reader.check_system()
     reader.check_counts()
     data = draft.data

@@ -30,6 +30,7 @@ from fuzzynav.rulebase.interchange._common import (
     Draft,
     build,
     common_limits,
+    feed,
     num,
     number,
     points_or_shape,
@@ -226,9 +227,7 @@ def read_fll(text: str, file: str = "<fll>") -> tuple[RuleBase, list[str]]:
     """Parse FLL text into a rule base; (rule base, warnings). `RuleBaseError` on problems."""
     draft = Draft(file)
     reader = _Reader(draft)
-    lines = text.splitlines()
-    for no, raw in enumerate(lines, start=1):
-        reader.line(no, raw)
+    lines = feed(text, reader.line)
     draft.data["rules"] = reader.rules
     draft.data.setdefault("name", "fll")
     draft.data.setdefault("engine", {"mode": "float"})
