@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _table import print_table  # the script's own folder is on sys.path
 from bench_fuzzy import _skfuzzy_batch_rate, obstacle_rulebase
 
 from fuzzynav.rulebase.analysis import analyze
@@ -70,13 +71,8 @@ def main() -> None:
 
 
 def _print(table: list[tuple[str, str, float, str]]) -> None:
-    head = ("measure", "required", "seconds", "anchor / analyze")
-    rows = [head] + [(a, b, f"{c:,.2f}", d) for a, b, c, d in table]
-    widths = [max(len(r[k]) for r in rows) for k in range(4)]
-    for i, r in enumerate(rows):
-        print("  ".join(cell.ljust(w) for cell, w in zip(r, widths, strict=True)))
-        if i == 0:
-            print("  ".join("-" * w for w in widths))
+    print_table(("measure", "required", "seconds", "anchor / analyze"),
+                [(a, b, f"{c:,.2f}", d) for a, b, c, d in table])
 
 
 if __name__ == "__main__":

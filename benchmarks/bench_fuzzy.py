@@ -21,6 +21,7 @@ import warnings
 from collections.abc import Callable
 
 import numpy as np
+from _table import print_table  # the script's own folder is on sys.path
 
 from fuzzynav.fuzzy.engine import Engine
 from fuzzynav.fuzzy.membership import Trapezoid, Triangle
@@ -221,13 +222,8 @@ def main() -> None:
 
 
 def _print(table: list[_Row]) -> None:
-    head = ("measure", "required", "fuzzynav", "scikit-fuzzy", "ratio")
-    rows = [head] + [(a, b, f"{c:,.1f}", f"{d:,.1f}", e) for a, b, c, d, e in table]
-    widths = [max(len(r[k]) for r in rows) for k in range(5)]
-    for i, r in enumerate(rows):
-        print("  ".join(cell.ljust(w) for cell, w in zip(r, widths, strict=True)))
-        if i == 0:
-            print("  ".join("-" * w for w in widths))
+    print_table(("measure", "required", "fuzzynav", "scikit-fuzzy", "ratio"),
+                [(a, b, f"{c:,.1f}", f"{d:,.1f}", e) for a, b, c, d, e in table])
 
 
 if __name__ == "__main__":

@@ -30,6 +30,7 @@ import time
 from collections.abc import Callable
 
 import numpy as np
+from _table import print_table  # the script's own folder is on sys.path
 
 from fuzzynav.robot.contacts import contact_tables
 from fuzzynav.robot.params import AssemblyKind, PlatformParams, SensorParams
@@ -166,10 +167,7 @@ def main() -> None:
         rows.append((f"{n_batch} platforms, {kind.value}", f"{ours / 1e6:.2f} M steps/s",
                      f"{loop / 1e6:.3f} M steps/s (Platform loop)", f"{ours / loop:.1f}x",
                      ">= 2 M/s: " + ("met" if ours >= 2e6 else "NOT met")))
-    header = ("benchmark", "fuzzynav", "anchor", "ratio", "requirement")
-    widths = [max(len(r[i]) for r in (*rows, header)) for i in range(5)]
-    for row in (header, tuple("-" * w for w in widths), *rows):
-        print("  ".join(cell.ljust(w) for cell, w in zip(row, widths, strict=True)))
+    print_table(("benchmark", "fuzzynav", "anchor", "ratio", "requirement"), rows)
 
 
 if __name__ == "__main__":
