@@ -145,10 +145,12 @@ class Points:
 
     def __call__(self, x: ArrayLike) -> FloatArray:
         xs = np.asarray(x, dtype=np.float64)
-        return np.asarray(np.interp(xs, self.xs, self.mus), dtype=np.float64)
+        # np.interp can round past both neighbours across a tiny, steep interval (a
+        # -1e-16 grade between points 1e-27 apart): clip back to the unit interval.
+        return np.clip(np.interp(xs, self.xs, self.mus), 0.0, 1.0)
 
     def scalar(self, x: float) -> float:
-        return float(np.interp(x, self.xs, self.mus))
+        return min(max(float(np.interp(x, self.xs, self.mus)), 0.0), 1.0)
 
     @property
     def support(self) -> tuple[float, float]:

@@ -101,3 +101,13 @@ def test_mu_is_in_the_unit_interval(mf: MembershipFunction, xs: list[float]) -> 
     values = mf(np.array(xs))
     assert np.all((values >= 0.0) & (values <= 1.0))
     assert all(0.0 <= mf.scalar(x) <= 1.0 for x in xs)
+
+
+def test_points_across_a_tiny_steep_interval_stay_in_the_unit_interval() -> None:
+    # Found by hypothesis: np.interp gives -1.1e-16 at x = 0 between these two points.
+    mf = Points(xs=(-1.0, -6.698394490846855e-28, 4.736605457757104e-159, 1.0),
+                mus=(0.0, 0.953125, 0.0, 0.0))
+    assert float(np.interp(0.0, mf.xs, mf.mus)) < 0.0  # what the clip is there for
+    assert mf(np.array([0.0]))[0] == 0.0
+    assert mf.scalar(0.0) == 0.0
+    assert mf(np.array([-6.698394490846855e-28]))[0] == 0.953125
