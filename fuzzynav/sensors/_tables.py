@@ -9,7 +9,8 @@ cross-product thresholds that decide a segment's arc orientation and its back-fa
 from the platform centre alone.
 
 Wall tables are cached on the chains they describe (weak keys: an entry goes with its
-world), so a scan does no per-world or per-fan set-up.
+world), so a scan does no per-world or per-fan set-up. Each table also holds its copy for
+the compiled kernel (`_ckernel`), None where that kernel was not built.
 """
 
 from __future__ import annotations
@@ -25,7 +26,12 @@ import numpy.typing as npt
 from fuzzynav._types import FloatArray, IntArray
 from fuzzynav.world._chains import Chains
 
-__all__ = ["ComplexArray", "FanTables", "WallTables", "fan_tables", "wall_tables"]
+try:
+    from fuzzynav.sensors import _ckernel as ckernel
+except ImportError:  # a source tree without its build step: the numpy kernel casts
+    ckernel = None  # type: ignore[assignment]
+
+__all__ = ["ComplexArray", "FanTables", "WallTables", "ckernel", "fan_tables", "wall_tables"]
 
 ComplexArray = npt.NDArray[np.complex128]
 
@@ -47,6 +53,7 @@ class FanTables:
     frame: ComplexArray    # (entries, 2): exp(-i heading), origin [m]
     ray_turn: ComplexArray   # (n_rays,): exp(-i heading), for the all-pairs test
     ray_origin: ComplexArray  # (n_rays,) [m]
+    native: ckernel.Fan | None = field(default=None, repr=False)
 
 
 @dataclass(frozen=True, eq=False)
@@ -67,6 +74,7 @@ class WallTables:
     arc_cw: IntArray
     n_segments: int          # N - 1 (walls and junctions)
     wall: FloatArray         # (N - 1, 1): 1 for a wall, 0 for a junction
+    native: ckernel.Walls | None = field(default=None, repr=False)
     # min_cos -> min_cos * length, filled by the kernel on first use of a critical angle
     graze: dict[float, FloatArray] = field(default_factory=dict, repr=False)
 
@@ -102,9 +110,14 @@ def fan_tables(per_bin: list[list[int]], origins: ComplexArray,
     # Lower bins come offset by n_bins, upper by 2 n_bins: the difference is in (0, 2 n).
     count_of = (diff - n_bins) % n_bins + 1
     pad = np.array([[n_bins - PAD_BINS], [2 * n_bins + PAD_BINS]])
-    return FanTables(n_bins, int(origins.size), n_bins / (2.0 * math.pi), pad,
-                     count_of.astype(np.intp), np.array(offsets, dtype=np.intp), rays_arr,
-                     frame, turn, np.ascontiguousarray(origins))
+    scale = n_bins / (2.0 * math.pi)
+    native = None if ckernel is None else ckernel.Fan(
+        n_bins, int(origins.size), rays_arr.size, scale, float(pad[0, 0]), float(pad[1, 0]),
+        np.array(offsets, dtype=np.int64), rays_arr.astype(np.int64),
+        count_of.astype(np.int64), frame)
+    return FanTables(n_bins, int(origins.size), scale, pad, count_of.astype(np.intp),
+                     np.array(offsets, dtype=np.intp), rays_arr, frame, turn,
+                     np.ascontiguousarray(origins), native)
 
 
 def _build_walls(chains: Chains) -> WallTables:
@@ -125,4 +138,6 @@ def _build_walls(chains: Chains) -> WallTables:
     arc_ccw = np.stack([k, n + last])
     arc_cw = np.stack([last, n + k])
     wall = np.isfinite(chains.back_limit).astype(np.float64)[:, None]
-    return WallTables(v, e, cross0, cull, np.abs(e), arc_ccw, arc_cw, n - 1, wall)
+    length = np.abs(e)
+    native = None if ckernel is None or n < 1 else ckernel.Walls(n, v, e, cross0, cull, length)
+    return WallTables(v, e, cross0, cull, length, arc_ccw, arc_cw, n - 1, wall, native=native)

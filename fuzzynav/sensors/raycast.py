@@ -25,7 +25,7 @@ import numpy.typing as npt
 
 from fuzzynav._types import ArrayLike, FloatArray
 from fuzzynav.errors import ParameterError
-from fuzzynav.sensors._kernel import cast_many, cast_one
+from fuzzynav.sensors._cast import cast_many, cast_one
 from fuzzynav.sensors._tables import FanTables, fan_tables, wall_tables
 from fuzzynav.world._chains import Chains
 

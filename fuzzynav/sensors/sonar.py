@@ -37,7 +37,7 @@ import numpy as np
 from fuzzynav._types import ArrayLike, FloatArray, IntArray
 from fuzzynav.errors import ParameterError
 from fuzzynav.geometry import check_pose
-from fuzzynav.sensors._kernel import cast_one
+from fuzzynav.sensors._cast import cast_one
 from fuzzynav.sensors._tables import wall_tables
 from fuzzynav.sensors.raycast import RayFan, cast_fan
 from fuzzynav.world.model import World

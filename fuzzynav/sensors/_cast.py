@@ -1,0 +1,41 @@
+"""The kernel that casts: the compiled one (`_ckernel`) where it was built, else numpy's.
+
+`_kernel` (numpy) is the reference; the compiled kernel runs the same algorithm in one call
+a pose, without numpy's per-call overhead (~40 calls a scan). Both give the first hit of
+every ray, +inf for none; they agree to rounding (tests/sensors/test_ckernel.py).
+"""
+
+from __future__ import annotations
+
+from typing import Final
+
+import numpy as np
+
+from fuzzynav._types import FloatArray
+from fuzzynav.sensors import _kernel
+from fuzzynav.sensors._tables import FanTables, WallTables, ckernel
+
+__all__ = ["KERNEL", "cast_many", "cast_one"]
+
+KERNEL: Final = "numpy" if ckernel is None else "c"  # which kernel casts: for reports
+
+
+def cast_one(ft: FanTables, wt: WallTables, x: float, y: float, psi: float, *,
+             min_cos: float) -> FloatArray:
+    """First-hit distance [m] of every ray of the fan from one pose; +inf: no echo."""
+    fan, walls = ft.native, wt.native
+    if fan is None or walls is None:
+        return _kernel.cast_one(ft, wt, x, y, psi, min_cos=min_cos)
+    out = np.empty(ft.n_rays)
+    ckernel.cast(fan, walls, x, y, psi, min_cos, out)
+    return out
+
+
+def cast_many(ft: FanTables, wt: WallTables, pose: FloatArray, *, min_cos: float,
+              out: FloatArray) -> None:
+    """`cast_one` for poses (P, 3) into ``out`` (P, n_rays), C-contiguous."""
+    fan, walls = ft.native, wt.native
+    if fan is None or walls is None or not out.flags.c_contiguous:
+        _kernel.cast_many(ft, wt, pose, min_cos=min_cos, out=out)
+        return
+    ckernel.cast_many(fan, walls, np.ascontiguousarray(pose, dtype=np.float64), min_cos, out)

@@ -1,0 +1,374 @@
+/* The compiled ray-casting kernel: the algorithm of _kernel.py in one call a pose.
+ *
+ * _kernel.py (numpy) is the reference; this file casts the same fan against the same
+ * wall tables with the same steps:
+ *
+ *   1. vertices into the platform frame (z = (v - c) * exp(-i psi)), their bearing bins;
+ *   2. per segment: back-face / junction culling and the arc orientation from
+ *      w = Im(e * conj(c)), hence a contiguous range of candidate entries of the fan;
+ *   3. each candidate (segment, ray) pair intersected in closed form in the ray's frame,
+ *      each ray keeping its nearest hit (and, with specular loss, whether that hit is
+ *      grazing).
+ *
+ * Arithmetic is plain IEEE double, written out (no complex type) and compiled without
+ * contraction to FMA (-ffp-contract=off): a pose gives the same bits on every machine.
+ * numpy may fuse multiply-adds where the CPU has them, so the two kernels agree to
+ * rounding (~1e-15 m), not bit for bit.
+ *
+ * Tables are copied into the objects at construction, so a cast touches no Python
+ * object but its output buffer. Every index read from a table is checked when the
+ * table is built; bins computed at cast time are clamped, so no input reads out of
+ * bounds.
+ */
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#include <math.h>
+#include <stdint.h>
+#include <string.h>
+
+#define CROSS_TOL 1e-12 /* [m^2] a ray through a vertex hits it despite rounding */
+#define TILES 3         /* bins offset into [0.5, 2.5) * n_bins, as in _tables.py */
+
+/* ------------------------------------------------------------------ Fan */
+
+typedef struct {
+    PyObject_HEAD
+    Py_ssize_t n_bins, n_rays, n_entries;
+    double scale;          /* [bins/rad] */
+    double pad_lo, pad_hi; /* offsets of the lower and upper padded bin */
+    int64_t *offsets;      /* (TILES * n_bins + 1) */
+    int64_t *rays;         /* (n_entries) */
+    int64_t *count_of;     /* (2 * n_bins) */
+    double *frame;         /* (n_entries, 4): Re, Im of exp(-i heading); origin x, y */
+} FanObject;
+
+static void fan_dealloc(FanObject *self) {
+    PyMem_Free(self->offsets);
+    PyMem_Free(self->rays);
+    PyMem_Free(self->count_of);
+    PyMem_Free(self->frame);
+    Py_TYPE(self)->tp_free((PyObject *)self);
+}
+
+/* Copy a contiguous buffer of `count` items of `itemsize` bytes, or set an error. */
+static void *copy_buffer(PyObject *obj, Py_ssize_t count, Py_ssize_t itemsize,
+                         const char *name) {
+    Py_buffer view;
+    if (PyObject_GetBuffer(obj, &view, PyBUF_C_CONTIGUOUS) < 0) return NULL;
+    void *out = NULL;
+    if (view.len != count * itemsize) {
+        PyErr_Format(PyExc_ValueError, "%s: expected %zd bytes, got %zd", name,
+                     count * itemsize, view.len);
+    } else {
+        out = PyMem_Malloc(count * itemsize > 0 ? (size_t)(count * itemsize) : 1);
+        if (out == NULL) PyErr_NoMemory();
+        else memcpy(out, view.buf, (size_t)(count * itemsize));
+    }
+    PyBuffer_Release(&view);
+    return out;
+}
+
+static int fan_check(FanObject *f) {
+    Py_ssize_t n_off = TILES * f->n_bins + 1;
+    if (f->offsets[0] != 0 || f->offsets[n_off - 1] != f->n_entries) goto bad;
+    for (Py_ssize_t i = 1; i < n_off; i++)
+        if (f->offsets[i] < f->offsets[i - 1]) goto bad;
+    for (Py_ssize_t j = 0; j < f->n_entries; j++)
+        if (f->rays[j] < 0 || f->rays[j] >= f->n_rays) goto bad;
+    for (Py_ssize_t d = 0; d < 2 * f->n_bins; d++)
+        if (f->count_of[d] < 1 || f->count_of[d] > f->n_bins) goto bad;
+    return 0;
+bad:
+    PyErr_SetString(PyExc_ValueError, "Fan: inconsistent tables");
+    return -1;
+}
+
+/* Fan(n_bins, n_rays, scale, pad_lo, pad_hi, offsets, rays, count_of, frame) */
+static PyObject *fan_new(PyTypeObject *type, PyObject *args, PyObject *kwds) {
+    Py_ssize_t n_bins, n_rays, n_entries;
+    double scale, pad_lo, pad_hi;
+    PyObject *offsets, *rays, *count_of, *frame;
+    if (kwds != NULL && PyDict_GET_SIZE(kwds) > 0) {
+        PyErr_SetString(PyExc_TypeError, "Fan takes positional arguments only");
+        return NULL;
+    }
+    if (!PyArg_ParseTuple(args, "nnndddOOOO", &n_bins, &n_rays, &n_entries, &scale,
+                          &pad_lo, &pad_hi, &offsets, &rays, &count_of, &frame))
+        return NULL;
+    if (n_bins < 1 || n_rays < 1 || n_entries < 0) {
+        PyErr_SetString(PyExc_ValueError, "Fan: expected n_bins, n_rays >= 1");
+        return NULL;
+    }
+    FanObject *self = (FanObject *)type->tp_alloc(type, 0);
+    if (self == NULL) return NULL;
+    self->n_bins = n_bins;
+    self->n_rays = n_rays;
+    self->n_entries = n_entries;
+    self->scale = scale;
+    self->pad_lo = pad_lo;
+    self->pad_hi = pad_hi;
+    self->offsets = copy_buffer(offsets, TILES * n_bins + 1, 8, "offsets");
+    self->rays = self->offsets ? copy_buffer(rays, n_entries, 8, "rays") : NULL;
+    self->count_of = self->rays ? copy_buffer(count_of, 2 * n_bins, 8, "count_of") : NULL;
+    self->frame = self->count_of ? copy_buffer(frame, 4 * n_entries, 8, "frame") : NULL;
+    if (self->frame == NULL || fan_check(self) < 0) {
+        Py_DECREF(self);
+        return NULL;
+    }
+    return (PyObject *)self;
+}
+
+static PyTypeObject FanType = {
+    PyVarObject_HEAD_INIT(NULL, 0)
+    .tp_name = "fuzzynav.sensors._ckernel.Fan",
+    .tp_doc = PyDoc_STR("A ray fan's lookup tables (see _tables.FanTables)."),
+    .tp_basicsize = sizeof(FanObject),
+    .tp_flags = Py_TPFLAGS_DEFAULT,
+    .tp_new = fan_new,
+    .tp_dealloc = (destructor)fan_dealloc,
+};
+
+/* ------------------------------------------------------------------ Walls */
+
+typedef struct {
+    PyObject_HEAD
+    Py_ssize_t n;    /* vertices; segment k joins k to k + 1; the last is padding */
+    double *vertex;  /* (n, 2) world frame [m] */
+    double *edge;    /* (n, 2) world frame [m] */
+    double *cross0;  /* (n) */
+    double *cull;    /* (n) */
+    double *length;  /* (n) [m] */
+    double *z;       /* scratch (n, 2): vertices in the platform frame */
+    int64_t *lo, *hi; /* scratch (n): lower and upper padded bins */
+} WallsObject;
+
+static void walls_dealloc(WallsObject *self) {
+    PyMem_Free(self->vertex);
+    PyMem_Free(self->edge);
+    PyMem_Free(self->cross0);
+    PyMem_Free(self->cull);
+    PyMem_Free(self->length);
+    PyMem_Free(self->z);
+    PyMem_Free(self->lo);
+    PyMem_Free(self->hi);
+    Py_TYPE(self)->tp_free((PyObject *)self);
+}
+
+/* Walls(n, vertices, edges, cross0, cull, length) */
+static PyObject *walls_new(PyTypeObject *type, PyObject *args, PyObject *kwds) {
+    Py_ssize_t n;
+    PyObject *vertices, *edges, *cross0, *cull, *length;
+    if (kwds != NULL && PyDict_GET_SIZE(kwds) > 0) {
+        PyErr_SetString(PyExc_TypeError, "Walls takes positional arguments only");
+        return NULL;
+    }
+    if (!PyArg_ParseTuple(args, "nOOOOO", &n, &vertices, &edges, &cross0, &cull, &length))
+        return NULL;
+    if (n < 1) {
+        PyErr_SetString(PyExc_ValueError, "Walls: expected n >= 1");
+        return NULL;
+    }
+    WallsObject *self = (WallsObject *)type->tp_alloc(type, 0);
+    if (self == NULL) return NULL;
+    self->n = n;
+    self->vertex = copy_buffer(vertices, 2 * n, 8, "vertices");
+    self->edge = self->vertex ? copy_buffer(edges, 2 * n, 8, "edges") : NULL;
+    self->cross0 = self->edge ? copy_buffer(cross0, n, 8, "cross0") : NULL;
+    self->cull = self->cross0 ? copy_buffer(cull, n, 8, "cull") : NULL;
+    self->length = self->cull ? copy_buffer(length, n, 8, "length") : NULL;
+    if (self->length == NULL) {
+        Py_DECREF(self);
+        return NULL;
+    }
+    self->z = PyMem_Malloc((size_t)(2 * n) * sizeof(double));
+    self->lo = PyMem_Malloc((size_t)n * sizeof(int64_t));
+    self->hi = PyMem_Malloc((size_t)n * sizeof(int64_t));
+    if (self->z == NULL || self->lo == NULL || self->hi == NULL) {
+        Py_DECREF(self);
+        return PyErr_NoMemory();
+    }
+    return (PyObject *)self;
+}
+
+static PyTypeObject WallsType = {
+    PyVarObject_HEAD_INIT(NULL, 0)
+    .tp_name = "fuzzynav.sensors._ckernel.Walls",
+    .tp_doc = PyDoc_STR("A chain of wall segments (see _tables.WallTables)."),
+    .tp_basicsize = sizeof(WallsObject),
+    .tp_flags = Py_TPFLAGS_DEFAULT,
+    .tp_new = walls_new,
+    .tp_dealloc = (destructor)walls_dealloc,
+};
+
+/* ------------------------------------------------------------------ the cast */
+
+/* Vertices into the platform frame and their padded bearing bins. */
+static void frame_vertices(const FanObject *f, WallsObject *w, double x, double y,
+                           double rc, double rs) {
+    const Py_ssize_t nb = f->n_bins;
+    for (Py_ssize_t k = 0; k < w->n; k++) {
+        const double dx = w->vertex[2 * k] - x, dy = w->vertex[2 * k + 1] - y;
+        const double zx = dx * rc - dy * rs, zy = dx * rs + dy * rc;
+        w->z[2 * k] = zx;
+        w->z[2 * k + 1] = zy;
+        const double u = atan2(zy, zx) * f->scale; /* [bins] in [-nb/2, nb/2] */
+        if (u >= -(double)nb && u <= (double)nb) {
+            /* truncation is floor here: the padded values are > 0 */
+            w->lo[k] = (int64_t)(u + f->pad_lo);
+            w->hi[k] = (int64_t)(u + f->pad_hi);
+        } else { /* not a number: every bin (never for a finite pose) */
+            w->lo[k] = nb;
+            w->hi[k] = 2 * nb - 1;
+        }
+    }
+}
+
+/* Nearest hits of one pose into best[n_rays] (and echo[n_rays] when min_cos > 0). */
+static void cast_pose(const FanObject *f, WallsObject *w, double x, double y, double psi,
+                      double min_cos, double *best, double *echo) {
+    const double rc = cos(psi), rs = -sin(psi); /* exp(-i psi) */
+    for (Py_ssize_t r = 0; r < f->n_rays; r++) best[r] = INFINITY;
+    if (echo != NULL)
+        for (Py_ssize_t r = 0; r < f->n_rays; r++) echo[r] = INFINITY;
+    frame_vertices(f, w, x, y, rc, rs);
+    const Py_ssize_t nb = f->n_bins, last_bin = TILES * nb;
+    for (Py_ssize_t k = 0; k + 1 < w->n; k++) {
+        /* w = Im(e * conj(c)): culling and orientation from the centre alone */
+        const double ex = w->edge[2 * k], ey = w->edge[2 * k + 1];
+        const double wk = ex * -y + ey * x;
+        if (!(wk < w->cull[k])) continue; /* back face or junction */
+        const int ccw = wk < w->cross0[k];
+        const int64_t first = ccw ? w->lo[k] : w->lo[k + 1];
+        const int64_t upper = ccw ? w->hi[k + 1] : w->hi[k];
+        const int64_t d = upper - first;
+        int64_t stop = first + (d >= 0 && d < 2 * nb ? f->count_of[d] : nb);
+        if (first < 0 || first >= last_bin) continue; /* never: bins lie in [nb/2-1, 1.5nb] */
+        if (stop > last_bin) stop = last_bin;
+        const double ax0 = w->z[2 * k], ay0 = w->z[2 * k + 1];
+        const double bx0 = w->z[2 * k + 2] - ax0, by0 = w->z[2 * k + 3] - ay0;
+        const double graze = min_cos * w->length[k];
+        for (int64_t j = f->offsets[first]; j < f->offsets[stop]; j++) {
+            const double *fr = f->frame + 4 * j; /* turn (Re, Im), origin (x, y) */
+            const double px = ax0 - fr[2], py = ay0 - fr[3];
+            const double ar = px * fr[0] - py * fr[1], ai = px * fr[1] + py * fr[0];
+            const double br = bx0 * fr[0] - by0 * fr[1], bi = bx0 * fr[1] + by0 * fr[0];
+            double t = ai * br;
+            t /= bi;
+            t = ar - t; /* where the segment crosses the ray's line (nan if collinear) */
+            const double crosses = (ai + bi) * ai; /* <= 0: ends on both sides */
+            if (!(t >= 0.0 && crosses <= CROSS_TOL)) continue;
+            const int64_t ray = f->rays[j];
+            if (t < best[ray]) best[ray] = t;
+            if (echo != NULL && !(fabs(bi) < graze) && t < echo[ray]) echo[ray] = t;
+        }
+    }
+    if (echo != NULL) /* a ray echoes only if its nearest surface is not grazed */
+        for (Py_ssize_t r = 0; r < f->n_rays; r++)
+            best[r] = echo[r] == best[r] ? best[r] : INFINITY;
+}
+
+static int get_out(PyObject *obj, Py_buffer *view, Py_ssize_t count) {
+    if (PyObject_GetBuffer(obj, view, PyBUF_C_CONTIGUOUS | PyBUF_WRITABLE) < 0) return -1;
+    if (view->len != count * (Py_ssize_t)sizeof(double)) {
+        PyErr_Format(PyExc_ValueError, "out: expected %zd float64 values", count);
+        PyBuffer_Release(view);
+        return -1;
+    }
+    return 0;
+}
+
+static int check_args(PyObject *const *args, Py_ssize_t nargs, Py_ssize_t want) {
+    if (nargs != want) {
+        PyErr_Format(PyExc_TypeError, "expected %zd arguments, got %zd", want, nargs);
+        return -1;
+    }
+    if (!PyObject_TypeCheck(args[0], &FanType) || !PyObject_TypeCheck(args[1], &WallsType)) {
+        PyErr_SetString(PyExc_TypeError, "expected a Fan and a Walls");
+        return -1;
+    }
+    return 0;
+}
+
+/* cast(fan, walls, x, y, psi, min_cos, out): first hits of one pose into out (n_rays) */
+static PyObject *py_cast(PyObject *mod, PyObject *const *args, Py_ssize_t nargs) {
+    (void)mod;
+    if (check_args(args, nargs, 7) < 0) return NULL;
+    FanObject *f = (FanObject *)args[0];
+    WallsObject *w = (WallsObject *)args[1];
+    double v[4];
+    for (int i = 0; i < 4; i++) {
+        v[i] = PyFloat_AsDouble(args[2 + i]);
+        if (v[i] == -1.0 && PyErr_Occurred()) return NULL;
+    }
+    Py_buffer out;
+    if (get_out(args[6], &out, f->n_rays) < 0) return NULL;
+    double *echo = NULL;
+    if (v[3] > 0.0 && (echo = PyMem_Malloc((size_t)f->n_rays * sizeof(double))) == NULL) {
+        PyBuffer_Release(&out);
+        return PyErr_NoMemory();
+    }
+    cast_pose(f, w, v[0], v[1], v[2], v[3], (double *)out.buf, echo);
+    PyMem_Free(echo);
+    PyBuffer_Release(&out);
+    Py_RETURN_NONE;
+}
+
+/* cast_many(fan, walls, poses (P, 3), min_cos, out (P, n_rays)) */
+static PyObject *py_cast_many(PyObject *mod, PyObject *const *args, Py_ssize_t nargs) {
+    (void)mod;
+    if (check_args(args, nargs, 5) < 0) return NULL;
+    FanObject *f = (FanObject *)args[0];
+    WallsObject *w = (WallsObject *)args[1];
+    const double min_cos = PyFloat_AsDouble(args[3]);
+    if (min_cos == -1.0 && PyErr_Occurred()) return NULL;
+    Py_buffer poses, out;
+    if (PyObject_GetBuffer(args[2], &poses, PyBUF_C_CONTIGUOUS) < 0) return NULL;
+    const Py_ssize_t n_poses = poses.len / (Py_ssize_t)(3 * sizeof(double));
+    if (poses.len != n_poses * (Py_ssize_t)(3 * sizeof(double)) ||
+        get_out(args[4], &out, n_poses * f->n_rays) < 0) {
+        if (!PyErr_Occurred()) PyErr_SetString(PyExc_ValueError, "poses: expected (P, 3)");
+        PyBuffer_Release(&poses);
+        return NULL;
+    }
+    double *echo = PyMem_Malloc((size_t)f->n_rays * sizeof(double));
+    if (echo == NULL) {
+        PyBuffer_Release(&poses);
+        PyBuffer_Release(&out);
+        return PyErr_NoMemory();
+    }
+    const double *p = poses.buf;
+    double *o = out.buf;
+    for (Py_ssize_t i = 0; i < n_poses; i++)
+        cast_pose(f, w, p[3 * i], p[3 * i + 1], p[3 * i + 2], min_cos, o + i * f->n_rays,
+                  min_cos > 0.0 ? echo : NULL);
+    PyMem_Free(echo);
+    PyBuffer_Release(&poses);
+    PyBuffer_Release(&out);
+    Py_RETURN_NONE;
+}
+
+static PyMethodDef methods[] = {
+    {"cast", (PyCFunction)(void (*)(void))py_cast, METH_FASTCALL,
+     PyDoc_STR("cast(fan, walls, x, y, psi, min_cos, out): first hits of one pose.")},
+    {"cast_many", (PyCFunction)(void (*)(void))py_cast_many, METH_FASTCALL,
+     PyDoc_STR("cast_many(fan, walls, poses, min_cos, out): first hits of poses (P, 3).")},
+    {NULL, NULL, 0, NULL},
+};
+
+static struct PyModuleDef module = {
+    PyModuleDef_HEAD_INIT, "_ckernel",
+    PyDoc_STR("The compiled ray-casting kernel (reference: fuzzynav.sensors._kernel)."), -1,
+    methods,
+};
+
+PyMODINIT_FUNC PyInit__ckernel(void) {
+    if (PyType_Ready(&FanType) < 0 || PyType_Ready(&WallsType) < 0) return NULL;
+    PyObject *m = PyModule_Create(&module);
+    if (m == NULL) return NULL;
+    if (PyModule_AddObjectRef(m, "Fan", (PyObject *)&FanType) < 0 ||
+        PyModule_AddObjectRef(m, "Walls", (PyObject *)&WallsType) < 0) {
+        Py_DECREF(m);
+        return NULL;
+    }
+    return m;
+}

@@ -1,0 +1,20 @@
+"""Build step for the compiled ray-casting kernel; everything else is in pyproject.toml."""
+
+from setuptools import Extension, setup
+from setuptools.command.build_ext import build_ext
+
+
+class BuildExt(build_ext):
+    """Plain IEEE arithmetic: no contraction to fused multiply-adds, no fast-math."""
+
+    def build_extensions(self) -> None:
+        if self.compiler.compiler_type == "unix":
+            for ext in self.extensions:
+                ext.extra_compile_args = ["-O2", "-ffp-contract=off", "-std=c11"]
+        super().build_extensions()
+
+
+setup(
+    ext_modules=[Extension("fuzzynav.sensors._ckernel", ["fuzzynav/sensors/_ckernel.c"])],
+    cmdclass={"build_ext": BuildExt},
+)

@@ -1,0 +1,160 @@
+"""The compiled kernel (`_ckernel`) against its numpy reference (`_kernel`), and its guards.
+
+Both kernels run one algorithm; numpy may fuse multiply-adds where the CPU has them and the
+compiled kernel never does, so they agree to rounding, not bit for bit. Exactness against
+shapely is tests/sensors/test_exactness.py's (scans go through the compiled kernel).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import shapely
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from fuzzynav.sensors import _cast, _ckernel, _kernel
+from fuzzynav.sensors._tables import WallTables, wall_tables
+from fuzzynav.sensors.raycast import RayFan
+from fuzzynav.sensors.sonar import SonarRing
+from fuzzynav.world.model import World
+
+RINGS = {
+    "default": SonarRing(noise=0.0),
+    "ideal": SonarRing.ideal(),
+    "wide, 3 rays, no specular": SonarRing(noise=0.0, specular=False, rays_per_beam=3,
+                                           beam_width_deg=50.0),
+    "grazing at 30 deg": SonarRing(noise=0.0, critical_angle_deg=30.0),
+}
+
+
+def _world(seed: int, n: int) -> World:
+    rng = np.random.default_rng(seed)
+    shapes = []
+    for _ in range(n):
+        c = rng.uniform(0.5, 13.5, 2)
+        if rng.random() < 0.4:
+            shapes.append(shapely.Point(c).buffer(rng.uniform(0.1, 1.2), quad_segs=3))
+        else:  # thin walls and concave shapes meet rays at every angle
+            pts = c + rng.uniform(-1.5, 1.5, size=(int(rng.integers(3, 8)), 2))
+            shapes.append(shapely.Polygon(pts).buffer(0.05))
+    shapes = [s for s in shapes if s.is_valid and not s.is_empty]
+    return World("random", (0, 0, 14, 11), shapely.union_all(shapes) if shapes
+                 else shapely.Polygon())
+
+
+def _poses(world: World, rng: np.random.Generator, n: int) -> np.ndarray:
+    out: list[tuple[float, float, float]] = []
+    for _ in range(200 * n):
+        x, y = rng.uniform(0.35, 13.65), rng.uniform(0.35, 10.65)
+        if world.clearance(x, y) > 0.31:
+            out.append((x, y, rng.uniform(-7.0, 7.0)))  # headings beyond +-2 pi too
+            if len(out) == n:
+                break
+    return np.array(out).reshape(-1, 3)
+
+
+def _walls(world: World, ring: SonarRing) -> WallTables:
+    return wall_tables(world.scene(ring._reach_m, ring.ring_radius_m).chains_at(0.0, 0.0))
+
+
+def _agree(got: np.ndarray, want: np.ndarray) -> None:
+    assert np.array_equal(np.isinf(got), np.isinf(want))
+    finite = np.isfinite(want)
+    assert np.abs(got[finite] - want[finite]).max(initial=0.0) <= 1e-12
+
+
+def test_the_compiled_kernel_is_built_and_in_use() -> None:
+    # pip install builds it (setup.py); without it every scan would fall back to numpy.
+    assert _cast.KERNEL == "c"
+    ring = SonarRing()
+    assert isinstance(ring.fan.tables.native, _ckernel.Fan)
+    assert isinstance(_walls(World("room", (0, 0, 3, 3)), ring).native, _ckernel.Walls)
+
+
+@settings(deadline=None, max_examples=30)
+@given(seed=st.integers(0, 2**32 - 1), n=st.integers(0, 16),
+       ring_name=st.sampled_from(sorted(RINGS)))
+def test_compiled_and_numpy_kernels_agree(seed: int, n: int, ring_name: str) -> None:
+    ring = RINGS[ring_name]
+    world = _world(seed, n)
+    walls = _walls(world, ring)
+    hits = 0
+    poses = _poses(world, np.random.default_rng(seed), 5)
+    for pose in poses:
+        for fan in (ring.fan, *ring._group_fans):
+            x, y, psi = pose.tolist()
+            want = _kernel.cast_one(fan.tables, walls, x, y, psi, min_cos=ring._min_cos)
+            got = _cast.cast_one(fan.tables, walls, x, y, psi, min_cos=ring._min_cos)
+            _agree(got, want)
+            hits += int(np.isfinite(got).sum())
+    assert hits > 0 or poses.size == 0  # the room's walls are always there to be hit
+
+
+@pytest.mark.parametrize("ring_name", sorted(RINGS))
+def test_a_compiled_batch_is_its_poses_cast_one_by_one_bit_for_bit(ring_name: str) -> None:
+    ring = RINGS[ring_name]
+    world = _world(7, 12)
+    walls = _walls(world, ring)
+    poses = _poses(world, np.random.default_rng(1), 40)
+    batch = np.empty((poses.shape[0], ring.fan.n_rays))
+    _cast.cast_many(ring.fan.tables, walls, poses, min_cos=ring._min_cos, out=batch)
+    for pose, row in zip(poses, batch, strict=True):
+        one = _cast.cast_one(ring.fan.tables, walls, *pose.tolist(), min_cos=ring._min_cos)
+        assert one.tobytes() == row.tobytes()
+    reference = np.empty_like(batch)
+    _kernel.cast_many(ring.fan.tables, walls, poses, min_cos=ring._min_cos, out=reference)
+    _agree(batch, reference)
+
+
+def test_specular_loss_removes_only_grazing_first_hits() -> None:
+    # A wall y = 3 seen from (1, 1): the ray at heading h meets it at incidence 90 - h deg.
+    world = World("room", (0, 0, 40, 3))
+    fan = RayFan(np.zeros(3, dtype=complex), np.radians([90.0, 45.0, 20.0]))
+    walls = wall_tables(world.scene(50.0, 0.0).chains_at(1.0, 1.0))
+    clean = _cast.cast_one(fan.tables, walls, 1.0, 1.0, 0.0, min_cos=0.0)
+    expected = 2.0 / np.sin(np.radians([90.0, 45.0, 20.0]))
+    assert np.abs(clean - expected).max() <= 1e-12
+    lossy = _cast.cast_one(fan.tables, walls, 1.0, 1.0, 0.0,
+                           min_cos=math.cos(math.radians(60.0)))
+    assert lossy[:2].tolist() == clean[:2].tolist() and math.isinf(lossy[2])
+
+
+def test_the_compiled_kernel_refuses_inconsistent_tables_and_buffers() -> None:
+    fan = SonarRing.ideal().fan.tables
+    offsets = np.zeros(3 * fan.n_bins + 1, dtype=np.int64)
+    offsets[-1] = fan.rays.size  # not the fan's: every entry in the last bin, others empty
+    bad_rays = fan.rays.astype(np.int64) + fan.n_rays  # ray numbers out of range
+    args = (fan.n_bins, fan.n_rays, fan.rays.size, fan.scale, 0.0, 0.0)
+    with pytest.raises(ValueError, match="inconsistent tables"):
+        _ckernel.Fan(*args, offsets, bad_rays, fan.count_of.astype(np.int64), fan.frame)
+    with pytest.raises(ValueError, match="offsets: expected"):
+        _ckernel.Fan(*args, offsets[:-1], fan.rays.astype(np.int64),
+                     fan.count_of.astype(np.int64), fan.frame)
+    walls = _walls(World("room", (0, 0, 3, 3)), SonarRing.ideal()).native
+    assert walls is not None and fan.native is not None
+    with pytest.raises(ValueError, match="out: expected 24 float64"):
+        _ckernel.cast(fan.native, walls, 1.5, 1.5, 0.0, 0.0, np.empty(23))
+    with pytest.raises(TypeError, match="a Fan and a Walls"):
+        _ckernel.cast(walls, fan.native, 1.5, 1.5, 0.0, 0.0, np.empty(24))
+    with pytest.raises(TypeError, match="expected 7 arguments"):
+        _ckernel.cast(fan.native, walls, 1.5, 1.5, 0.0, np.empty(24))
+    frozen = np.empty(24)
+    frozen.setflags(write=False)
+    with pytest.raises((BufferError, ValueError, TypeError)):
+        _ckernel.cast(fan.native, walls, 1.5, 1.5, 0.0, 0.0, frozen)
+    with pytest.raises(ValueError, match=r"poses: expected \(P, 3\)"):
+        _ckernel.cast_many(fan.native, walls, np.zeros(5), 0.0, np.empty(24))
+
+
+def test_a_pose_far_outside_the_world_sees_nothing_and_raises_nothing() -> None:
+    ring = SonarRing.ideal()
+    walls = _walls(World("room", (0, 0, 3, 3)), ring)
+    far = _cast.cast_one(ring.fan.tables, walls, 1e6, -1e6, 0.3, min_cos=0.0)
+    near_wall = _cast.cast_one(ring.fan.tables, walls, 1.5, 1.5, 0.3, min_cos=0.0)
+    assert np.all(np.isfinite(near_wall))
+    # From far away the room's walls lie beyond every ray that misses them, and those that
+    # hit agree with numpy: no reading out of the kernel's bins.
+    _agree(far, _kernel.cast_one(ring.fan.tables, walls, 1e6, -1e6, 0.3, min_cos=0.0))
