@@ -38,6 +38,7 @@ from fuzzynav.robot.kinematics import kinematic_matrix
 from fuzzynav.robot.params import PlatformParams
 from fuzzynav.robot.platform import Platform
 from fuzzynav.rulebase import load_rulebase, rulebase_from_dict
+from fuzzynav.sensors.raycast import cast_segments
 from fuzzynav.sensors.sonar import SonarRing
 from fuzzynav.sim.navigation import RunConfig, run_navigation
 from fuzzynav.sim.shipped import shipped_rulebase
@@ -89,8 +90,21 @@ def _parts(world: World, engine: Engine, repeats: int) -> dict[str, float]:
     }
 
 
+def _textbook_scan(world: World, ring: SonarRing, pose: np.ndarray,
+                   rng: np.random.Generator) -> np.ndarray:
+    """24 readings the plain-numpy way: every ray against every edge, nearest per cone."""
+    axis = pose[2] + ring.angles_rad
+    heading = (axis[:, None] + ring.ray_offsets_rad).reshape(-1)
+    ends = np.repeat(axis, ring.rays_per_beam)
+    origins = pose[:2] + ring.ring_radius_m * np.stack([np.cos(ends), np.sin(ends)], axis=1)
+    hits = cast_segments(origins, heading, world.edges).reshape(24, -1).min(axis=1)
+    noisy = hits * (1.0 + rng.uniform(-ring.noise, ring.noise, 24))
+    return np.clip(np.where(hits <= ring.max_range_m, noisy, ring.max_range_m),
+                   ring.min_range_m, ring.max_range_m)
+
+
 def _naive_rate(world: World, engine: Engine, steps: int) -> float:
-    """The textbook loop: full scan, inference and numpy kinematics every step."""
+    """The textbook loop: full plain-numpy scan, inference and numpy kinematics every step."""
     ring = SonarRing()
     rng = np.random.default_rng(0)
     p = PlatformParams()
@@ -106,7 +120,7 @@ def _naive_rate(world: World, engine: Engine, steps: int) -> float:
     rows: list[np.ndarray] = []
     t0 = time.perf_counter()
     for _ in range(steps):
-        readings = ring.scan(world, true, rng)
+        readings = _textbook_scan(world, ring, true, rng)
         nav.sense(range(24), readings.tolist())
         speed, theta, psidot = nav.act(0.0, *est)
         v = np.array([speed * math.cos(theta), speed * math.sin(theta), psidot])

@@ -9,7 +9,8 @@ Anchors, on the same 24 x 5 rays: naive shapely (one LineString a ray intersecte
 walls), shapely with an STRtree of the wall segments, and plain numpy over every edge.
 Targets (issue 4): A scan <= 60 us; B scan <= 3 x A; a batch >= 5,000,000 rays/s.
 Also timed: one firing group (`scan_group`, 4 transducers x 5 rays), the call the navigation
-loop makes every 62 ms of simulated time (issue 6 needs it well under 60 us).
+loop makes every 62 ms of simulated time (issue 6 needs it well under 60 us), and the cast
+alone (no reading model) by the compiled kernel and by its numpy reference.
 """
 
 from __future__ import annotations
@@ -24,6 +25,8 @@ from collections.abc import Callable
 import numpy as np
 import shapely
 
+from fuzzynav.sensors import _cast, _kernel
+from fuzzynav.sensors._tables import wall_tables
 from fuzzynav.sensors.raycast import cast_segments
 from fuzzynav.sensors.sonar import SonarRing
 from fuzzynav.world.model import World
@@ -103,6 +106,19 @@ def _numpy_all_edges(world: World, ring: SonarRing) -> Callable[[np.ndarray], ob
     return scan
 
 
+def _kernel_alone(module: object, world: World, ring: SonarRing
+                  ) -> Callable[[np.ndarray], object]:
+    """The cast of the whole fan from one pose by ``module`` (`_cast` or `_kernel`)."""
+    scene = world.scene(ring.ring_radius_m + ring.max_range_m, ring.ring_radius_m)
+    cast = module.cast_one  # type: ignore[attr-defined]
+
+    def scan(pose: np.ndarray) -> object:
+        x, y, psi = pose.tolist()
+        return cast(ring.fan.tables, wall_tables(scene.chains_at(x, y)), x, y, psi,
+                    min_cos=0.0)
+    return scan
+
+
 def _per_call_us(fn: Callable[[np.ndarray], object], poses: np.ndarray, repeats: int) -> float:
     """Median over repeats of the mean time per call over ``poses`` [us]."""
     fn(poses[0])  # warm: builds the world's scene on first use
@@ -128,7 +144,7 @@ def main() -> None:
     poses_b = _poses(world_b, 100 if quick else 300, seed=4)
     reps = 3 if quick else 7
     print(f"world A: {world_a.edges.shape[0]} edges; world B: {world_b.edges.shape[0]} "
-          f"edges; ring 24 x {ring.rays_per_beam} rays; one core")
+          f"edges; ring 24 x {ring.rays_per_beam} rays; one core; kernel: {_cast.KERNEL}")
     rows: list[tuple[str, float]] = []
     few = poses_a[: 20 if quick else 40]
     rows.append(("naive shapely, A", _per_call_us(_naive_shapely(world_a, ring), few, 1)))
@@ -148,6 +164,10 @@ def main() -> None:
                  _per_call_us(lambda p: plain.scan_group(world_a, p, 2), poses_a, reps)))
     group = _per_call_us(lambda p: rng_ring.scan_group(world_a, p, 2, gen), poses_a, reps)
     rows.append(("fuzzynav scan_group, A (default ring, rng)", group))
+    rows.append((f"cast alone, {_cast.KERNEL} kernel, A",
+                 _per_call_us(_kernel_alone(_cast, world_a, plain), poses_a, reps)))
+    rows.append(("cast alone, numpy reference kernel, A",
+                 _per_call_us(_kernel_alone(_kernel, world_a, plain), poses_a, reps)))
     anchor = rows[2][1]
     print(f"\n{'one call (24 x 5 rays; a group: 4 x 5)':44s} {'us':>10s} {'vs numpy':>9s}")
     for name, us in rows:

@@ -42,7 +42,20 @@ class FuzzyNavGroup(click.Group):
             raise UserError(exc) from exc
 
 
+def _print_version(ctx: click.Context, _param: click.Parameter, value: bool) -> None:
+    if not value or ctx.resilient_parsing:
+        return
+    from importlib.metadata import version
+
+    from fuzzynav.sensors._cast import KERNEL  # imported here: numpy and shapely come with it
+
+    caster = "compiled (C)" if KERNEL == "c" else "numpy (the C extension was not built)"
+    click.echo(f"fuzzynav {version('fuzzynav')}, ray caster: {caster}")
+    ctx.exit()
+
+
 @click.group(cls=FuzzyNavGroup, context_settings={"help_option_names": ["-h", "--help"]})
-@click.version_option(package_name="fuzzynav")
+@click.option("--version", is_flag=True, expose_value=False, is_eager=True,
+              callback=_print_version, help="Show the version and which ray caster runs.")
 def main() -> None:
     """Fuzzy-logic navigation for omnidirectional platforms (after Pin & Killough, 1994)."""
