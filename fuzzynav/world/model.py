@@ -82,6 +82,19 @@ class World:
         set_(self, "_scenes", {})
         set_(self, "_lock", threading.Lock())
 
+    def __getstate__(self) -> dict[str, Any]:
+        # The lock cannot be pickled and the scenes are caches: both are made anew.
+        return {k: v for k, v in self.__dict__.items() if k not in ("_scenes", "_lock")}
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        for key, value in state.items():
+            object.__setattr__(self, key, value)
+        shapely.prepare(self.free_space)  # preparation is not pickled
+        shapely.prepare(self.walls)
+        self.edges.setflags(write=False)
+        object.__setattr__(self, "_scenes", {})
+        object.__setattr__(self, "_lock", threading.Lock())
+
     @property
     def start_pose(self) -> FloatArray | None:
         """The start as a float64 array (x [m], y [m], psi [rad]), or None."""

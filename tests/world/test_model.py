@@ -3,13 +3,18 @@
 from __future__ import annotations
 
 import math
+import pickle
+from pathlib import Path
 
 import numpy as np
 import pytest
 import shapely
 
 from fuzzynav.errors import ParameterError
+from fuzzynav.world import load_world
 from fuzzynav.world.model import World
+
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def _room() -> World:
@@ -65,3 +70,22 @@ def test_scene_is_built_once_and_kept() -> None:
     world = _room()
     assert world.scene(11.0, 0.3) is world.scene(11.0, 0.3)
     assert not world.scene(11.0, 0.3).gridded
+
+
+def test_a_world_survives_pickling_for_worker_processes() -> None:
+    # Sweeps and Dask ship worlds to other processes: the copy must read the same bits.
+    from fuzzynav.sensors.sonar import SonarRing  # the reader the copy must satisfy
+
+    world = load_world(ROOT / "worlds" / "office.yaml")
+    ring = SonarRing()
+    pose = (*world.start[:2], 0.4) if world.start else (2.0, 2.0, 0.4)
+    before = ring.scan(world, pose)  # builds a scene first: caches must not travel
+    copy = pickle.loads(pickle.dumps(world))
+    assert copy is not world and copy.name == world.name and copy.goal == world.goal
+    assert copy.edges.tobytes() == world.edges.tobytes() and not copy.edges.flags.writeable
+    assert copy.free_space.equals_exact(world.free_space, 0.0)
+    assert shapely.is_prepared(copy.free_space) and shapely.is_prepared(copy.walls)
+    assert copy._scenes == {}
+    assert ring.scan(copy, pose).tobytes() == before.tobytes()
+    assert copy.collides(*pose[:2]) == world.collides(*pose[:2])
+    assert copy.clearance(pose[0], pose[1]) == world.clearance(pose[0], pose[1])
