@@ -9,7 +9,7 @@ import numpy as np
 from fuzzynav._types import ArrayLike, FloatArray, Pose
 from fuzzynav.errors import ParameterError
 
-__all__ = ["check_pose", "wrap_angle", "wrap_angle_scalar"]
+__all__ = ["check_pose", "pose_fields", "wrap_angle", "wrap_angle_scalar"]
 
 
 def wrap_angle(angle_rad: ArrayLike) -> FloatArray:
@@ -31,3 +31,12 @@ def check_pose(pose: ArrayLike, name: str = "pose") -> Pose:
     if not np.all(np.isfinite(p)):
         raise ParameterError(f"{name}: expected finite numbers, but got {p.tolist()}")
     return p
+
+
+def pose_fields(x_m: float, y_m: float, psi_rad: float | None = None) -> dict[str, float]:
+    """A pose (or a point, without ``psi_rad``) for a JSON file: named, units in the names,
+    the heading in degrees as everywhere at the file edges."""
+    out = {"x_m": float(x_m), "y_m": float(y_m)}
+    if psi_rad is not None:
+        out["psi_deg"] = math.degrees(float(psi_rad))
+    return out

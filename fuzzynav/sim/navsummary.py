@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 
 from fuzzynav._types import FloatArray
+from fuzzynav.geometry import pose_fields
 from fuzzynav.sim.loop import Outcome
 from fuzzynav.sim.navtrace import NavigationTrace
 from fuzzynav.world.model import World
@@ -48,10 +49,10 @@ def navigation_summary(trace: NavigationTrace, world: World, outcome: Outcome, *
         "heading_odometry_error_deg": math.degrees(float(epsi[-1] - psi[-1])),
         "goal_distance_m": None if goal is None else float(math.hypot(x[-1] - goal[0],
                                                                      y[-1] - goal[1])),
-        "start": [start[0], start[1], math.degrees(start[2])],
-        "goal": None if goal is None else [goal[0], goal[1]],
-        "final_true_pose": [float(x[-1]), float(y[-1]), math.degrees(float(psi[-1]))],
-        "final_estimated_pose": [float(ex[-1]), float(ey[-1]), math.degrees(float(epsi[-1]))],
+        "start": pose_fields(*start),
+        "goal": None if goal is None else pose_fields(*goal),
+        "final_true_pose": pose_fields(x[-1], y[-1], psi[-1]),
+        "final_estimated_pose": pose_fields(ex[-1], ey[-1], epsi[-1]),
         "sonar_firings": trace.firings.rows,
         "inferences": trace.inferences.rows,
         "inferences_with_default": int(np.sum(defaults)),

@@ -23,6 +23,7 @@ import numpy as np
 from fuzzynav._types import FloatArray
 from fuzzynav.control.follower import Follower
 from fuzzynav.control.paths import ViaPointPath, path_length
+from fuzzynav.geometry import pose_fields
 from fuzzynav.robot.params import (
     AssemblyKind,
     PlatformGeometry,
@@ -201,9 +202,7 @@ def tracking_summary(trace: TraceRecorder, via_points: FloatArray) -> dict[str, 
         "rotation_error_deg": math.degrees(rotation_err),
         "rotation_error_pct": 100.0 * abs(rotation_err) / total_turn if total_turn > 0 else None,
         "heading_odometry_error_deg": math.degrees(float(est_psi[-1] - psi[-1])),
-        "final_true_pose": [float(true_xy[-1, 0]), float(true_xy[-1, 1]),
-                            math.degrees(float(psi[-1]))],
-        "final_estimated_pose": [float(est_xy[-1, 0]), float(est_xy[-1, 1]),
-                                 math.degrees(float(est_psi[-1]))],
+        "final_true_pose": pose_fields(true_xy[-1, 0], true_xy[-1, 1], psi[-1]),
+        "final_estimated_pose": pose_fields(est_xy[-1, 0], est_xy[-1, 1], est_psi[-1]),
     }
 

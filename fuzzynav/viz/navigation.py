@@ -84,14 +84,13 @@ def _draw_run(ax: Axes, result: NavigationResult, world: World) -> None:
     ax.plot(col("est_x_m"), col("est_y_m"), "--", color="tab:purple", lw=1.0,
             label="dead-reckoned path")
     ax.plot(col("x_m"), col("y_m"), color="tab:blue", lw=1.5, label="true path")
-    sx, sy, _ = s["start"]
-    ax.plot(sx, sy, "o", color="tab:blue", ms=6, label="start")
+    ax.plot(s["start"]["x_m"], s["start"]["y_m"], "o", color="tab:blue", ms=6, label="start")
     if s["goal"] is not None:
-        gx, gy = s["goal"]
+        gx, gy = s["goal"]["x_m"], s["goal"]["y_m"]
         ax.add_patch(Circle((gx, gy), result.config.goal_radius_m, color="tab:green",
                             alpha=0.3, lw=0))
         ax.plot(gx, gy, "*", color="tab:green", ms=14, label="goal")
-    x, y, _ = s["final_true_pose"]
+    x, y = s["final_true_pose"]["x_m"], s["final_true_pose"]["y_m"]
     ax.add_patch(Circle((x, y), result.config.footprint_radius_m, fill=False, lw=1.5,
                         color=_COLOURS.get(s["outcome"], "0.3")))
     ax.legend(loc="upper right", fontsize=7)

@@ -42,7 +42,7 @@ def fake_run(world: Any, engine: Any, config: Any, *, seed: int) -> FakeResult:
         "outcome": "goal_reached" if draw < 0.7 else "time_limit",
         "time_s": round(config.duration_s * draw, 6),
         "min_clearance_m": draw + config.sonar.noise,
-        "final_true_pose": [draw, 2 * draw, 0.0],
+        "final_true_pose": {"x_m": draw, "y_m": 2 * draw, "psi_deg": 0.0},  # as pose_fields
         "seed": seed,                 # the same as the sweep's column: not repeated
         "world": world.name,          # differs from the sweep's label: kept as summary.world
         "mode": engine.mode.value,

@@ -52,8 +52,8 @@ def test_rows_columns_and_the_failing_run(tmp_path: Path) -> None:
     draws = np.array([np.random.default_rng(s).random() for s in good["seed"]])
     assert np.allclose(good["min_clearance_m"], draws + good["sonar.noise"])
     assert np.allclose(good["time_s"], np.round(7 * draws, 6))
-    first_pose = list(good["final_true_pose"].iloc[0])
-    assert first_pose == pytest.approx([draws[0], 2 * draws[0], 0.0])
+    first_pose = good["final_true_pose"].iloc[0]  # a struct column: a dict a row
+    assert first_pose == pytest.approx({"x_m": draws[0], "y_m": 2 * draws[0], "psi_deg": 0.0})
     assert (good["summary.world"] == "office").sum() == 8  # the world's own name, kept aside
     assert "summary.seed" not in df.columns                 # equal to the sweep's: dropped
     assert [s.done for s in states] == list(range(21))

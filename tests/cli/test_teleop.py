@@ -55,7 +55,8 @@ def test_driving_into_a_wall_collides(tmp_path: Path) -> None:
     assert r.exit_code == 0, r.stderr
     s = json.loads((tmp_path / "summary.json").read_text())
     assert s["outcome"] == "collision"
-    assert s["final_true_pose"][1] <= 0.45 < s["final_true_pose"][1] + 0.3 * 0.01 + 1e-9
+    y_m = s["final_true_pose"]["y_m"]
+    assert y_m <= 0.45 < y_m + 0.3 * 0.01 + 1e-9
 
 
 def test_a_bad_script_exits_1_with_its_line_and_a_missing_one_2(tmp_path: Path) -> None:

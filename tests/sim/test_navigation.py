@@ -195,9 +195,10 @@ def test_summary_fields_agree_with_independent_computations_on_the_trace() -> No
     gaps = shapely.distance(obstacles, shapely.points(xy)) - 0.45
     assert s["min_clearance_m"] == pytest.approx(float(gaps.min()), abs=1e-9)
     assert s["odometry_error_m"] == pytest.approx(math.dist(xy[-1], est[-1]), abs=1e-15)
-    assert s["final_true_pose"][:2] == list(xy[-1])
-    assert s["final_true_pose"][2] == pytest.approx(math.degrees(f["psi_rad"].iloc[-1]))
-    assert s["final_estimated_pose"][:2] == list(est[-1])
+    final, estimated = s["final_true_pose"], s["final_estimated_pose"]
+    assert [final["x_m"], final["y_m"]] == list(xy[-1])
+    assert final["psi_deg"] == pytest.approx(math.degrees(f["psi_rad"].iloc[-1]))
+    assert [estimated["x_m"], estimated["y_m"]] == list(est[-1])
     assert world.goal is not None
     assert s["goal_distance_m"] == pytest.approx(math.dist(xy[-1], world.goal))
     assert s["inferences"] == len(res.trace.inferences.data)
@@ -242,7 +243,7 @@ def test_bad_starts_and_missing_goals_are_refused() -> None:
         run_navigation(room(goal=None), AVOID, seed=0)
     res = run_navigation(room(goal=None), AVOID, RunConfig(goal=(3.0, 1.0), duration_s=30),
                          seed=0)
-    assert res.outcome is Outcome.GOAL_REACHED and res.summary["goal"] == [3.0, 1.0]
+    assert res.outcome is Outcome.GOAL_REACHED and res.summary["goal"] == {"x_m": 3.0, "y_m": 1.0}
 
 
 def test_parquet_in_row_groups_is_the_frame(tmp_path: Path) -> None:
