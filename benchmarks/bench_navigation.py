@@ -12,8 +12,11 @@ Rows (medians of repeats on one core, measured in this run):
   scan at the true pose (as a lidar simulator does), the rule base, numpy kinematics
   (``np.linalg.solve`` of eq. 13) and dead reckoning, a shapely collision test, a list of
   numpy rows as the record;
-- IR-SIM: ~1,500 steps/s with a 24-beam lidar, ~4,800 with no sensor: QUOTED from
-  issue 6, NOT measured here (IR-SIM is not installed and cannot be fetched);
+- IR-SIM 2.12 (``pip install -e '.[bench]'``), measured here, headless, on the office
+  (benchmarks/_irsim.py: same polygons, one ``omni_angular`` robot at 100 Hz, ``env.step``
+  and ``env.done`` timed, no rendering): with a 24-beam 10.7 m ``lidar2d`` and with no
+  sensor; the rows say "not installed" when ``irsim`` cannot be imported. Beside them the
+  figures quoted in issue 6 (~1,500 and ~4,800 steps/s), for reference;
 - memory: tracemalloc peak of a one-hour simulated run (360,000 steps; requirement
   <= 300 MB), trace included.
 """
@@ -31,6 +34,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
+from _irsim import irsim_steps_per_s  # the script's own folder is on sys.path
 
 from fuzzynav.control.navigator import Navigator
 from fuzzynav.fuzzy.engine import Engine
@@ -46,8 +50,8 @@ from fuzzynav.world import load_world
 from fuzzynav.world.model import World
 
 ROOT = Path(__file__).resolve().parents[1]
-IRSIM_LIDAR_STEPS_S = 1_500   # quoted from issue 6, not measured here
-IRSIM_BARE_STEPS_S = 4_800    # quoted from issue 6, not measured here
+IRSIM_LIDAR_STEPS_S = 1_500   # quoted from issue 6, for reference beside the measured rows
+IRSIM_BARE_STEPS_S = 4_800    # quoted from issue 6, for reference beside the measured rows
 
 
 def _median(fn: Callable[[], float], repeats: int) -> float:
@@ -169,6 +173,28 @@ def _memory_mb(duration_s: float) -> tuple[float, float, float, str]:
     return run_peak / 1e6, write_peak / 1e6, res.summary["steps"] / wall, res.outcome.value
 
 
+def _anchor_row(label: str, rate: float | None, ours: float, note: str = "") -> str:
+    """One row: label, steps/s and ours / anchor, or "not installed" when rate is None."""
+    if rate is None:
+        return f"  {label:44s} not installed (pip install -e '.[bench]'){note}"
+    return f"  {label:44s} {rate:10,.0f}   {ours / rate:8.1f}x{note}"
+
+
+def _print_anchors(ours: float, naive: float, irsim_steps: int, repeats: int) -> None:
+    """The anchors table: the naive loop and IR-SIM measured here, issue 6's quotes."""
+    lidar = irsim_steps_per_s(lidar=True, steps=irsim_steps, repeats=repeats)
+    bare = irsim_steps_per_s(lidar=False, steps=irsim_steps, repeats=repeats)
+    print(f"\n{'anchors (office)':44s}    steps/s   ours / anchor")
+    print(_anchor_row("naive loop, measured here", naive, ours))
+    print(_anchor_row("IR-SIM, 24-beam lidar, measured here", lidar, ours,
+                      f"  (issue quotes ~{IRSIM_LIDAR_STEPS_S:,d})" if lidar is None else ""))
+    print(_anchor_row("IR-SIM, no sensor, measured here", bare, ours,
+                      f"  (issue quotes ~{IRSIM_BARE_STEPS_S:,d})" if bare is None else ""))
+    print(_anchor_row("IR-SIM, 24-beam lidar, quoted from issue 6", IRSIM_LIDAR_STEPS_S, ours))
+    print(_anchor_row("IR-SIM, no sensor, quoted from issue 6", IRSIM_BARE_STEPS_S, ours))
+    print(f"  {'requirement':44s} {20_000:10,d}   {ours / 20_000:8.2f}x")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="fewer repeats, 5-minute memory run")
@@ -199,14 +225,7 @@ def main() -> None:
           f"  -> {1e6 / floor:,.0f} steps/s")
     naive = _median(lambda: _naive_rate(world, engine, 300 if args.quick else 1000), repeats)
     ours = rates["office"]
-    print("\nanchors (office)                              steps/s   ours / anchor")
-    print(f"  naive loop, measured here                  {naive:10,.0f}   {ours / naive:8.1f}x")
-    print(f"  IR-SIM, 24-beam lidar (QUOTED, not measured) {IRSIM_LIDAR_STEPS_S:8,d}   "
-          f"{ours / IRSIM_LIDAR_STEPS_S:8.1f}x")
-    print(f"  IR-SIM, no sensor (QUOTED, not measured)     {IRSIM_BARE_STEPS_S:8,d}   "
-          f"{ours / IRSIM_BARE_STEPS_S:8.1f}x")
-    print(f"  requirement                                  {20_000:8,d}   "
-          f"{ours / 20_000:8.2f}x")
+    _print_anchors(ours, naive, 1000 if args.quick else 2000, repeats)
     hours = 1 / 12 if args.quick else 1.0
     run_mb, write_mb, rate, outcome = _memory_mb(3600.0 * hours)
     print(f"\nmemory of a {60 * hours:.0f}-minute simulated run (tracemalloc peaks; "
