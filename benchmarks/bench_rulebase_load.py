@@ -5,6 +5,9 @@
 Issue 2 asks load and compile of a 250-rule base <= 50 ms. The anchor, measured in the
 same run, is the least any loader with this YAML library pays: ruamel.yaml's safe load
 of the same text into plain data (no positions, no checks). Medians of repeats, one core.
+Also timed, outside the requirement but paid once by whoever infers single rows: the first
+`infer` of a fresh board engine, which builds the centroid tables keyed by lane codes
+(batch-only use never builds them).
 """
 
 from __future__ import annotations
@@ -47,6 +50,18 @@ def rulebase_text(n_rules: int = 250) -> str:
     return "\n".join(lines) + "\n"
 
 
+def first_infer_s(rb: object, repeats: int) -> float:
+    """Median time of the first single-row `infer` of a freshly compiled board engine."""
+    row = {name: 1.3 for name in INPUTS}
+    times = []
+    for _ in range(repeats):
+        engine = rb.engine("board")  # type: ignore[attr-defined]
+        start = time.perf_counter()
+        engine.infer(row)
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
 def median_s(fn: Callable[[], object], repeats: int) -> float:
     fn()   # warm up imports and caches
     times = []
@@ -86,6 +101,7 @@ def main() -> None:
             ("compile (board engine)", median_s(lambda: rb.engine("board"), args.repeats)),
             ("load + compile, total", median_s(lambda: load_rulebase(path).engine("board"),
                                                args.repeats)),
+            ("first infer (its centroid tables)", first_infer_s(rb, args.repeats)),
         ]
     print(f"250-rule base, {len(text.splitlines())} lines; medians of {args.repeats}; "
           "requirement: load + compile <= 50 ms")

@@ -1,4 +1,5 @@
-"""The ray-casting kernel behind `cast_fan`: few, fused numpy operations per call.
+"""The numpy ray-casting kernel: the reference of the compiled one (`_ckernel.c`), and what
+`cast_fan` falls back to where that was not built. Few, fused numpy operations per call.
 
 One call handles P poses (P = 1 for a scan, a chunk for a batch):
 
