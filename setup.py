@@ -1,4 +1,8 @@
-"""Build step for the compiled ray-casting kernel; everything else is in pyproject.toml."""
+"""Build step for the compiled ray-casting kernel; everything else is in pyproject.toml.
+
+The extension is optional: without a working C compiler the package still installs and its
+scans run on the numpy kernel (`fuzzynav --version` says which ray caster is in use).
+"""
 
 from setuptools import Extension, setup
 from setuptools.command.build_ext import build_ext
@@ -15,6 +19,7 @@ class BuildExt(build_ext):
 
 
 setup(
-    ext_modules=[Extension("fuzzynav.sensors._ckernel", ["fuzzynav/sensors/_ckernel.c"])],
+    ext_modules=[Extension("fuzzynav.sensors._ckernel", ["fuzzynav/sensors/_ckernel.c"],
+                           optional=True)],
     cmdclass={"build_ext": BuildExt},
 )

@@ -167,3 +167,25 @@ def test_numpy_all_pairs_and_binned_paths_agree_bit_for_bit(
     assert any(np.isfinite(d).any() for d in dense)
     for d, b in zip(dense, binned, strict=True):
         assert d.tobytes() == b.tobytes()
+
+
+def test_without_the_compiled_tables_the_dispatcher_casts_with_numpy() -> None:
+    # What an install without a C compiler runs: tables carry no compiled copy.
+    import dataclasses
+
+    ring = SonarRing(noise=0.0)
+    world = _pillars(2, 5)
+    walls = wall_tables(world.scene(ring._reach_m, ring.ring_radius_m).chains_at(0.0, 0.0))
+    plain_fan = dataclasses.replace(ring.fan.tables, native=None)
+    plain_walls = dataclasses.replace(walls, native=None)
+    poses = _free(world, np.random.default_rng(8), 6)
+    for pose in poses:
+        args = (*pose.tolist(),)
+        got = _cast.cast_one(plain_fan, plain_walls, *args, min_cos=ring._min_cos)
+        want = _kernel.cast_one(ring.fan.tables, walls, *args, min_cos=ring._min_cos)
+        assert got.tobytes() == want.tobytes()
+    out = np.empty((poses.shape[0], ring.fan.n_rays))
+    _cast.cast_many(plain_fan, walls, poses, min_cos=ring._min_cos, out=out)
+    want_many = np.empty_like(out)
+    _kernel.cast_many(ring.fan.tables, walls, poses, min_cos=ring._min_cos, out=want_many)
+    assert out.tobytes() == want_many.tobytes()
