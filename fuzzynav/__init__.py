@@ -19,6 +19,7 @@ from fuzzynav.errors import (
     PathFileError,
     Problem,
     RuleBaseError,
+    SweepFileError,
     WorldError,
 )
 
@@ -115,6 +116,7 @@ __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api
     "Source",
     "SourceKind",
     "Sweep",
+    "SweepFileError",
     "SweepReport",
     "TimeLimit",
     "TraceRecorder",

@@ -4,7 +4,9 @@
     ├── InputFileError            a user file is wrong; carries every Problem found in it
     │   ├── RuleBaseError         ... a rule-base file
     │   ├── WorldError            ... a world file
-    │   └── PathFileError         ... a via-point / joystick / CSV file
+    │   ├── PathFileError         ... a via-point / joystick / CSV file
+    │   └── SweepFileError        ... a sweep file (its own problems and those of the
+    │                                 worlds and rule bases it names)
     ├── BoardCapacityError        a rule base does not fit the emulated fuzzy board
     ├── InferenceInputError       a crisp input is missing, unknown, NaN or infinite
     └── ParameterError            a bad argument through the Python API (also a ValueError)
@@ -27,6 +29,7 @@ __all__ = [
     "PathFileError",
     "Problem",
     "RuleBaseError",
+    "SweepFileError",
     "WorldError",
     "did_you_mean",
 ]
@@ -82,6 +85,11 @@ class WorldError(InputFileError):
 
 class PathFileError(InputFileError):
     """A via-point list, joystick script or input CSV is wrong."""
+
+
+class SweepFileError(InputFileError):
+    """A sweep file is wrong, or a world or rule base it names is (their problems name
+    their own files)."""
 
 
 class BoardCapacityError(FuzzyNavError):

@@ -13,7 +13,7 @@ The cross product of every list is the set of runs (`fuzzynav.batch.grid`). Load
 the structure against a JSON Schema, then the meaning: the files exist and load (their own
 problems are reported with theirs), seeds do not repeat, and every override value is
 accepted by ``RunConfig.with_overrides``. Every problem of the file comes in one
-`InputFileError`, each as ``FILE:LINE:COL: key.path: message``.
+`SweepFileError` (an `InputFileError`), each as ``FILE:LINE:COL: key.path: message``.
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from fuzzynav.errors import FuzzyNavError, InputFileError, Problem
+from fuzzynav.errors import FuzzyNavError, InputFileError, Problem, SweepFileError
 from fuzzynav.fuzzy.model import Mode
 from fuzzynav.rulebase import rulebase_from_document
 from fuzzynav.sim.runconfig import RunConfig
@@ -84,10 +84,11 @@ class InputFile:
         return cls(label, path, text, hashlib.sha256(text.encode("utf-8")).hexdigest())
 
     def document(self) -> Document:
-        """The parsed text (positions name ``path``); `InputFileError` if it is not YAML."""
+        """The parsed text (positions name ``path``); `SweepFileError` if it is not YAML
+        (a file a sweep names is part of the sweep's input)."""
         doc = parse_document(self.text, str(self.path))
         if isinstance(doc, list):
-            raise InputFileError(doc)
+            raise SweepFileError(doc)
         return doc
 
 
@@ -118,22 +119,22 @@ class Sweep:
 
 
 def load_sweep(path: str | Path) -> Sweep:
-    """Read and check a sweep file; `InputFileError` lists every problem it has.
+    """Read and check a sweep file; `SweepFileError` lists every problem it has.
 
     Override values are checked against ``RunConfig()``, which every run starts from.
     """
     loaded = load_document(path)
     if isinstance(loaded, list):
-        raise InputFileError(loaded)
+        raise SweepFileError(loaded)
     _single_items_as_lists(loaded)
     problems = schema_problems(loaded, SWEEP_SCHEMA)
     if not isinstance(loaded.data, dict):
-        raise InputFileError(problems)
+        raise SweepFileError(problems)
     broken = {_top_key(p.key_path) for p in problems}
     checker = _Checker(loaded, Path(path), RunConfig(), broken)
     sweep = checker.sweep()
     if problems or checker.problems:
-        raise InputFileError(problems + checker.problems)
+        raise SweepFileError(problems + checker.problems)
     return sweep
 
 

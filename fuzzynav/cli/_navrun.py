@@ -67,8 +67,12 @@ def progress_observers(total_s: float, desc: str, *, quiet: bool) -> list[Observ
 
 
 def finish(result: NavigationResult, world: World, out: Path, *, plot: bool, gif: bool,
-           wall_s: float, quiet: bool) -> None:
-    """Write the files, print the report, and exit 130 if the run was interrupted."""
+           wall_s: float, quiet: bool, brief: bool = False) -> None:
+    """Write the files, print the report, and exit 130 if the run was interrupted.
+
+    The report is a few lines, or with ``brief`` (``run --watch``) its first line only:
+    the outcome, simulated and wall time. ``quiet`` prints none of it.
+    """
 
     def draw() -> None:
         from fuzzynav.viz.navigation import animate_navigation, plot_navigation
@@ -82,16 +86,20 @@ def finish(result: NavigationResult, world: World, out: Path, *, plot: bool, gif
 
     write_run(out, result.summary, result.trace, draw if plot or gif else None)
     if not quiet:
-        _report(result, out, wall_s)
+        _report(result, out, wall_s, brief=brief)
     exit_if_interrupted(result.outcome)
 
 
-def _report(result: NavigationResult, out: Path, wall_s: float) -> None:
+def _report(result: NavigationResult, out: Path, wall_s: float, *, brief: bool) -> None:
     s = result.summary
     rate = s["steps"] / wall_s if wall_s > 0 else float("inf")
+    head = (f"{s['world']}: {s['outcome']} after {s['time_s']:.2f} s simulated "
+            f"({s['steps']} steps, {wall_s:.2f} s wall, {rate:,.0f} steps/s)")
+    if brief:
+        click.echo(head)
+        return
     lines = [
-        f"{s['world']}: {s['outcome']} after {s['time_s']:.2f} s simulated "
-        f"({s['steps']} steps, {wall_s:.2f} s wall, {rate:,.0f} steps/s)",
+        head,
         f"  path length      {s['path_length_m']:.2f} m",
         f"  min clearance    {100 * s['min_clearance_m']:.1f} cm",
         f"  odometry error   {100 * s['odometry_error_m']:.2f} cm",

@@ -4,16 +4,28 @@ Writes OUT/summary.json and OUT/trace.parquet, with --plot OUT/path.png and with
 OUT/run.gif. A completed run exits 0 whatever its outcome (goal, collision, time limit:
 the summary says which); Ctrl-C stops the run, writes the files for the part that ran and
 exits 130; a bad file or value exits 1.
+
+With --watch the run starts again whenever the world or rule-base file changes (the
+--rulebase one, else the shipped navigator), writing the same files into the same OUT and
+printing one line per run: the outcome, simulated and wall time (--quiet: not even that).
+No progress bar then, so the reruns read as a log. A bad edit prints every problem, as
+``fuzzynav check`` does, and the loop waits for the next one. Ctrl-C while waiting ends
+it with the last run's exit status; Ctrl-C during a run writes that run's files and
+exits 130.
 """
 
 from __future__ import annotations
 
 import time
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import click
 
 from fuzzynav.cli._navrun import finish, parse_sets, progress_observers
+
+if TYPE_CHECKING:
+    from fuzzynav.sim.runconfig import RunConfig
 
 __all__ = ["run"]
 
@@ -36,23 +48,44 @@ __all__ = ["run"]
 @click.option("--plot", is_flag=True, help="Also write path.png.")
 @click.option("--gif", is_flag=True, help="Also write an animation, run.gif.")
 @click.option("--quiet", is_flag=True, help="No progress bar and no report.")
+@click.option("--watch", "watch_files", is_flag=True,
+              help="Run again whenever WORLD or the rule base changes, into the same --out "
+                   "(Ctrl-C stops); one line per run, no progress bar.")
 def run(world_file: str, *, rulebase_file: str | None, mode: str | None, seed: int,
         duration_s: float, sets: tuple[str, ...], out_dir: str, plot: bool, gif: bool,
-        quiet: bool) -> None:
+        quiet: bool, watch_files: bool) -> None:
     """Navigate WORLD from its start to its goal with the sonar ring and a rule base."""
-    from fuzzynav.rulebase import load_rulebase
-    from fuzzynav.sim.navigation import RunConfig, run_navigation
+    from fuzzynav.sim.runconfig import RunConfig
     from fuzzynav.sim.shipped import shipped_rulebase
-    from fuzzynav.world import load_world
 
     overrides = parse_sets(sets)
-    world = load_world(world_file)
-    rulebase = load_rulebase(rulebase_file or shipped_rulebase())
     config = RunConfig(duration_s=duration_s).with_overrides(
         {"mode": mode, **overrides} if mode else overrides)
-    observers = progress_observers(config.duration_s, world.name, quiet=quiet)
+    rulebase = str(rulebase_file or shipped_rulebase())
+
+    def once() -> None:
+        _navigate(world_file, rulebase, config, seed=seed, out=Path(out_dir), plot=plot,
+                  gif=gif, quiet=quiet, watching=watch_files)
+
+    if watch_files:   # the flags are checked once, above; the files on every run
+        from fuzzynav.cli._watch import exit_status, watch
+
+        raise click.exceptions.Exit(watch([world_file, rulebase], lambda: exit_status(once)))
+    once()
+
+
+def _navigate(world_file: str, rulebase_file: str, config: RunConfig, *, seed: int, out: Path,
+              plot: bool, gif: bool, quiet: bool, watching: bool) -> None:
+    """One run: load both files, navigate, write OUT and report."""
+    from fuzzynav.rulebase import load_rulebase
+    from fuzzynav.sim.navigation import run_navigation
+    from fuzzynav.world import load_world
+
+    world = load_world(world_file)
+    rulebase = load_rulebase(rulebase_file)
+    observers = progress_observers(config.duration_s, world.name, quiet=quiet or watching)
     started = time.perf_counter()
     result = run_navigation(world, rulebase, config, seed=seed, observers=observers)
     wall_s = time.perf_counter() - started
     result.summary["world_file"] = world_file
-    finish(result, world, Path(out_dir), plot=plot, gif=gif, wall_s=wall_s, quiet=quiet)
+    finish(result, world, out, plot=plot, gif=gif, wall_s=wall_s, quiet=quiet, brief=watching)

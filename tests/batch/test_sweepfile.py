@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from fuzzynav.batch import expand, load_sweep
-from fuzzynav.errors import InputFileError
+from fuzzynav.errors import InputFileError, SweepFileError
 from fuzzynav.fuzzy.model import Mode
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -22,7 +22,7 @@ def _write(tmp_path: Path, text: str, name: str = "sweep.yaml") -> Path:
 
 
 def _problems(path: Path) -> list[str]:
-    with pytest.raises(InputFileError) as info:
+    with pytest.raises(SweepFileError) as info:
         load_sweep(path)
     return [str(p) for p in info.value.problems]
 
@@ -141,8 +141,28 @@ def test_problems_of_the_referenced_files_come_along(tmp_path: Path) -> None:
 
 
 def test_no_such_sweep_file(tmp_path: Path) -> None:
-    with pytest.raises(InputFileError, match=r"nope\.yaml: no such file"):
+    with pytest.raises(SweepFileError, match=r"nope\.yaml: no such file"):
         load_sweep(tmp_path / "nope.yaml")
+
+
+def test_sweep_file_errors_are_input_file_errors_caught_by_type(tmp_path: Path) -> None:
+    path = _write(tmp_path, "worlds: [a.yaml]\nrulebases: [b.yaml]\nseeds: [0]\nmodse: [board]\n")
+    with pytest.raises(SweepFileError, match=r"sweep\.yaml:4:1: modse: unknown key 'modse'; "
+                                             r"expected one of: .*; did you mean 'modes'\?"
+                       ) as info:
+        load_sweep(path)
+    assert isinstance(info.value, InputFileError)
+    assert type(info.value) is SweepFileError
+    assert [p.key_path for p in info.value.problems] == ["worlds[0]", "rulebases[0]", "modse"]
+
+
+def test_a_named_file_that_is_not_yaml_is_a_sweep_file_error(tmp_path: Path) -> None:
+    rb = _write(tmp_path, "name: x\ninputs: [1, 2\n", "rb.yaml")     # unclosed flow list
+    path = _write(tmp_path, f"worlds: [{ROOT}/worlds/empty.yaml]\nrulebases: [rb.yaml]\n"
+                            "seeds: [0]\n")
+    with pytest.raises(SweepFileError, match=rf"{rb}:3:1: ") as info:
+        load_sweep(path)
+    assert {p.file for p in info.value.problems} == {str(rb)}
 
 
 def test_run_config_of_a_spec() -> None:
