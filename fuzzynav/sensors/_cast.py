@@ -33,9 +33,15 @@ def cast_one(ft: FanTables, wt: WallTables, x: float, y: float, psi: float, *,
 
 def cast_many(ft: FanTables, wt: WallTables, pose: FloatArray, *, min_cos: float,
               out: FloatArray) -> None:
-    """`cast_one` for poses (P, 3) into ``out`` (P, n_rays), C-contiguous."""
+    """`cast_one` for poses (P, 3) into ``out`` (P, n_rays)."""
     fan, walls = ft.native, wt.native
-    if fan is None or walls is None or not out.flags.c_contiguous:
+    if fan is None or walls is None:
         _kernel.cast_many(ft, wt, pose, min_cos=min_cos, out=out)
         return
-    ckernel.cast_many(fan, walls, np.ascontiguousarray(pose, dtype=np.float64), min_cos, out)
+    poses = np.ascontiguousarray(pose, dtype=np.float64)
+    if out.flags.c_contiguous and out.dtype == np.float64:
+        ckernel.cast_many(fan, walls, poses, min_cos, out)
+        return
+    rays = np.empty(out.shape)  # the same bits whatever the layout asked for
+    ckernel.cast_many(fan, walls, poses, min_cos, rays)
+    out[...] = rays

@@ -15,10 +15,11 @@
  * numpy may fuse multiply-adds where the CPU has them, so the two kernels agree to
  * rounding (~1e-15 m), not bit for bit.
  *
- * Tables are copied into the objects at construction, so a cast touches no Python
- * object but its output buffer. Every index read from a table is checked when the
- * table is built; bins computed at cast time are clamped, so no input reads out of
- * bounds.
+ * Tables are copied into the objects at construction (sizes bounded, formats checked),
+ * so a cast touches no Python object but its pose and output buffers; Fan and Walls are
+ * immutable after that and each cast has its own scratch memory. Every index read from
+ * a table is checked when the table is built; bins computed at cast time are clamped, so
+ * no input reads out of bounds.
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
@@ -27,7 +28,10 @@
 #include <string.h>
 
 #define CROSS_TOL 1e-12 /* [m^2] a ray through a vertex hits it despite rounding */
+#define PARALLEL 1e-9   /* |sin| between ray and edge below which the edge runs along it */
 #define TILES 3         /* bins offset into [0.5, 2.5) * n_bins, as in _tables.py */
+#define MAX_ITEMS ((Py_ssize_t)1 << 28) /* table sizes: far above any world, no overflow */
+#define HALF_TURN 3.14159265358979323846 /* [rad] */
 
 /* ------------------------------------------------------------------ Fan */
 
@@ -38,7 +42,7 @@ typedef struct {
     double pad_lo, pad_hi; /* offsets of the lower and upper padded bin */
     int64_t *offsets;      /* (TILES * n_bins + 1) */
     int64_t *rays;         /* (n_entries) */
-    int64_t *count_of;     /* (2 * n_bins) */
+    int64_t *count_of;     /* (2 * n_bins + 2) */
     double *frame;         /* (n_entries, 4): Re, Im of exp(-i heading); origin x, y */
 } FanObject;
 
@@ -50,17 +54,34 @@ static void fan_dealloc(FanObject *self) {
     Py_TYPE(self)->tp_free((PyObject *)self);
 }
 
-/* Copy a contiguous buffer of `count` items of `itemsize` bytes, or set an error. */
-static void *copy_buffer(PyObject *obj, Py_ssize_t count, Py_ssize_t itemsize,
-                         const char *name) {
+/* Does a buffer's struct format describe `kind` items: 'i' int64, 'd' double, 'Z' complex? */
+static int format_is(const Py_buffer *view, char kind) {
+    const char *f = view->format ? view->format : "B";
+    if (*f == '=' || *f == '@' || *f == '<') f++; /* native order on the machines we build */
+    if (kind == 'i') return view->itemsize == 8 && (!strcmp(f, "l") || !strcmp(f, "q"));
+    if (kind == 'd') return view->itemsize == 8 && !strcmp(f, "d");
+    return view->itemsize == 16 && !strcmp(f, "Zd");
+}
+
+/* Copy a contiguous buffer of `count` items of kind `kind` (see format_is), or set an error. */
+static void *copy_buffer(PyObject *obj, Py_ssize_t count, char kind, const char *name) {
+    const Py_ssize_t itemsize = kind == 'Z' ? 16 : 8;
+    if (count < 0 || count > MAX_ITEMS) {
+        PyErr_Format(PyExc_ValueError, "%s: expected 0 to %zd items, got %zd", name,
+                     MAX_ITEMS, count);
+        return NULL;
+    }
     Py_buffer view;
-    if (PyObject_GetBuffer(obj, &view, PyBUF_C_CONTIGUOUS) < 0) return NULL;
+    if (PyObject_GetBuffer(obj, &view, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0) return NULL;
     void *out = NULL;
-    if (view.len != count * itemsize) {
+    if (!format_is(&view, kind)) {
+        PyErr_Format(PyExc_ValueError, "%s: expected %s values", name,
+                     kind == 'i' ? "int64" : kind == 'd' ? "float64" : "complex128");
+    } else if (view.len != count * itemsize) {
         PyErr_Format(PyExc_ValueError, "%s: expected %zd bytes, got %zd", name,
                      count * itemsize, view.len);
     } else {
-        out = PyMem_Malloc(count * itemsize > 0 ? (size_t)(count * itemsize) : 1);
+        out = PyMem_Malloc(count > 0 ? (size_t)(count * itemsize) : 1);
         if (out == NULL) PyErr_NoMemory();
         else memcpy(out, view.buf, (size_t)(count * itemsize));
     }
@@ -75,8 +96,14 @@ static int fan_check(FanObject *f) {
         if (f->offsets[i] < f->offsets[i - 1]) goto bad;
     for (Py_ssize_t j = 0; j < f->n_entries; j++)
         if (f->rays[j] < 0 || f->rays[j] >= f->n_rays) goto bad;
-    for (Py_ssize_t d = 0; d < 2 * f->n_bins; d++)
+    for (Py_ssize_t d = 0; d < 2 * f->n_bins + 2; d++)
         if (f->count_of[d] < 1 || f->count_of[d] > f->n_bins) goto bad;
+    /* the padded bins of any bearing must land in the tiled range (see frame_vertices) */
+    const double nb = (double)f->n_bins;
+    if (!(f->scale > 0.0 && f->scale * HALF_TURN <= 0.5 * nb * (1.0 + 1e-12)) ||
+        !(f->pad_lo > 0.5 * nb &&
+        f->pad_lo <= nb) || !(f->pad_hi >= 2.0 * nb && f->pad_hi < 2.0 * nb + 0.5))
+        goto bad;
     return 0;
 bad:
     PyErr_SetString(PyExc_ValueError, "Fan: inconsistent tables");
@@ -95,8 +122,10 @@ static PyObject *fan_new(PyTypeObject *type, PyObject *args, PyObject *kwds) {
     if (!PyArg_ParseTuple(args, "nnndddOOOO", &n_bins, &n_rays, &n_entries, &scale,
                           &pad_lo, &pad_hi, &offsets, &rays, &count_of, &frame))
         return NULL;
-    if (n_bins < 1 || n_rays < 1 || n_entries < 0) {
-        PyErr_SetString(PyExc_ValueError, "Fan: expected n_bins, n_rays >= 1");
+    if (n_bins < 1 || n_bins > MAX_ITEMS / TILES || n_rays < 1 || n_rays > MAX_ITEMS ||
+        n_entries < 0 || n_entries > MAX_ITEMS) {
+        PyErr_Format(PyExc_ValueError, "Fan: expected 1 <= n_bins, n_rays and 0 <= n_entries, "
+                     "each at most %zd", MAX_ITEMS / TILES);
         return NULL;
     }
     FanObject *self = (FanObject *)type->tp_alloc(type, 0);
@@ -107,10 +136,11 @@ static PyObject *fan_new(PyTypeObject *type, PyObject *args, PyObject *kwds) {
     self->scale = scale;
     self->pad_lo = pad_lo;
     self->pad_hi = pad_hi;
-    self->offsets = copy_buffer(offsets, TILES * n_bins + 1, 8, "offsets");
-    self->rays = self->offsets ? copy_buffer(rays, n_entries, 8, "rays") : NULL;
-    self->count_of = self->rays ? copy_buffer(count_of, 2 * n_bins, 8, "count_of") : NULL;
-    self->frame = self->count_of ? copy_buffer(frame, 4 * n_entries, 8, "frame") : NULL;
+    self->offsets = copy_buffer(offsets, TILES * n_bins + 1, 'i', "offsets");
+    self->rays = self->offsets ? copy_buffer(rays, n_entries, 'i', "rays") : NULL;
+    self->count_of = self->rays ? copy_buffer(count_of, 2 * n_bins + 2, 'i', "count_of")
+                                : NULL;
+    self->frame = self->count_of ? copy_buffer(frame, 2 * n_entries, 'Z', "frame") : NULL;
     if (self->frame == NULL || fan_check(self) < 0) {
         Py_DECREF(self);
         return NULL;
@@ -138,9 +168,15 @@ typedef struct {
     double *cross0;  /* (n) */
     double *cull;    /* (n) */
     double *length;  /* (n) [m] */
-    double *z;       /* scratch (n, 2): vertices in the platform frame */
-    int64_t *lo, *hi; /* scratch (n): lower and upper padded bins */
 } WallsObject;
+
+/* One cast's work memory: vertices in the platform frame, their padded bins, and the
+ * echo per ray (specular loss). Per call, so the objects stay immutable. */
+typedef struct {
+    double *z;         /* (n, 2) */
+    int64_t *lo, *hi;  /* (n) */
+    double *echo;      /* (n_rays) */
+} Scratch;
 
 static void walls_dealloc(WallsObject *self) {
     PyMem_Free(self->vertex);
@@ -148,9 +184,6 @@ static void walls_dealloc(WallsObject *self) {
     PyMem_Free(self->cross0);
     PyMem_Free(self->cull);
     PyMem_Free(self->length);
-    PyMem_Free(self->z);
-    PyMem_Free(self->lo);
-    PyMem_Free(self->hi);
     Py_TYPE(self)->tp_free((PyObject *)self);
 }
 
@@ -164,28 +197,21 @@ static PyObject *walls_new(PyTypeObject *type, PyObject *args, PyObject *kwds) {
     }
     if (!PyArg_ParseTuple(args, "nOOOOO", &n, &vertices, &edges, &cross0, &cull, &length))
         return NULL;
-    if (n < 1) {
-        PyErr_SetString(PyExc_ValueError, "Walls: expected n >= 1");
+    if (n < 1 || n > MAX_ITEMS) {
+        PyErr_Format(PyExc_ValueError, "Walls: expected 1 <= n <= %zd", MAX_ITEMS);
         return NULL;
     }
     WallsObject *self = (WallsObject *)type->tp_alloc(type, 0);
     if (self == NULL) return NULL;
     self->n = n;
-    self->vertex = copy_buffer(vertices, 2 * n, 8, "vertices");
-    self->edge = self->vertex ? copy_buffer(edges, 2 * n, 8, "edges") : NULL;
-    self->cross0 = self->edge ? copy_buffer(cross0, n, 8, "cross0") : NULL;
-    self->cull = self->cross0 ? copy_buffer(cull, n, 8, "cull") : NULL;
-    self->length = self->cull ? copy_buffer(length, n, 8, "length") : NULL;
+    self->vertex = copy_buffer(vertices, n, 'Z', "vertices");
+    self->edge = self->vertex ? copy_buffer(edges, n, 'Z', "edges") : NULL;
+    self->cross0 = self->edge ? copy_buffer(cross0, n, 'd', "cross0") : NULL;
+    self->cull = self->cross0 ? copy_buffer(cull, n, 'd', "cull") : NULL;
+    self->length = self->cull ? copy_buffer(length, n, 'd', "length") : NULL;
     if (self->length == NULL) {
         Py_DECREF(self);
         return NULL;
-    }
-    self->z = PyMem_Malloc((size_t)(2 * n) * sizeof(double));
-    self->lo = PyMem_Malloc((size_t)n * sizeof(int64_t));
-    self->hi = PyMem_Malloc((size_t)n * sizeof(int64_t));
-    if (self->z == NULL || self->lo == NULL || self->hi == NULL) {
-        Py_DECREF(self);
-        return PyErr_NoMemory();
     }
     return (PyObject *)self;
 }
@@ -203,34 +229,35 @@ static PyTypeObject WallsType = {
 /* ------------------------------------------------------------------ the cast */
 
 /* Vertices into the platform frame and their padded bearing bins. */
-static void frame_vertices(const FanObject *f, WallsObject *w, double x, double y,
-                           double rc, double rs) {
+static void frame_vertices(const FanObject *f, const WallsObject *w, Scratch *m, double x,
+                           double y, double rc, double rs) {
     const Py_ssize_t nb = f->n_bins;
     for (Py_ssize_t k = 0; k < w->n; k++) {
         const double dx = w->vertex[2 * k] - x, dy = w->vertex[2 * k + 1] - y;
         const double zx = dx * rc - dy * rs, zy = dx * rs + dy * rc;
-        w->z[2 * k] = zx;
-        w->z[2 * k + 1] = zy;
+        m->z[2 * k] = zx;
+        m->z[2 * k + 1] = zy;
         const double u = atan2(zy, zx) * f->scale; /* [bins] in [-nb/2, nb/2] */
         if (u >= -(double)nb && u <= (double)nb) {
             /* truncation is floor here: the padded values are > 0 */
-            w->lo[k] = (int64_t)(u + f->pad_lo);
-            w->hi[k] = (int64_t)(u + f->pad_hi);
+            m->lo[k] = (int64_t)(u + f->pad_lo);
+            m->hi[k] = (int64_t)(u + f->pad_hi);
         } else { /* not a number: every bin (never for a finite pose) */
-            w->lo[k] = nb;
-            w->hi[k] = 2 * nb - 1;
+            m->lo[k] = nb;
+            m->hi[k] = 2 * nb - 1;
         }
     }
 }
 
-/* Nearest hits of one pose into best[n_rays] (and echo[n_rays] when min_cos > 0). */
-static void cast_pose(const FanObject *f, WallsObject *w, double x, double y, double psi,
-                      double min_cos, double *best, double *echo) {
+/* Nearest hits of one pose into best[n_rays] (echoes kept apart when min_cos > 0). */
+static void cast_pose(const FanObject *f, const WallsObject *w, Scratch *m, double x,
+                      double y, double psi, double min_cos, double *best) {
     const double rc = cos(psi), rs = -sin(psi); /* exp(-i psi) */
+    double *echo = min_cos > 0.0 ? m->echo : NULL;
     for (Py_ssize_t r = 0; r < f->n_rays; r++) best[r] = INFINITY;
     if (echo != NULL)
         for (Py_ssize_t r = 0; r < f->n_rays; r++) echo[r] = INFINITY;
-    frame_vertices(f, w, x, y, rc, rs);
+    frame_vertices(f, w, m, x, y, rc, rs);
     const Py_ssize_t nb = f->n_bins, last_bin = TILES * nb;
     for (Py_ssize_t k = 0; k + 1 < w->n; k++) {
         /* w = Im(e * conj(c)): culling and orientation from the centre alone */
@@ -238,23 +265,26 @@ static void cast_pose(const FanObject *f, WallsObject *w, double x, double y, do
         const double wk = ex * -y + ey * x;
         if (!(wk < w->cull[k])) continue; /* back face or junction */
         const int ccw = wk < w->cross0[k];
-        const int64_t first = ccw ? w->lo[k] : w->lo[k + 1];
-        const int64_t upper = ccw ? w->hi[k + 1] : w->hi[k];
+        const int64_t first = ccw ? m->lo[k] : m->lo[k + 1];
+        const int64_t upper = ccw ? m->hi[k + 1] : m->hi[k];
         const int64_t d = upper - first;
-        int64_t stop = first + (d >= 0 && d < 2 * nb ? f->count_of[d] : nb);
+        int64_t stop = first + (d >= 0 && d < 2 * nb + 2 ? f->count_of[d] : nb);
         if (first < 0 || first >= last_bin) continue; /* never: bins lie in [nb/2-1, 1.5nb] */
         if (stop > last_bin) stop = last_bin;
-        const double ax0 = w->z[2 * k], ay0 = w->z[2 * k + 1];
-        const double bx0 = w->z[2 * k + 2] - ax0, by0 = w->z[2 * k + 3] - ay0;
+        const double ax0 = m->z[2 * k], ay0 = m->z[2 * k + 1];
+        const double bx0 = m->z[2 * k + 2] - ax0, by0 = m->z[2 * k + 3] - ay0;
         const double graze = min_cos * w->length[k];
         for (int64_t j = f->offsets[first]; j < f->offsets[stop]; j++) {
             const double *fr = f->frame + 4 * j; /* turn (Re, Im), origin (x, y) */
             const double px = ax0 - fr[2], py = ay0 - fr[3];
             const double ar = px * fr[0] - py * fr[1], ai = px * fr[1] + py * fr[0];
             const double br = bx0 * fr[0] - by0 * fr[1], bi = bx0 * fr[1] + by0 * fr[0];
+            /* an edge along the ray (to rounding) gives t = 0/0-like noise: its near end is
+             * the neighbouring edge's vertex, which that edge reports */
+            if (!(fabs(bi) > PARALLEL * fabs(br))) continue;
             double t = ai * br;
             t /= bi;
-            t = ar - t; /* where the segment crosses the ray's line (nan if collinear) */
+            t = ar - t; /* where the segment crosses the ray's line */
             const double crosses = (ai + bi) * ai; /* <= 0: ends on both sides */
             if (!(t >= 0.0 && crosses <= CROSS_TOL)) continue;
             const int64_t ray = f->rays[j];
@@ -267,9 +297,28 @@ static void cast_pose(const FanObject *f, WallsObject *w, double x, double y, do
             best[r] = echo[r] == best[r] ? best[r] : INFINITY;
 }
 
+static void scratch_free(Scratch *m) {
+    PyMem_Free(m->z);
+    PyMem_Free(m->lo);
+    PyMem_Free(m->hi);
+    PyMem_Free(m->echo);
+}
+
+static int scratch_alloc(Scratch *m, const FanObject *f, const WallsObject *w) {
+    m->z = PyMem_Malloc((size_t)(2 * w->n) * sizeof(double));
+    m->lo = PyMem_Malloc((size_t)w->n * sizeof(int64_t));
+    m->hi = PyMem_Malloc((size_t)w->n * sizeof(int64_t));
+    m->echo = PyMem_Malloc((size_t)f->n_rays * sizeof(double));
+    if (m->z && m->lo && m->hi && m->echo) return 0;
+    scratch_free(m);
+    PyErr_NoMemory();
+    return -1;
+}
+
 static int get_out(PyObject *obj, Py_buffer *view, Py_ssize_t count) {
-    if (PyObject_GetBuffer(obj, view, PyBUF_C_CONTIGUOUS | PyBUF_WRITABLE) < 0) return -1;
-    if (view->len != count * (Py_ssize_t)sizeof(double)) {
+    if (PyObject_GetBuffer(obj, view, PyBUF_C_CONTIGUOUS | PyBUF_WRITABLE | PyBUF_FORMAT) < 0)
+        return -1;
+    if (!format_is(view, 'd') || view->len != count * (Py_ssize_t)sizeof(double)) {
         PyErr_Format(PyExc_ValueError, "out: expected %zd float64 values", count);
         PyBuffer_Release(view);
         return -1;
@@ -293,8 +342,8 @@ static int check_args(PyObject *const *args, Py_ssize_t nargs, Py_ssize_t want) 
 static PyObject *py_cast(PyObject *mod, PyObject *const *args, Py_ssize_t nargs) {
     (void)mod;
     if (check_args(args, nargs, 7) < 0) return NULL;
-    FanObject *f = (FanObject *)args[0];
-    WallsObject *w = (WallsObject *)args[1];
+    const FanObject *f = (FanObject *)args[0];
+    const WallsObject *w = (WallsObject *)args[1];
     double v[4];
     for (int i = 0; i < 4; i++) {
         v[i] = PyFloat_AsDouble(args[2 + i]);
@@ -302,13 +351,13 @@ static PyObject *py_cast(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
     }
     Py_buffer out;
     if (get_out(args[6], &out, f->n_rays) < 0) return NULL;
-    double *echo = NULL;
-    if (v[3] > 0.0 && (echo = PyMem_Malloc((size_t)f->n_rays * sizeof(double))) == NULL) {
+    Scratch m;
+    if (scratch_alloc(&m, f, w) < 0) {
         PyBuffer_Release(&out);
-        return PyErr_NoMemory();
+        return NULL;
     }
-    cast_pose(f, w, v[0], v[1], v[2], v[3], (double *)out.buf, echo);
-    PyMem_Free(echo);
+    cast_pose(f, w, &m, v[0], v[1], v[2], v[3], (double *)out.buf);
+    scratch_free(&m);
     PyBuffer_Release(&out);
     Py_RETURN_NONE;
 }
@@ -317,31 +366,35 @@ static PyObject *py_cast(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
 static PyObject *py_cast_many(PyObject *mod, PyObject *const *args, Py_ssize_t nargs) {
     (void)mod;
     if (check_args(args, nargs, 5) < 0) return NULL;
-    FanObject *f = (FanObject *)args[0];
-    WallsObject *w = (WallsObject *)args[1];
+    const FanObject *f = (FanObject *)args[0];
+    const WallsObject *w = (WallsObject *)args[1];
     const double min_cos = PyFloat_AsDouble(args[3]);
     if (min_cos == -1.0 && PyErr_Occurred()) return NULL;
     Py_buffer poses, out;
-    if (PyObject_GetBuffer(args[2], &poses, PyBUF_C_CONTIGUOUS) < 0) return NULL;
+    if (PyObject_GetBuffer(args[2], &poses, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0)
+        return NULL;
     const Py_ssize_t n_poses = poses.len / (Py_ssize_t)(3 * sizeof(double));
-    if (poses.len != n_poses * (Py_ssize_t)(3 * sizeof(double)) ||
-        get_out(args[4], &out, n_poses * f->n_rays) < 0) {
-        if (!PyErr_Occurred()) PyErr_SetString(PyExc_ValueError, "poses: expected (P, 3)");
+    if (!format_is(&poses, 'd') || poses.len != n_poses * (Py_ssize_t)(3 * sizeof(double)) ||
+        n_poses > PY_SSIZE_T_MAX / (Py_ssize_t)sizeof(double) / f->n_rays) {
+        PyErr_SetString(PyExc_ValueError, "poses: expected (P, 3) float64 values");
         PyBuffer_Release(&poses);
         return NULL;
     }
-    double *echo = PyMem_Malloc((size_t)f->n_rays * sizeof(double));
-    if (echo == NULL) {
+    if (get_out(args[4], &out, n_poses * f->n_rays) < 0) {
+        PyBuffer_Release(&poses);
+        return NULL;
+    }
+    Scratch m;
+    if (scratch_alloc(&m, f, w) < 0) {
         PyBuffer_Release(&poses);
         PyBuffer_Release(&out);
-        return PyErr_NoMemory();
+        return NULL;
     }
     const double *p = poses.buf;
     double *o = out.buf;
     for (Py_ssize_t i = 0; i < n_poses; i++)
-        cast_pose(f, w, p[3 * i], p[3 * i + 1], p[3 * i + 2], min_cos, o + i * f->n_rays,
-                  min_cos > 0.0 ? echo : NULL);
-    PyMem_Free(echo);
+        cast_pose(f, w, &m, p[3 * i], p[3 * i + 1], p[3 * i + 2], min_cos, o + i * f->n_rays);
+    scratch_free(&m);
     PyBuffer_Release(&poses);
     PyBuffer_Release(&out);
     Py_RETURN_NONE;

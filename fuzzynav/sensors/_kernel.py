@@ -20,6 +20,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import numpy.typing as npt
 
 from fuzzynav._types import FloatArray, IntArray
 from fuzzynav.sensors._tables import ComplexArray, FanTables, WallTables
@@ -27,6 +28,9 @@ from fuzzynav.sensors._tables import ComplexArray, FanTables, WallTables
 __all__ = ["cast_many", "cast_one"]
 
 CROSS_TOL = 1e-12  # [m^2] a ray through a vertex hits it despite rounding
+# |sin| between a ray and an edge below which the edge runs along the ray (to rounding):
+# its t would be a ratio of rounding errors, and its near end is its neighbour's vertex.
+PARALLEL = 1e-9
 _ARANGE = np.arange(1 << 16, dtype=np.intp)  # read-only: slices are added, never written
 _ARANGE.setflags(write=False)
 _DENSE_PAIRS = 3_000  # up to this many (ray, segment) pairs, test them all: fewer calls
@@ -63,11 +67,11 @@ def cast_one(ft: FanTables, wt: WallTables, x: float, y: float, psi: float, *,
     np.subtract(wt.vertices, c, out=z)
     z *= rot
     np.subtract(z[1:], z[:-1], out=buf[:-1, 1])  # the last (padding) edge stays 0
+    w = (wt.edges * c.conjugate()).imag
     if ft.n_rays * wt.n_segments <= _DENSE_PAIRS:
-        return _dense(ft, wt, buf, min_cos)
+        return _dense(ft, wt, buf, w < wt.cull, min_cos)
     u = np.arctan2(z.imag, z.real)
     u *= ft.scale
-    w = (wt.edges * c.conjugate()).imag
     counts, slot = _slots(ft, wt, u, w, (wt.arc_ccw, wt.arc_cw))
     pairs = buf.repeat(counts, axis=0)
     length = _graze(wt, min_cos).repeat(counts) if min_cos > 0.0 else None
@@ -151,8 +155,10 @@ def _slots(ft: FanTables, wt: WallTables, u: FloatArray, w: FloatArray,
 
 
 @_QUIET
-def _dense(ft: FanTables, wt: WallTables, buf: ComplexArray, min_cos: float) -> FloatArray:
-    """Every ray against every wall (a small scene or fan), the arithmetic of `_hits`."""
+def _dense(ft: FanTables, wt: WallTables, buf: ComplexArray, keep: npt.NDArray[np.bool_],
+           min_cos: float) -> FloatArray:
+    """Every ray against every wall (a small scene or fan), the arithmetic of `_hits`;
+    ``keep`` marks the segments that are not culled (back faces, junctions), as in `_slots`."""
     a = buf[:-1, :1] - ft.ray_origin
     a *= ft.ray_turn
     b = buf[:-1, 1:] * wt.wall  # junctions: a zero edge, by = 0, t = nan: no hit
@@ -166,6 +172,8 @@ def _dense(ft: FanTables, wt: WallTables, buf: ComplexArray, min_cos: float) -> 
     crosses *= ay
     ok = t >= 0.0
     ok &= crosses <= CROSS_TOL
+    ok &= np.abs(by) > PARALLEL * np.abs(b.real)
+    ok &= keep[:-1, None]
     t = np.where(ok, t, np.inf)
     best: FloatArray = np.minimum.reduce(t, axis=0)
     if min_cos <= 0.0:
@@ -195,8 +203,9 @@ def _hits(pairs: ComplexArray, frame: ComplexArray, target: IntArray, n_out: int
     np.subtract(a.real, t, out=t)  # x where the segment crosses the ray's line
     crosses = ay + by
     crosses *= ay  # <= 0 when the end points lie on both sides of the ray
-    ok = t >= 0.0  # (a collinear edge gives nan: no hit)
+    ok = t >= 0.0
     ok &= crosses <= CROSS_TOL
+    ok &= np.abs(by) > PARALLEL * np.abs(b.real)  # not an edge along the ray
     t = np.where(ok, t, np.inf)
     best = _no_hits(n_out)
     np.minimum.at(best, target, t)

@@ -19,6 +19,7 @@ import math
 import threading
 import weakref
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -39,25 +40,48 @@ PAD_BINS = 1e-7  # bearing padding [bins] against rounding at bin edges (~1e-8 r
 TILES = 3  # bins are offset into [0.5, 2.5) * n_bins: no modulo on the hot path
 
 
+class _CompiledCopy:
+    """Pickles and copies without the compiled copy (which cannot be pickled), then builds
+    it anew from the arrays."""
+
+    def __post_init__(self) -> None:
+        raise NotImplementedError
+
+    def __getstate__(self) -> dict[str, Any]:
+        return {k: v for k, v in self.__dict__.items() if k != "native"}
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        for key, value in state.items():
+            object.__setattr__(self, key, value)
+        self.__post_init__()
+
+
 @dataclass(frozen=True, eq=False)
-class FanTables:
+class FanTables(_CompiledCopy):
     """Per-fan tables (see the module text). Bins are numbered in the tiled range."""
 
     n_bins: int
     n_rays: int
     scale: float           # [bins/rad]
     pad: FloatArray        # (2, 1): offsets of the lower and upper padded bin
-    count_of: IntArray     # (2 * n_bins,): upper - lower bin -> bins in the arc
+    count_of: IntArray     # (2 * n_bins + 2,): upper - lower bin -> bins in the arc
     offsets: IntArray      # (TILES * n_bins + 1,): start of each bin's rays in `rays`
     rays: IntArray         # ray index of each list entry
     frame: ComplexArray    # (entries, 2): exp(-i heading), origin [m]
     ray_turn: ComplexArray   # (n_rays,): exp(-i heading), for the all-pairs test
     ray_origin: ComplexArray  # (n_rays,) [m]
-    native: ckernel.Fan | None = field(default=None, repr=False)
+    native: ckernel.Fan | None = field(init=False, repr=False)  # for the compiled kernel
+
+    def __post_init__(self) -> None:
+        native = None if ckernel is None else ckernel.Fan(
+            self.n_bins, self.n_rays, self.rays.size, self.scale, float(self.pad[0, 0]),
+            float(self.pad[1, 0]), self.offsets.astype(np.int64), self.rays.astype(np.int64),
+            self.count_of.astype(np.int64), self.frame)
+        object.__setattr__(self, "native", native)
 
 
 @dataclass(frozen=True, eq=False)
-class WallTables:
+class WallTables(_CompiledCopy):
     """Per-chains tables: vertices, edges and the orientation and back-face thresholds.
 
     With w = Im(conj(c) e_k) for centre c, the cross product (p - c) x (q - c) equals
@@ -74,9 +98,15 @@ class WallTables:
     arc_cw: IntArray
     n_segments: int          # N - 1 (walls and junctions)
     wall: FloatArray         # (N - 1, 1): 1 for a wall, 0 for a junction
-    native: ckernel.Walls | None = field(default=None, repr=False)
     # min_cos -> min_cos * length, filled by the kernel on first use of a critical angle
     graze: dict[float, FloatArray] = field(default_factory=dict, repr=False)
+    native: ckernel.Walls | None = field(init=False, repr=False)  # for the compiled kernel
+
+    def __post_init__(self) -> None:
+        n = self.vertices.size
+        native = None if ckernel is None or n < 1 else ckernel.Walls(
+            n, self.vertices, self.edges, self.cross0, self.cull, self.length)
+        object.__setattr__(self, "native", native)
 
 
 _walls: weakref.WeakKeyDictionary[Chains, WallTables] = weakref.WeakKeyDictionary()
@@ -106,18 +136,16 @@ def fan_tables(per_bin: list[list[int]], origins: ComplexArray,
     rays_arr = np.array(flat, dtype=np.intp)
     turn = np.exp(-1j * headings_rad)
     frame = np.ascontiguousarray(np.stack([turn[rays_arr], origins[rays_arr]], 1))
-    diff = np.arange(2 * n_bins)
-    # Lower bins come offset by n_bins, upper by 2 n_bins: the difference is in (0, 2 n).
+    diff = np.arange(2 * n_bins + 2)
+    # Lower bins come offset by n_bins, upper by 2 n_bins: the difference is in (0, 2 n),
+    # or up to 2 n + 1 for a segment seen edge-on across the -pi/pi seam (vertex bearings
+    # rounding to either side): there, every bin.
     count_of = (diff - n_bins) % n_bins + 1
+    count_of[2 * n_bins:] = n_bins
     pad = np.array([[n_bins - PAD_BINS], [2 * n_bins + PAD_BINS]])
-    scale = n_bins / (2.0 * math.pi)
-    native = None if ckernel is None else ckernel.Fan(
-        n_bins, int(origins.size), rays_arr.size, scale, float(pad[0, 0]), float(pad[1, 0]),
-        np.array(offsets, dtype=np.int64), rays_arr.astype(np.int64),
-        count_of.astype(np.int64), frame)
-    return FanTables(n_bins, int(origins.size), scale, pad, count_of.astype(np.intp),
-                     np.array(offsets, dtype=np.intp), rays_arr, frame, turn,
-                     np.ascontiguousarray(origins), native)
+    return FanTables(n_bins, int(origins.size), n_bins / (2.0 * math.pi), pad,
+                     count_of.astype(np.intp), np.array(offsets, dtype=np.intp), rays_arr,
+                     frame, turn, np.ascontiguousarray(origins))
 
 
 def _build_walls(chains: Chains) -> WallTables:
@@ -138,6 +166,4 @@ def _build_walls(chains: Chains) -> WallTables:
     arc_ccw = np.stack([k, n + last])
     arc_cw = np.stack([last, n + k])
     wall = np.isfinite(chains.back_limit).astype(np.float64)[:, None]
-    length = np.abs(e)
-    native = None if ckernel is None or n < 1 else ckernel.Walls(n, v, e, cross0, cull, length)
-    return WallTables(v, e, cross0, cull, length, arc_ccw, arc_cw, n - 1, wall, native=native)
+    return WallTables(v, e, cross0, cull, np.abs(e), arc_ccw, arc_cw, n - 1, wall)

@@ -105,6 +105,9 @@ def cast_fan(fan: RayFan, chains: Chains, poses: ArrayLike,
     the sound is reflected away, so what lies behind that surface is not seen either.
     """
     pose = np.asarray(poses, dtype=np.float64).reshape(-1, 3)
+    if not np.all(np.isfinite(pose)):
+        raise ParameterError("poses: expected finite (x, y, psi) values, but got "
+                             f"{pose[~np.isfinite(pose).all(axis=1)][0].tolist()}")
     tables, walls = fan.tables, wall_tables(chains)
     if pose.shape[0] == 1:
         x, y, psi = pose[0].tolist()

@@ -17,7 +17,7 @@ from hypothesis import strategies as st
 
 from fuzzynav.sensors import _cast, _ckernel, _kernel
 from fuzzynav.sensors._tables import WallTables, wall_tables
-from fuzzynav.sensors.raycast import RayFan
+from fuzzynav.sensors.raycast import RayFan, cast_segments
 from fuzzynav.sensors.sonar import SonarRing
 from fuzzynav.world.model import World
 
@@ -138,9 +138,9 @@ def test_the_compiled_kernel_refuses_inconsistent_tables_and_buffers() -> None:
     with pytest.raises(ValueError, match="out: expected 24 float64"):
         _ckernel.cast(fan.native, walls, 1.5, 1.5, 0.0, 0.0, np.empty(23))
     with pytest.raises(TypeError, match="a Fan and a Walls"):
-        _ckernel.cast(walls, fan.native, 1.5, 1.5, 0.0, 0.0, np.empty(24))
+        _ckernel.cast(walls, fan.native, 1.5, 1.5, 0.0, 0.0, np.empty(24))  # type: ignore[arg-type]
     with pytest.raises(TypeError, match="expected 7 arguments"):
-        _ckernel.cast(fan.native, walls, 1.5, 1.5, 0.0, np.empty(24))
+        _ckernel.cast(fan.native, walls, 1.5, 1.5, 0.0, np.empty(24))  # type: ignore[call-arg, arg-type]
     frozen = np.empty(24)
     frozen.setflags(write=False)
     with pytest.raises((BufferError, ValueError, TypeError)):
@@ -158,3 +158,135 @@ def test_a_pose_far_outside_the_world_sees_nothing_and_raises_nothing() -> None:
     # From far away the room's walls lie beyond every ray that misses them, and those that
     # hit agree with numpy: no reading out of the kernel's bins.
     _agree(far, _kernel.cast_one(ring.fan.tables, walls, 1e6, -1e6, 0.3, min_cos=0.0))
+
+
+# ----------------------------------------- edge cases a review found (each failed once)
+
+
+def test_a_wall_collinear_with_a_ray_reads_no_nearer_than_its_near_end() -> None:
+    # The forward ray from (0.6, 0.6) at 45 deg runs along the triangle's edge (3, 3)-(5, 5):
+    # in the ray's frame that edge has ay ~ by ~ 1e-16, so crosses ~ 1e-32 passes CROSS_TOL
+    # and t = ax - ay * bx / by was a ratio of rounding errors (both kernels read a phantom
+    # obstacle: 0.27 m compiled, 1.52 m numpy). Shapely's first contact is the vertex (3, 3).
+    tri = shapely.Polygon([(3, 3), (5, 5), (5, 3)])
+    world = World("diagonal", (0, 0, 6, 6), tri)
+    ring = SonarRing.ideal()
+    x = y = 0.6
+    psi = math.pi / 4
+    origin = shapely.Point(x + ring.ring_radius_m * math.cos(psi),
+                           y + ring.ring_radius_m * math.sin(psi))
+    ray = shapely.LineString([(origin.x, origin.y), (origin.x + 20.0 * math.cos(psi),
+                                                     origin.y + 20.0 * math.sin(psi))])
+    contact = origin.distance(ray.intersection(tri.boundary))  # 3.094 m
+    walls = _walls(world, ring)
+    for kernel in (_cast, _kernel):
+        first = kernel.cast_one(ring.fan.tables, walls, x, y, psi, min_cos=0.0)[0]
+        assert first >= contact - 1e-9, (kernel.__name__, first, contact)
+
+
+def test_table_sizes_whose_byte_counts_overflow_are_refused() -> None:
+    # 2 * n * 8 and n * 8 wrap to 0 for n = 2**61 (CPython builds with -fwrapv): five empty
+    # buffers pass the length checks, the scratch buffers are malloc(0), and a cast then
+    # writes 2**62 doubles into them (ASan: heap-buffer-overflow in frame_vertices).
+    empty = np.empty(0)
+    with pytest.raises((ValueError, OverflowError, MemoryError)):
+        _ckernel.Walls(2**61, empty, empty, empty, empty, empty)
+    # n_rays * 8 wraps to 0: an empty `out` would pass get_out and cast_pose writes 2**61
+    # +inf values into it (ASan: heap-buffer-overflow in cast_pose).
+    i64 = np.zeros(4, dtype=np.int64)
+    with pytest.raises((ValueError, OverflowError, MemoryError)):
+        _ckernel.Fan(1, 2**61, 0, 1.0, 0.5, 1.5, i64, i64[:0], np.ones(2, dtype=np.int64),
+                     empty)
+
+
+def test_out_buffers_that_are_not_native_float64_are_refused() -> None:
+    # Checking only the byte count once let int64 or big-endian outputs be filled with
+    # native doubles' bit patterns (garbage readings, no error).
+    ring = SonarRing.ideal()
+    walls = _walls(World("room", (0, 0, 3, 3)), ring).native
+    assert walls is not None and ring.fan.tables.native is not None
+    for dtype in (np.int64, np.dtype(">f8")):
+        with pytest.raises((ValueError, TypeError, BufferError)):
+            _ckernel.cast(ring.fan.tables.native, walls, 1.5, 1.5, 0.0, 0.0,
+                          np.empty(24, dtype=dtype))
+
+
+def test_a_sonar_ring_with_its_compiled_tables_pickles_and_deep_copies() -> None:
+    # The compiled copies (_ckernel.Fan and Walls) cannot be pickled: the tables leave them
+    # out and build them anew, so a ring still pickles and deep-copies (worker processes).
+    import copy
+    import pickle
+
+    ring = SonarRing(noise=0.0)
+    world = World("room", (0, 0, 3, 3))
+    for clone in (pickle.loads(pickle.dumps(ring)), copy.deepcopy(ring)):
+        assert clone.scan(world, (1.5, 1.5, 0.3)).tobytes() == \
+            ring.scan(world, (1.5, 1.5, 0.3)).tobytes()
+
+
+def test_a_non_finite_pose_is_an_error_not_an_empty_scan() -> None:
+    # Unchecked, the compiled kernel read +inf (nothing seen) for a NaN/inf pose and
+    # numpy's raised an IndexError from np.take or a math domain error (psi = inf).
+    from fuzzynav.errors import ParameterError
+    from fuzzynav.sensors.raycast import cast_fan
+
+    ring = SonarRing.ideal()
+    chains = World("room", (0, 0, 3, 3)).scene(ring._reach_m, ring.ring_radius_m) \
+        .chains_at(1.5, 1.5)
+    for pose in ([math.nan, 1.5, 0.0], [1.5, 1.5, math.inf], [[1.5, 1.5, 0.0],
+                                                            [1.5, math.nan, 0.0]]):
+        with pytest.raises(ParameterError, match="finite"):
+            cast_fan(ring.fan, chains, pose)
+
+
+def test_a_batch_into_a_fortran_ordered_out_is_the_batch_into_a_c_ordered_one() -> None:
+    # A non-C-contiguous `out` once fell back to numpy, whose readings differ from the
+    # compiled kernel's by rounding: results must not depend on out's memory layout.
+    ring = RINGS["default"]
+    world = _world(7, 12)
+    walls = _walls(world, ring)
+    poses = _poses(world, np.random.default_rng(1), 40)
+    c_order = np.empty((poses.shape[0], ring.fan.n_rays))
+    f_order = np.empty_like(c_order, order="F")
+    for out in (c_order, f_order):
+        _cast.cast_many(ring.fan.tables, walls, poses, min_cos=ring._min_cos, out=out)
+    assert c_order.tobytes() == np.ascontiguousarray(f_order).tobytes()
+
+
+def test_numpy_reference_handles_a_wall_pointing_at_the_robot_from_behind() -> None:
+    # Vertex bearings that round to -pi and +pi give upper - lower = 2 n_bins + 1: both
+    # kernels take every bin there (numpy's count_of.take once raised IndexError).
+    from fuzzynav.world._chains import build_chains
+
+    ring = SonarRing.ideal()
+    seg = np.array([[-0.8095033264399267, 1.8518789301319993,
+                     0.09524833678003664, 1.4259394650659996]])
+    walls = wall_tables(build_chains(seg, ring.ring_radius_m))
+    pose = np.array([[1.0, 1.0, -0.44]])
+    out, compiled = np.empty((1, ring.fan.n_rays)), np.empty((1, ring.fan.n_rays))
+    _kernel.cast_many(ring.fan.tables, walls, pose, min_cos=0.0, out=out)
+    _cast.cast_many(ring.fan.tables, walls, pose, min_cos=0.0, out=compiled)
+    _agree(compiled, out)
+    rot = complex(math.cos(-0.44), math.sin(-0.44))
+    origin = complex(1.0, 1.0) + ring.fan.origins * rot
+    heading = ring.fan.headings_rad - 0.44
+    brute = cast_segments(np.c_[origin.real, origin.imag], heading, seg)
+    # The wall lies along ray 12 (seen edge-on from the centre): that ray's closed form is
+    # 0/0 noise and the kernels leave it to the neighbouring edge (none here); every other
+    # ray agrees with the brute-force cast.
+    along = np.abs(np.sin(heading - math.atan2(seg[0, 3] - seg[0, 1], seg[0, 2] - seg[0, 0])))
+    assert along.argmin() == 12 and along[12] < 1e-9
+    others = np.arange(ring.fan.n_rays) != 12
+    _agree(out[0, others], brute[others])
+
+
+def test_the_kernels_agree_for_a_pose_closer_to_a_wall_than_the_ring() -> None:
+    # numpy's cast_one tests every pair below 3000 pairs (_dense), which once skipped the
+    # back-face culling the binned paths do: inside the cull radius the kernels differed
+    # by metres, so a scan depended on whether the extension was built.
+    world = World("box", (0, 0, 6, 3), shapely.box(1.0, 1.0, 2.0, 2.0))
+    ring = SonarRing.ideal()
+    x, y = 2.1, 1.5  # clearance 0.1 m < ring radius 0.3 m
+    walls = wall_tables(world.scene(ring._reach_m, ring.ring_radius_m).chains_at(x, y))
+    _agree(_cast.cast_one(ring.fan.tables, walls, x, y, 0.0, min_cos=0.0),
+           _kernel.cast_one(ring.fan.tables, walls, x, y, 0.0, min_cos=0.0))

@@ -171,13 +171,14 @@ def test_numpy_all_pairs_and_binned_paths_agree_bit_for_bit(
 
 def test_without_the_compiled_tables_the_dispatcher_casts_with_numpy() -> None:
     # What an install without a C compiler runs: tables carry no compiled copy.
-    import dataclasses
+    import copy
 
     ring = SonarRing(noise=0.0)
     world = _pillars(2, 5)
     walls = wall_tables(world.scene(ring._reach_m, ring.ring_radius_m).chains_at(0.0, 0.0))
-    plain_fan = dataclasses.replace(ring.fan.tables, native=None)
-    plain_walls = dataclasses.replace(walls, native=None)
+    plain_fan, plain_walls = copy.copy(ring.fan.tables), copy.copy(walls)
+    object.__setattr__(plain_fan, "native", None)
+    object.__setattr__(plain_walls, "native", None)
     poses = _free(world, np.random.default_rng(8), 6)
     for pose in poses:
         args = (*pose.tolist(),)
