@@ -100,17 +100,17 @@ static int fan_check(FanObject *f) {
         if (f->count_of[d] < 1 || f->count_of[d] > f->n_bins) goto bad;
     /* the padded bins of any bearing must land in the tiled range (see frame_vertices) */
     const double nb = (double)f->n_bins;
-    if (!(f->scale > 0.0 && f->scale * HALF_TURN <= 0.5 * nb * (1.0 + 1e-12)) ||
-        !(f->pad_lo > 0.5 * nb &&
-        f->pad_lo <= nb) || !(f->pad_hi >= 2.0 * nb && f->pad_hi < 2.0 * nb + 0.5))
-        goto bad;
+    const int scale_ok = f->scale > 0.0 && f->scale * HALF_TURN <= 0.5 * nb * (1.0 + 1e-12);
+    const int lo_ok = f->pad_lo > 0.5 * nb && f->pad_lo <= nb;
+    const int hi_ok = f->pad_hi >= 2.0 * nb && f->pad_hi < 2.0 * nb + 0.5;
+    if (!(scale_ok && lo_ok && hi_ok)) goto bad;
     return 0;
 bad:
     PyErr_SetString(PyExc_ValueError, "Fan: inconsistent tables");
     return -1;
 }
 
-/* Fan(n_bins, n_rays, scale, pad_lo, pad_hi, offsets, rays, count_of, frame) */
+/* Fan(n_bins, n_rays, n_entries, scale, pad_lo, pad_hi, offsets, rays, count_of, frame) */
 static PyObject *fan_new(PyTypeObject *type, PyObject *args, PyObject *kwds) {
     Py_ssize_t n_bins, n_rays, n_entries;
     double scale, pad_lo, pad_hi;
