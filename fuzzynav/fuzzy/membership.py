@@ -19,6 +19,8 @@ from fuzzynav.errors import ParameterError
 
 __all__ = ["Gaussian", "MembershipFunction", "Points", "Trapezoid", "Triangle"]
 
+_SIGMA_MIN, _SIGMA_MAX = 1e-150, 1e150  # gaussian sigma: see Gaussian.__post_init__
+
 
 def _check_finite(kind: str, values: tuple[float, ...]) -> None:
     if not all(math.isfinite(v) for v in values):
@@ -111,8 +113,11 @@ class Gaussian:
 
     def __post_init__(self) -> None:
         _check_finite("gaussian", (self.mean, self.sigma))
-        if self.sigma <= 0:
-            raise ParameterError(f"gaussian: expected sigma > 0, but got {self.sigma}")
+        # 2 sigma^2 must be a normal float: a smaller sigma gives 0/0 at the mean, a
+        # larger one overflows to inf (a grade of 1 everywhere in disguise).
+        if not _SIGMA_MIN <= self.sigma <= _SIGMA_MAX:
+            raise ParameterError(f"gaussian: expected {_SIGMA_MIN:g} <= sigma <= "
+                                 f"{_SIGMA_MAX:g}, but got {self.sigma}")
 
     def __call__(self, x: ArrayLike) -> FloatArray:
         xs = np.asarray(x, dtype=np.float64)

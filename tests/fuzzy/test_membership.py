@@ -67,7 +67,9 @@ def test_edges_and_shoulders() -> None:
     (lambda: Triangle(0, 2, 1), "non-decreasing"),
     (lambda: Trapezoid(0, 1, math.nan, 2), "finite"),
     (lambda: Trapezoid(0, 1, 2, math.inf), "finite"),
-    (lambda: Gaussian(0, 0), "sigma > 0"),
+    (lambda: Gaussian(0, 0), r"1e-150 <= sigma <= 1e\+150, but got 0"),
+    (lambda: Gaussian(0, 1e-320), "but got 1e-320"),  # sigma^2 = 0: 0/0 at the mean
+    (lambda: Gaussian(0, 1e308), "but got 1e[+]308"),  # sigma^2 overflows
     (lambda: Gaussian(math.nan, 1), "finite"),
     (lambda: Points((0.0, 1.0), (0.0, 1.5)), r"mu values in \[0, 1\]"),
     (lambda: Points((0.0, 1.0), (0.0,)), "at least one"),

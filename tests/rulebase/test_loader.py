@@ -164,7 +164,7 @@ def test_every_problem_of_a_file_at_once() -> None:
         "9:14: inputs.front.terms.far.trapzoid: unknown key 'trapzoid'; expected one of: "
         "gaussian, points, trapezoid, triangle; did you mean 'trapezoid'?",
         "10:3: inputs.and: 'and' is a keyword of the rule grammar and cannot name a variable",
-        "12:27: inputs.and.terms.x.gaussian: expected sigma > 0, but got -1.0",
+        "12:27: inputs.and.terms.x.gaussian: expected 1e-150 <= sigma <= 1e+150, but got -1.0",
         "16:14: outputs.speed.default: expected a default inside the range [0, 0.5], "
         "but got 0.7",
         "17:18: outputs.speed.relative_to: unknown input 'frnt'; did you mean 'front'?",
