@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import csv
 import math
+import re
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -25,6 +26,7 @@ from fuzzynav.errors import InputFileError, PathFileError, Problem, did_you_mean
 
 __all__ = ["NumericTable", "read_numeric_csv"]
 
+_LINE_BREAK = re.compile(r"\r\n?|\n")  # as editors count lines: CR alone too
 _MAX_ROW_PROBLEMS = 20  # then "... and N more": a broken 10^5-row file need not print them all
 
 #: One row's cells: (1-based character column where the cell starts, its stripped text).
@@ -81,7 +83,7 @@ def read_numeric_csv(
     """
     name = str(path)
     text = _read_text(name, error_cls)
-    lines = [(n, line.rstrip("\r")) for n, line in enumerate(text.split("\n"), start=1)
+    lines = [(n, line) for n, line in enumerate(_LINE_BREAK.split(text), start=1)
              if line.strip() and not line.lstrip().startswith("#")]
     if not lines:
         header_text = ",".join([*required, *one_of[:1]])
@@ -228,12 +230,12 @@ def _number(file: str, line_no: int, cell: tuple[int, str], name: str,
     try:
         value = float(text)
     except ValueError:
-        found = f"'{text}'" if text else "an empty cell"
+        found = repr(text) if text else "an empty cell"  # repr: a NUL or tab shows
         problems.append(Problem(file, line_no, col, name, f"expected a number, but got {found}"))
         return math.nan
     if not math.isfinite(value):
         problems.append(Problem(file, line_no, col, name,
-                                f"expected a finite number, but got '{text}'"))
+                                f"expected a finite number, but got {text!r}"))
     return value
 
 

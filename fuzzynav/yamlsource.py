@@ -14,6 +14,7 @@ from __future__ import annotations
 import json
 import math
 import re
+import sys
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -39,9 +40,12 @@ except ImportError:  # pragma: no cover - wheels ship it; a source build may not
 
 from fuzzynav.errors import Problem, did_you_mean
 
-__all__ = ["Document", "KeyPath", "load_document", "parse_document", "schema_problems"]
+__all__ = ["Document", "KeyPath", "decode_problem", "describe",
+           "load_document", "parse_document", "schema_problems"]
 
 KeyPath = tuple[str | int, ...]
+
+_FLOAT_MAX = sys.float_info.max  # a larger integer cannot become a float: refused
 
 _CORE_TAGS = frozenset(
     f"tag:yaml.org,2002:{t}" for t in ("str", "int", "float", "bool", "null", "map", "seq")
@@ -89,9 +93,24 @@ def load_document(path: str | Path) -> Document | list[Problem]:
         text = Path(path).read_text(encoding="utf-8")
     except FileNotFoundError:
         return [Problem(name, None, None, "", "no such file")]
-    except (OSError, UnicodeDecodeError) as exc:
+    except UnicodeDecodeError as exc:
+        return [decode_problem(name, exc)]
+    except OSError as exc:
         return [Problem(name, None, None, "", f"cannot read file: {exc}")]
     return parse_document(text, name)
+
+
+def decode_problem(file: str, exc: UnicodeDecodeError) -> Problem:
+    """The located problem of a file that is not UTF-8 (``exc`` from decoding its bytes)."""
+    line, col = _byte_position(exc.object, exc.start)
+    return Problem(file, line, col, "", f"expected UTF-8 text, but got byte "
+                                        f"0x{exc.object[exc.start]:02x}")
+
+
+def _byte_position(data: bytes, offset: int) -> tuple[int, int]:
+    """1-based (line, column in characters) of byte ``offset`` of UTF-8 ``data``."""
+    before = data[:offset].decode("utf-8", errors="replace").removeprefix("\ufeff")  # unseen
+    return before.count("\n") + 1, len(before) - (before.rfind("\n") + 1) + 1
 
 
 def parse_document(text: str, file: str = "<string>") -> Document | list[Problem]:
@@ -108,10 +127,15 @@ def parse_document(text: str, file: str = "<string>") -> Document | list[Problem
         line, col = (mark.line + 1, mark.column + 1) if mark is not None else (None, None)
         what = " ".join(str(s) for s in (exc.context, exc.problem) if s)
         return [Problem(file, line, col, "", f"invalid YAML: {what}")]
+    except yaml.reader.ReaderError as exc:  # libyaml counts its position in UTF-8 bytes
+        line, col = _byte_position(text.encode("utf-8", errors="replace"), exc.position)
+        return [Problem(file, line, col, "", "invalid YAML: expected printable text, but got "
+                                             f"character {_char(exc.character)} ({exc.reason})")]
     except yaml.YAMLError as exc:
-        return [Problem(file, None, None, "", f"invalid YAML: {exc}")]
+        return [Problem(file, 1, 1, "", f"invalid YAML: {exc}")]
     doc = Document(file, None)
-    if root is None:
+    if root is None:  # an empty file: its problems ("expected a mapping") point at 1:1
+        doc.value_pos[()] = (1, 1)
         return doc
     problems: list[Problem] = []
     doc.value_pos[()] = _pos(root)
@@ -165,7 +189,13 @@ def _build(node: yaml.Node, path: KeyPath, doc: Document, problems: list[Problem
             doc.value_pos[sub] = doc.key_pos[sub] = _pos(item)
             items.append(_build(item, sub, doc, problems))
         return items
-    return _scalar(cast(yaml.ScalarNode, node))  # the composer makes only these three kinds
+    value = _scalar(cast(yaml.ScalarNode, node))  # the composer makes only these three kinds
+    if isinstance(value, int) and not isinstance(value, bool) and abs(value) > _FLOAT_MAX:
+        problems.append(Problem(doc.file, *_pos(node), dotted(path),
+                                f"expected a number of at most {_FLOAT_MAX:.4g} in size, but "
+                                f"got an integer of {len(str(abs(value)))} digits"))
+        return None
+    return value
 
 
 def _build_mapping(node: yaml.MappingNode, path: KeyPath, doc: Document,
@@ -206,6 +236,11 @@ def _scalar(node: yaml.ScalarNode) -> Any:
     return text
 
 
+def _char(code: int | str) -> str:
+    char = chr(code) if isinstance(code, int) else code
+    return f"U+{ord(char):04X}" if len(char) == 1 else repr(char)
+
+
 def _short_tag(tag: object) -> str:
     return str(tag).replace("tag:yaml.org,2002:", "!!")
 
@@ -233,7 +268,7 @@ def _rewrite(doc: Document, error: jsonschema.ValidationError) -> list[Problem]:
     kind = error.validator
     expected: Any = error.validator_value
     schema = error.schema if isinstance(error.schema, Mapping) else {}
-    found = _describe(error.instance)
+    found = describe(error.instance)
     if kind == "additionalProperties" and isinstance(error.instance, Mapping):
         allowed = sorted(schema.get("properties", {}))
         return [
@@ -260,6 +295,11 @@ def _rewrite(doc: Document, error: jsonschema.ValidationError) -> list[Problem]:
         return [doc.problem(path, f"expected {bound} {expected} items, but got {n}")]
     if kind in ("minProperties", "maxProperties") and isinstance(error.instance, Mapping):
         keys = sorted(schema.get("properties", {}))
+        if not keys:  # a table of names (variables, terms) rather than a choice of keys
+            bound = "at least" if kind == "minProperties" else "at most"
+            return [doc.problem(path, f"expected {bound} {expected} "
+                                      f"entr{'y' if expected == 1 else 'ies'}, but got "
+                                      f"{len(error.instance)}")]
         return [doc.problem(path, f"expected exactly one of: {', '.join(keys)}, but got "
                                   f"{len(error.instance)} keys")]
     if kind in ("minimum", "maximum", "exclusiveMinimum", "exclusiveMaximum"):
@@ -285,7 +325,8 @@ def _type_words(expected: str | Sequence[str]) -> str:
     return " or ".join(names.get(e, e) for e in expected)
 
 
-def _describe(value: Any) -> str:
+def describe(value: Any) -> str:
+    """A value as messages name what was found: "nothing", "a list of 3", "text 'x'"."""
     if isinstance(value, dict):
         return "a mapping"
     if isinstance(value, list):

@@ -19,6 +19,7 @@ accepted by ``RunConfig.with_overrides``. Every problem of the file comes in one
 from __future__ import annotations
 
 import hashlib
+import math
 import os
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
@@ -30,7 +31,14 @@ from fuzzynav.fuzzy.model import Mode
 from fuzzynav.rulebase import rulebase_from_document
 from fuzzynav.sim.runconfig import RunConfig
 from fuzzynav.world import world_from_document
-from fuzzynav.yamlsource import Document, KeyPath, load_document, parse_document, schema_problems
+from fuzzynav.yamlsource import (
+    Document,
+    KeyPath,
+    describe,
+    load_document,
+    parse_document,
+    schema_problems,
+)
 
 __all__ = ["SWEEP_SCHEMA", "InputFile", "Sweep", "load_sweep"]
 
@@ -40,7 +48,8 @@ _SEEDS: dict[str, Any] = {
     "if": {"type": "object"},
     "then": {"type": "object", "additionalProperties": False, "required": ["count"],
              "properties": {"start": {"type": "integer", "minimum": 0},
-                            "count": {"type": "integer", "minimum": 1}}},
+                            "count": {"type": "integer", "minimum": 1,
+                                      "maximum": 1_000_000}}},  # a larger one hangs
     "else": {"type": "array", "minItems": 1, "items": {"type": "integer", "minimum": 0}},
 }
 #: Keys that may hold one item instead of a list of them (``seeds: 7``, ``worlds: a.yaml``).
@@ -180,7 +189,7 @@ class _Checker:
             rulebases=self.files("rulebases", _check_rulebase) if self.ok("rulebases") else (),
             modes=tuple(Mode(m) for m in data["modes"]) if self.ok("modes") else (None,),
             seeds=self.seeds(data["seeds"]) if self.ok("seeds") else (),
-            duration_s=float(data["duration"]) if self.ok("duration") else None,
+            duration_s=self.duration(data["duration"]) if self.ok("duration") else None,
             overrides=self.overrides(data["overrides"]) if self.ok("overrides") else (),
             description=str(data.get("description", "")),
         )
@@ -209,6 +218,12 @@ class _Checker:
                 self.add(where, f"'{label}': {exc}")
             out.append(item)
         return tuple(out)
+
+    def duration(self, value: float) -> float | None:
+        if math.isfinite(value):  # the schema has seen to > 0 (which NaN passes)
+            return float(value)
+        self.add(("duration",), f"expected a finite number > 0 [s], but got {describe(value)}")
+        return None
 
     def seeds(self, value: Any) -> tuple[int, ...]:
         if isinstance(value, Mapping):

@@ -31,7 +31,7 @@ from fuzzynav._types import ArrayLike, FloatArray
 from fuzzynav.control.follower import FollowerParams
 from fuzzynav.csvsource import NumericTable, read_numeric_csv
 from fuzzynav.errors import ParameterError, PathFileError, Problem, did_you_mean
-from fuzzynav.yamlsource import Document, load_document, schema_problems
+from fuzzynav.yamlsource import Document, describe, load_document, schema_problems
 
 __all__ = [
     "ASSEMBLY_NAMES",
@@ -142,7 +142,7 @@ def load_via_points(path: str | Path) -> ViaPointPath:
 def _from_document(doc: Document) -> ViaPointPath:
     if not isinstance(doc.data, dict):
         raise PathFileError([doc.problem((), "expected a mapping with 'via_points', "
-                                             f"but got {type(doc.data).__name__}")])
+                                             f"but got {describe(doc.data)}")])
     problems = schema_problems(doc, _SCHEMA)
     if problems:
         raise PathFileError(problems)

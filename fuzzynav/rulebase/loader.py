@@ -10,6 +10,7 @@ mistake gives one message. One `RuleBaseError` carries them all, each printed as
 
 from __future__ import annotations
 
+import math
 import re
 from collections.abc import Mapping
 from pathlib import Path
@@ -171,10 +172,16 @@ class _Builder:
         if "range" not in spec or self.is_broken(where):
             return None
         lo, hi = (float(v) for v in spec["range"])
-        if not lo < hi:
-            self.add(where, f"expected [lo, hi] with lo < hi, but got [{_num(lo)}, {_num(hi)}]")
-            return None
-        return lo, hi
+        got = f"but got [{_num(lo)}, {_num(hi)}]"
+        if not (math.isfinite(lo) and math.isfinite(hi)):
+            self.add(where, f"expected finite numbers [lo, hi], {got}")
+        elif not lo < hi:
+            self.add(where, f"expected [lo, hi] with lo < hi, {got}")
+        elif not math.isfinite(hi - lo):  # the width overflows: every probe would be NaN
+            self.add(where, f"expected [lo, hi] with a finite width hi - lo, {got}")
+        else:
+            return lo, hi
+        return None
 
     def input_variable(self, path: KeyPath, spec: dict[str, Any]) -> InputVariable | None:
         universe = self.universe(path, spec)
@@ -293,4 +300,5 @@ def _source(spec: Any) -> Source:
 
 def _num(value: float) -> str:
     """Numbers in messages as a user wrote them: 4 rather than 4.0."""
-    return str(int(value)) if float(value).is_integer() else repr(float(value))
+    small = float(value).is_integer() and abs(value) < 1e15  # 1e300 not as 301 digits
+    return str(int(value)) if small else repr(float(value))

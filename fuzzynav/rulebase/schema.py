@@ -153,7 +153,7 @@ _ENGINE: dict[str, Any] = {
         "mode": {"description": "board: the chip's fixed point; float: floating point",
                  "enum": ["board", "float"]},
         "resolution": {"description": "float-mode samples per universe (default 101)",
-                       "type": "integer", "minimum": 2},
+                       "type": "integer", "minimum": 2, "maximum": 100_000},
     },
     "additionalProperties": False,
 }
@@ -167,7 +167,7 @@ _BOARD: dict[str, Any] = {
     "description": "The emulated fuzzy board (defaults: the 1990 ORNL chip)",
     "type": "object",
     "properties": {
-        "elements": {"type": "integer", "minimum": 2,
+        "elements": {"type": "integer", "minimum": 2, "maximum": 4096,  # more: check hangs
                      "description": "points per universe (default 64)"},
         "grade_bits": {"type": "integer", "minimum": 1, "maximum": 16,
                        "description": "bits per membership grade (default 4)"},

@@ -14,6 +14,7 @@ Angles are degrees in files (``start.psi``), radians in the `World`.
 
 from __future__ import annotations
 
+import json
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -26,11 +27,24 @@ from shapely.geometry.base import BaseGeometry
 from fuzzynav.errors import Problem, WorldError
 from fuzzynav.world._schema import GEOJSON_SCHEMA, WORLD_SCHEMA
 from fuzzynav.world.model import DEFAULT_FOOTPRINT_RADIUS_M, World
-from fuzzynav.yamlsource import Document, KeyPath, dotted, load_document, schema_problems
+from fuzzynav.yamlsource import (
+    Document,
+    KeyPath,
+    describe,
+    dotted,
+    load_document,
+    schema_problems,
+)
 
 __all__ = ["load_world", "read_world", "world_from_document"]
 
 _CIRCLE_QUAD_SEGS = 8  # a 32-gon: within 0.5 % of the radius
+_LIMIT = 1e9  # [m] (or deg): larger coordinates are a mistake, and overflow shapely
+_GEOJSON_KINDS = ("Point", "LineString", "Polygon", "MultiPolygon")
+_COORDINATE_WORDS = {"Point": "[x, y]", "LineString": "a list of [x, y] points",
+                     "Polygon": "a list of rings, each a list of [x, y] points",
+                     "MultiPolygon": "a list of polygons, each a list of rings of [x, y] "
+                                     "points"}
 
 
 def load_world(path: str | Path, *,
@@ -56,6 +70,7 @@ def world_from_document(doc: Document, *,
         doc.data.get("type") == "FeatureCollection"
         or Path(doc.file).suffix.lower() == ".geojson")
     problems = schema_problems(doc, GEOJSON_SCHEMA if geojson else WORLD_SCHEMA)
+    problems += _out_of_range(doc, {p.key_path for p in problems})
     draft = _Draft(doc, problems)
     if isinstance(doc.data, dict):
         if geojson:
@@ -240,8 +255,13 @@ def _read_geojson(draft: _Draft) -> None:
     draft.set_bounds(data.get("bbox"), ("bbox",))
     features = data.get("features")
     for i, feature in enumerate(features if isinstance(features, list) else []):
-        if isinstance(feature, dict) and isinstance(feature.get("geometry"), dict):
-            _geojson_feature(draft, feature, ("features", i))
+        geometry = feature.get("geometry") if isinstance(feature, dict) else None
+        path: KeyPath = ("features", i)
+        # an unknown type: the schema has said so (and shapely would fail on it)
+        if (isinstance(geometry, dict) and geometry.get("type") in _GEOJSON_KINDS
+                and _coordinates_ok(draft, geometry, geometry["type"],
+                                    (*path, "geometry", "coordinates"))):
+            _geojson_feature(draft, feature, path)
 
 
 def _geojson_feature(draft: _Draft, feature: dict[str, Any], path: KeyPath) -> None:
@@ -261,15 +281,17 @@ def _geojson_feature(draft: _Draft, feature: dict[str, Any], path: KeyPath) -> N
     elif kind == "Point":
         radius = props.get("radius")
         if not _numbers([radius], 1):
-            draft.add(path, "a Point obstacle needs a 'radius' property (or a 'role': "
-                            "start, goal or via)")
+            if radius is None:  # a wrong one the schema or _out_of_range has named
+                draft.add(path, "a Point obstacle needs a 'radius' property (or a 'role': "
+                                "start, goal or via)")
             return
         draft.obstacles.append((geom.buffer(float(radius or 0.0), quad_segs=_CIRCLE_QUAD_SEGS),
                                 path, "circle"))
     elif kind == "LineString":
         thickness = props.get("thickness")
         if not _numbers([thickness], 1) or not isinstance(geom, shapely.LineString):
-            draft.add(path, "a LineString wall needs a 'thickness' property [m]")
+            if thickness is None:
+                draft.add(path, "a LineString wall needs a 'thickness' property [m]")
             return
         wall = _wall(draft, geom, float(thickness or 0.0), gpath)
         if wall is not None:
@@ -278,6 +300,30 @@ def _geojson_feature(draft: _Draft, feature: dict[str, Any], path: KeyPath) -> N
         area = _valid_area(draft, geom, gpath, kind.lower())
         if area is not None:
             draft.obstacles.append((area, path, kind.lower()))
+
+
+def _coordinates_ok(draft: _Draft, geometry: dict[str, Any], kind: str, path: KeyPath) -> bool:
+    """Are the coordinates nested as ``kind`` needs, down to finite [x, y]? Says why not,
+    unless the schema or `_out_of_range` has already (shapely would say it in Python's
+    words, or warn and build a shape of NaNs)."""
+    depth = _GEOJSON_KINDS.index(kind) if kind != "MultiPolygon" else 3
+    coords = geometry.get("coordinates")
+
+    def nested(value: Any, level: int) -> bool:
+        if level == 0:  # GeoJSON allows a height too
+            return _numbers(value, 2) or _numbers(value, 3)
+        return isinstance(value, list) and bool(value) and all(nested(v, level - 1)
+                                                               for v in value)
+
+    if nested(coords, depth):
+        return True
+    inside = dotted(path)
+    if "coordinates" in geometry and not any(p.key_path.startswith(inside)
+                                             for p in draft.problems):
+        text = json.dumps(coords)
+        draft.add(path, f"expected {_COORDINATE_WORDS[kind]}, but got "
+                        f"{text if len(text) <= 60 else text[:57] + '...'}")
+    return False
 
 
 def _geojson_spot(draft: _Draft, role: str, point: shapely.Point, props: dict[str, Any],
@@ -304,7 +350,26 @@ def _geojson_spot(draft: _Draft, role: str, point: shapely.Point, props: dict[st
 def _numbers(value: Any, n: int) -> bool:
     return (isinstance(value, list) and len(value) == n
             and all(isinstance(v, int | float) and not isinstance(v, bool)
-                    and math.isfinite(v) for v in value))
+                    and abs(v) <= _LIMIT for v in value))  # NaN fails the test too
+
+
+def _out_of_range(doc: Document, flagged: set[str]) -> list[Problem]:
+    """A problem for every NaN, infinite or astronomically large number (geometry would
+    overflow, or drop the shape silently), unless the schema has flagged it already."""
+    problems = []
+    todo: list[tuple[KeyPath, Any]] = [((), doc.data)]
+    while todo:
+        path, value = todo.pop()
+        if isinstance(value, dict | list):
+            items = value.items() if isinstance(value, dict) else enumerate(value)
+            todo.extend(((*path, k), v) for k, v in items)
+        elif (isinstance(value, int | float) and not isinstance(value, bool)
+              and not abs(value) <= _LIMIT and path[-1:] != ("id",)
+              and dotted(path) not in flagged):
+            problems.append(doc.problem(path, f"expected a finite number of at most "
+                                              f"{_LIMIT:.0e} in size, but got "
+                                              f"{describe(value)}"))
+    return problems
 
 
 def _num(value: float) -> str:

@@ -100,7 +100,7 @@ def test_yaml_non_finite_and_syntax(tmp_path: Path) -> None:
         load_via_points(tmp_path / "missing.yaml")
     path = _write(tmp_path, "l.yaml", "- [0, 0, 0]\n")
     with pytest.raises(PathFileError, match=r"l\.yaml:1:1: expected a mapping with "
-                                            r"'via_points', but got list"):
+                                            r"'via_points', but got a list of 1"):
         load_via_points(path)
 
 

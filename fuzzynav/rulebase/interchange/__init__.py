@@ -12,13 +12,14 @@ import enum
 from collections.abc import Callable
 from pathlib import Path
 
-from fuzzynav.errors import ParameterError
+from fuzzynav.errors import ParameterError, RuleBaseError
 from fuzzynav.fuzzy.model import RuleBase
 from fuzzynav.rulebase.interchange._common import ConversionError
 from fuzzynav.rulebase.interchange.fcl import read_fcl, write_fcl
 from fuzzynav.rulebase.interchange.fis import read_fis, write_fis
 from fuzzynav.rulebase.interchange.fll import read_fll, write_fll
 from fuzzynav.rulebase.interchange.yamlfile import write_yaml
+from fuzzynav.yamlsource import decode_problem
 
 __all__ = ["ConversionError", "Format", "format_of", "read_any", "read_fcl", "read_fis",
            "read_fll", "write_any", "write_fcl", "write_fis", "write_fll", "write_yaml"]
@@ -57,7 +58,11 @@ def read_any(path: str | Path) -> tuple[RuleBase, list[str]]:
         from fuzzynav.rulebase.loader import load_rulebase
 
         return load_rulebase(path), []
-    text = Path(path).read_text(encoding="utf-8")
+    data = Path(path).read_bytes()
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise RuleBaseError([decode_problem(str(path), exc)]) from None
     return _READERS[fmt](text, str(path))
 
 

@@ -70,7 +70,8 @@ def build(draft: Draft, lines: list[str]) -> RuleBase:
     """Validate a draft with our loader; `RuleBaseError` lists every problem."""
     if draft.problems:
         raise RuleBaseError(draft.problems)
-    doc = Document(draft.file, draft.data, dict(draft.positions), dict(draft.positions))
+    positions = {(): (1, 1), **draft.positions}  # a file with no variable still has a start
+    doc = Document(draft.file, draft.data, positions, dict(positions))
     return rulebase_from_document(doc, lines=lines)
 
 
