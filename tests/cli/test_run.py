@@ -143,3 +143,16 @@ def test_the_progress_bar_shows_on_a_terminal_only(
     err = capsys.readouterr().err
     assert "office:" in err and "/3.0 s simulated" in err
     assert bars[0]._bar.n == pytest.approx(3.0)    # type: ignore[attr-defined]
+
+
+@pytest.mark.parametrize(("kernel", "noted"), [("c", False), ("numpy", True)])
+def test_a_run_on_the_numpy_ray_caster_says_so(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                               kernel: str, noted: bool) -> None:
+    # An install without a C compiler still runs, 8 times slower: the user is told why.
+    monkeypatch.setattr("fuzzynav.sensors._cast.KERNEL", kernel)
+    r = _run(str(WORLDS / "empty.yaml"), "--duration", "0.5", "--out", str(tmp_path / "o"))
+    assert r.exit_code == 0, r.output
+    assert ("the compiled ray caster is not built" in r.stderr) is noted
+    quiet = _run(str(WORLDS / "empty.yaml"), "--duration", "0.5", "--quiet", "--out",
+                 str(tmp_path / "q"))
+    assert quiet.exit_code == 0 and "ray caster" not in quiet.stderr
