@@ -60,6 +60,11 @@ class Document:
     data: Any
     value_pos: dict[KeyPath, tuple[int, int]] = field(default_factory=dict)
     key_pos: dict[KeyPath, tuple[int, int]] = field(default_factory=dict)
+    # Problems met while building ``data`` (refused tags, duplicate keys, huge integers),
+    # kept when parsing with ``keep_going``: `schema_problems` reports them first, so a file
+    # gets every problem in one pass. ``dropped``: dotted paths of values built as None.
+    build_problems: list[Problem] = field(default_factory=list)
+    dropped: set[str] = field(default_factory=set)
 
     def where(self, path: KeyPath, *, at_key: bool = False) -> tuple[int | None, int | None]:
         """Position of ``path`` (its key with ``at_key``), else of its nearest ancestor."""
@@ -86,8 +91,9 @@ def dotted(path: KeyPath) -> str:
     return out
 
 
-def load_document(path: str | Path) -> Document | list[Problem]:
-    """Read a YAML (or JSON, which is YAML) file; a list of problems when it cannot be read."""
+def load_document(path: str | Path, *, keep_going: bool = False) -> Document | list[Problem]:
+    """Read a YAML (or JSON, which is YAML) file; a list of problems when it cannot be read
+    (see `parse_document` for ``keep_going``)."""
     name = str(path)
     try:
         text = Path(path).read_text(encoding="utf-8")
@@ -97,7 +103,7 @@ def load_document(path: str | Path) -> Document | list[Problem]:
         return [decode_problem(name, exc)]
     except OSError as exc:
         return [Problem(name, None, None, "", f"cannot read file: {exc}")]
-    return parse_document(text, name)
+    return parse_document(text, name, keep_going=keep_going)
 
 
 def decode_problem(file: str, exc: UnicodeDecodeError) -> Problem:
@@ -113,9 +119,15 @@ def _byte_position(data: bytes, offset: int) -> tuple[int, int]:
     return before.count("\n") + 1, len(before) - (before.rfind("\n") + 1) + 1
 
 
-def parse_document(text: str, file: str = "<string>") -> Document | list[Problem]:
+def parse_document(text: str, file: str = "<string>", *, keep_going: bool = False
+                   ) -> Document | list[Problem]:
     """Parse YAML text safely; a list of problems on syntax errors, forbidden tags or
-    duplicate keys. Plain data is built straight from the composed node tree, in one pass."""
+    duplicate keys. Plain data is built straight from the composed node tree, in one pass.
+
+    With ``keep_going``, problems met while building the data (a refused tag, a duplicate
+    key, an integer beyond the float range) do not stop it: the offending value is left out
+    (None) and the problems ride along in ``Document.build_problems`` for `schema_problems`
+    to report with the rest. Only a loader that validates with `schema_problems` may ask."""
     try:
         loader = _Loader(text)
         try:
@@ -140,7 +152,10 @@ def parse_document(text: str, file: str = "<string>") -> Document | list[Problem
     problems: list[Problem] = []
     doc.value_pos[()] = _pos(root)
     doc.data = _build(root, (), doc, problems)
-    return problems or doc
+    if problems and not keep_going:
+        return problems
+    doc.build_problems = problems
+    return doc
 
 
 class _Loader(_CParser, yaml.resolver.BaseResolver):
@@ -179,6 +194,7 @@ def _build(node: yaml.Node, path: KeyPath, doc: Document, problems: list[Problem
         problems.append(Problem(doc.file, *_pos(node), dotted(path),
                                 f"tag '{_short_tag(node.tag)}' is not allowed: these files hold "
                                 "plain data only"))
+        doc.dropped.add(dotted(path))
         return None
     if isinstance(node, yaml.MappingNode):
         return _build_mapping(node, path, doc, problems)
@@ -194,6 +210,7 @@ def _build(node: yaml.Node, path: KeyPath, doc: Document, problems: list[Problem
         problems.append(Problem(doc.file, *_pos(node), dotted(path),
                                 f"expected a number of at most {_FLOAT_MAX:.4g} in size, but "
                                 f"got an integer of {len(str(abs(value)))} digits"))
+        doc.dropped.add(dotted(path))
         return None
     return value
 
@@ -257,9 +274,10 @@ def schema_problems(doc: Document, schema: Mapping[str, Any]) -> list[Problem]:
     """
     validator_cls = jsonschema.validators.validator_for(schema)
     validator = validator_cls(schema)
-    problems: list[Problem] = []
+    problems = list(doc.build_problems)
     for error in validator.iter_errors(doc.data):
-        problems.extend(_rewrite(doc, error))
+        # a value left out while building reads None here: its problem is said already
+        problems.extend(p for p in _rewrite(doc, error) if p.key_path not in doc.dropped)
     return problems
 
 

@@ -94,3 +94,24 @@ def test_schema_problems_are_rewritten_and_all_reported() -> None:
         "f.yaml:3:7: size: expected at least 2 items, but got 1",
         "f.yaml:4:8: speed: expected a number, but got text 'fast'",
     ]
+
+
+def test_keep_going_carries_build_problems_to_the_schema_check() -> None:
+    # Without keep_going a refused tag or a duplicate key stops the parse (the old contract,
+    # for callers that do not validate); with it the value is left out and the schema check
+    # reports those problems first, then its own, none twice.
+    text = ("name: x\nname: y\nsize: !!python/object:os.system 3\n"
+            f"count: {10**400}\nextra: 1\n")
+    stopped = parse_document(text, "f.yaml")
+    assert isinstance(stopped, list) and len(stopped) == 3
+    doc = parse_document(text, "f.yaml", keep_going=True)
+    assert isinstance(doc, Document)
+    assert doc.data == {"name": "x", "size": None, "count": None, "extra": 1}
+    assert doc.dropped == {"size", "count"}
+    schema = {"type": "object", "additionalProperties": False,
+              "properties": {"name": {"type": "string"}, "size": {"type": "number"},
+                             "count": {"type": "integer"}}}
+    lines = [str(p) for p in schema_problems(doc, schema)]
+    assert lines[:3] == [str(p) for p in stopped]
+    assert lines[3:] == ["f.yaml:5:1: extra: unknown key 'extra'; expected one of: count, "
+                         "name, size"]

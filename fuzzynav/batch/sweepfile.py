@@ -95,7 +95,7 @@ class InputFile:
     def document(self) -> Document:
         """The parsed text (positions name ``path``); `SweepFileError` if it is not YAML
         (a file a sweep names is part of the sweep's input)."""
-        doc = parse_document(self.text, str(self.path))
+        doc = parse_document(self.text, str(self.path), keep_going=True)
         if isinstance(doc, list):
             raise SweepFileError(doc)
         return doc
@@ -132,7 +132,7 @@ def load_sweep(path: str | Path) -> Sweep:
 
     Override values are checked against ``RunConfig()``, which every run starts from.
     """
-    loaded = load_document(path)
+    loaded = load_document(path, keep_going=True)
     if isinstance(loaded, list):
         raise SweepFileError(loaded)
     _single_items_as_lists(loaded)

@@ -105,7 +105,7 @@ def _check_file(file: str) -> tuple[list[Problem], list[Problem]]:
 
     if file.lower().endswith(".csv"):
         return _check_loader(file, FileKind.VIA_POINTS), []
-    loaded = load_document(file)
+    loaded = load_document(file, keep_going=True)  # every loader below validates it
     if isinstance(loaded, list):
         return loaded, []
     kind = file_kind(file, loaded.data)
@@ -115,7 +115,7 @@ def _check_file(file: str) -> tuple[list[Problem], list[Problem]]:
         return _check_world(loaded), []
     if kind is not None:
         return _check_loader(file, kind), []
-    return [unknown_kind_problem(loaded)], []
+    return [*loaded.build_problems, unknown_kind_problem(loaded)], []
 
 
 def _check_loader(file: str, kind: FileKind) -> list[Problem]:

@@ -133,7 +133,7 @@ def load_via_points(path: str | Path) -> ViaPointPath:
     name = str(path)
     if name.lower().endswith(".csv"):
         return _load_csv(Path(path))
-    loaded = load_document(path)
+    loaded = load_document(path, keep_going=True)
     if isinstance(loaded, list):
         raise PathFileError(loaded)
     return _from_document(loaded)
@@ -141,8 +141,9 @@ def load_via_points(path: str | Path) -> ViaPointPath:
 
 def _from_document(doc: Document) -> ViaPointPath:
     if not isinstance(doc.data, dict):
-        raise PathFileError([doc.problem((), "expected a mapping with 'via_points', "
-                                             f"but got {describe(doc.data)}")])
+        raise PathFileError(doc.build_problems or [
+            doc.problem((), f"expected a mapping with 'via_points', but got "
+                            f"{describe(doc.data)}")])
     problems = schema_problems(doc, _SCHEMA)
     if problems:
         raise PathFileError(problems)

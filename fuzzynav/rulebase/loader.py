@@ -60,7 +60,7 @@ def load_rulebase(path: str | Path) -> RuleBase:
 
 def read_rulebase(path: str | Path) -> tuple[RuleBase, Document]:
     """Like `load_rulebase`, also returning the document (positions, for warnings)."""
-    loaded = load_document(path)
+    loaded = load_document(path, keep_going=True)
     if isinstance(loaded, list):
         raise RuleBaseError(loaded)
     try:

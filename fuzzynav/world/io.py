@@ -57,7 +57,7 @@ def read_world(path: str | Path, *,
                footprint_radius_m: float = DEFAULT_FOOTPRINT_RADIUS_M
                ) -> tuple[World, Document]:
     """Like `load_world`, also returning the parsed document (for positions)."""
-    loaded = load_document(path)
+    loaded = load_document(path, keep_going=True)
     if isinstance(loaded, list):
         raise WorldError(loaded)
     return world_from_document(loaded, footprint_radius_m=footprint_radius_m), loaded

@@ -137,3 +137,26 @@ def test_bad_via_point_and_sweep_files_list_every_problem(tmp_path: Path) -> Non
     assert f"{sweep}:5:9: modes[0]: expected one of: board, float, but got text 'bord'; " \
            "did you mean 'board'?" in result.stderr
     assert "Traceback" not in result.stderr
+
+
+def test_a_duplicate_key_does_not_hide_the_files_other_problems(tmp_path: Path) -> None:
+    # Every problem at once: the parse-time ones (duplicate key, refused tag) and then the
+    # schema's and the loader's, in one pass.
+    bad = tmp_path / "rb.yaml"
+    bad.write_text("name: t\ninputs:\n  d:\n    range: [0, 4]\n    range: [0, 5]\n"
+                   "    terms: {near: {trapezoid: [0, 0, 1, !!python/name:os.system 2]}}\n"
+                   "outputs:\n  s:\n    range: [0, 1]\n    terms: {lo: {triangle: [0, 0, 1]}}\n"
+                   "rulez: []\n", encoding="utf-8")
+    result = _run(bad)
+    assert result.exit_code == 1
+    lines = result.stderr.splitlines()
+    assert lines == [
+        f"{bad}:1:1: missing required key 'rules'",
+        f"{bad}:5:5: inputs.d.range: duplicate key 'range' (first given on line 4)",
+        f"{bad}:6:41: inputs.d.terms.near.trapezoid[3]: tag '!!python/name:os.system' is "
+        "not allowed: these files hold plain data only",
+        f"{bad}:9:5: outputs.s: missing required key 'default'",
+        f"{bad}:11:1: rulez: unknown key 'rulez'; expected one of: board, description, "
+        "engine, inputs, name, outputs, rules; did you mean 'rules'?",
+        "Error: 5 problems in 1 of 1 file",
+    ]
