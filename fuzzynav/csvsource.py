@@ -228,6 +228,8 @@ def _number(file: str, line_no: int, cell: tuple[int, str], name: str,
             problems: list[Problem]) -> float:
     col, text = cell
     try:
+        if "_" in text:  # Python reads 1_0 as 10; a data file means no such thing
+            raise ValueError(text)
         value = float(text)
     except ValueError:
         found = repr(text) if text else "an empty cell"  # repr: a NUL or tab shows

@@ -82,6 +82,9 @@ _GOLDEN = {
         "{f}:3:5: y: expected a number, but got '\"3\"'",
         "{f}:3:9: psi_deg: expected a finite number, but got '1e999'",
     ]),
+    "python-only numbers": ("x,y,psi_deg\n1_0,2,3\n", [
+        "{f}:2:1: x: expected a number, but got '1_0'",
+    ]),
     "header quoting": ('x,"y,psi_deg\n1,2,3\n', [
         "{f}:1:1: cannot split the line into cells: unexpected end of data",
     ]),
