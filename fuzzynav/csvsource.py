@@ -26,6 +26,10 @@ from fuzzynav.errors import InputFileError, PathFileError, Problem, did_you_mean
 
 __all__ = ["NumericTable", "read_numeric_csv"]
 
+# A number as data files write it: ASCII digits, optional sign, point and exponent; inf, nan.
+_NUMBER = re.compile(r"[+-]?(?:(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?|inf(?:inity)?|nan)\Z",
+                     re.ASCII | re.IGNORECASE)
+
 _LINE_BREAK = re.compile(r"\r\n?|\n")  # as editors count lines: CR alone too
 _MAX_ROW_PROBLEMS = 20  # then "... and N more": a broken 10^5-row file need not print them all
 
@@ -228,7 +232,7 @@ def _number(file: str, line_no: int, cell: tuple[int, str], name: str,
             problems: list[Problem]) -> float:
     col, text = cell
     try:
-        if "_" in text:  # Python reads 1_0 as 10; a data file means no such thing
+        if not _NUMBER.match(text):  # float() also reads 1_0 as 10 and non-ASCII digits
             raise ValueError(text)
         value = float(text)
     except ValueError:

@@ -276,8 +276,10 @@ def schema_problems(doc: Document, schema: Mapping[str, Any]) -> list[Problem]:
     validator = validator_cls(schema)
     problems = list(doc.build_problems)
     for error in validator.iter_errors(doc.data):
-        # a value left out while building reads None here: its problem is said already
-        problems.extend(p for p in _rewrite(doc, error) if p.key_path not in doc.dropped)
+        # a value left out while building reads None here: its problem is said already (an
+        # unknown key holding such a value is the parent's error, and is still reported)
+        if dotted(tuple(error.absolute_path)) not in doc.dropped:
+            problems.extend(_rewrite(doc, error))
     return problems
 
 

@@ -82,8 +82,10 @@ _GOLDEN = {
         "{f}:3:5: y: expected a number, but got '\"3\"'",
         "{f}:3:9: psi_deg: expected a finite number, but got '1e999'",
     ]),
-    "python-only numbers": ("x,y,psi_deg\n1_0,2,3\n", [
+    "python-only numbers": ("x,y,psi_deg\n1_0,\uff11,\u0663\n", [
         "{f}:2:1: x: expected a number, but got '1_0'",
+        "{f}:2:5: y: expected a number, but got '\uff11'",
+        "{f}:2:7: psi_deg: expected a number, but got '\u0663'",
     ]),
     "header quoting": ('x,"y,psi_deg\n1,2,3\n', [
         "{f}:1:1: cannot split the line into cells: unexpected end of data",

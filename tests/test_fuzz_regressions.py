@@ -168,8 +168,8 @@ def test_rulebase_range_must_be_finite(tmp_path: Path, bounds: str, message: str
 
 @pytest.mark.parametrize(("change", "message"), [
     # an infinite or NaN duration was accepted: every run of the sweep would never end
-    (("duration: 3", "duration: .inf"), r":7:11: duration: expected a finite number > 0 "
-                                        r"\[s\], but got Infinity"),
+    (("duration: 3", "duration: .inf"), r":7:11: duration: expected a number <= 86400.0, "
+                                        r"but got Infinity"),
     (("duration: 3", "duration: .nan"), r":7:11: duration: expected a finite number > 0 "
                                         r"\[s\], but got NaN"),
     # a huge seed count built a tuple of every seed: minutes and gigabytes, or a MemoryError

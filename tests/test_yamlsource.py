@@ -115,3 +115,15 @@ def test_keep_going_carries_build_problems_to_the_schema_check() -> None:
     assert lines[:3] == [str(p) for p in stopped]
     assert lines[3:] == ["f.yaml:5:1: extra: unknown key 'extra'; expected one of: count, "
                          "name, size"]
+
+
+def test_an_unknown_key_whose_value_was_refused_is_still_reported() -> None:
+    # The tag's problem sits at 'gaol'; the unknown key is the parent mapping's error.
+    doc = parse_document("goal: 1\ngaol: !!set {a}\n", "w.yaml", keep_going=True)
+    assert isinstance(doc, Document)
+    schema = {"type": "object", "additionalProperties": False,
+              "properties": {"goal": {"type": "number"}}}
+    assert [str(p) for p in schema_problems(doc, schema)] == [
+        "w.yaml:2:7: gaol: tag '!!set' is not allowed: these files hold plain data only",
+        "w.yaml:2:1: gaol: unknown key 'gaol'; expected one of: goal; did you mean 'goal'?",
+    ]

@@ -29,7 +29,7 @@ from typing import Any
 from fuzzynav.errors import FuzzyNavError, InputFileError, Problem, SweepFileError
 from fuzzynav.fuzzy.model import Mode
 from fuzzynav.rulebase import rulebase_from_document
-from fuzzynav.sim.runconfig import RunConfig
+from fuzzynav.sim.runconfig import MAX_DURATION_S, RunConfig
 from fuzzynav.world import world_from_document
 from fuzzynav.yamlsource import (
     Document,
@@ -69,7 +69,7 @@ SWEEP_SCHEMA: dict[str, Any] = {
         "rulebases": _PATHS,
         "modes": {"type": "array", "minItems": 1, "items": {"enum": [m.value for m in Mode]}},
         "seeds": _SEEDS,
-        "duration": {"type": "number", "exclusiveMinimum": 0},
+        "duration": {"type": "number", "exclusiveMinimum": 0, "maximum": MAX_DURATION_S},
         "overrides": {"type": "object"},
     },
 }

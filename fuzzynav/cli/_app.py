@@ -45,12 +45,16 @@ class FuzzyNavGroup(click.Group):
 def _print_version(ctx: click.Context, _param: click.Parameter, value: bool) -> None:
     if not value or ctx.resilient_parsing:
         return
-    from importlib.metadata import version
+    from importlib.metadata import PackageNotFoundError, version
 
-    from fuzzynav.sensors._cast import KERNEL  # imported here: numpy and shapely come with it
+    from fuzzynav.sensors import RAY_CASTER  # imported here: numpy and shapely come with it
 
-    caster = "compiled (C)" if KERNEL == "c" else "numpy (the C extension was not built)"
-    click.echo(f"fuzzynav {version('fuzzynav')}, ray caster: {caster}")
+    try:
+        release = version("fuzzynav")
+    except PackageNotFoundError:  # a source tree used without installing it
+        release = "(not installed)"
+    caster = "compiled (C)" if RAY_CASTER == "c" else "numpy (the C extension was not built)"
+    click.echo(f"fuzzynav {release}, ray caster: {caster}")
     ctx.exit()
 
 

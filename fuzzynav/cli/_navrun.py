@@ -61,14 +61,14 @@ class _SimulatedTimeBar:
 
 def progress_observers(total_s: float, desc: str, *, quiet: bool) -> list[Observer]:
     """A progress bar on a terminal (stderr) unless ``quiet``; and, unless ``quiet``, a
-    note on stderr when the sonar runs on the numpy ray caster (8 times slower)."""
+    note on stderr when the sonar runs on the numpy ray caster (5 times slower)."""
     if quiet:
         return []
-    from fuzzynav.sensors._cast import KERNEL
+    from fuzzynav.sensors import RAY_CASTER as KERNEL
 
     if KERNEL != "c":
         click.echo("note: the compiled ray caster is not built (no C compiler when fuzzynav "
-                   "was installed?): the sonar runs on numpy, about 8 times slower", err=True)
+                   "was installed?): the sonar runs on numpy, about 5 times slower", err=True)
     if not sys.stderr.isatty():
         return []
     return [_SimulatedTimeBar(total_s, desc)]

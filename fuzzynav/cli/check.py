@@ -82,7 +82,9 @@ def _check(files: tuple[str, ...]) -> None:
     total = 0
     for file in files:
         errors, warnings = _check_file(file)
-        for problem in sorted((*errors, *warnings), key=lambda p: (p.line or 0, p.col or 0)):
+        # the file's own problems first, then those of the files it names, file by file
+        for problem in sorted((*errors, *warnings), key=lambda p: (
+                p.file != file, p.file, p.line or 0, p.col or 0)):
             click.echo(str(problem), err=True)
         if errors:
             bad += 1

@@ -141,9 +141,10 @@ def load_via_points(path: str | Path) -> ViaPointPath:
 
 def _from_document(doc: Document) -> ViaPointPath:
     if not isinstance(doc.data, dict):
-        raise PathFileError(doc.build_problems or [
+        shape = [] if "" in doc.dropped else [
             doc.problem((), f"expected a mapping with 'via_points', but got "
-                            f"{describe(doc.data)}")])
+                            f"{describe(doc.data)}")]
+        raise PathFileError([*doc.build_problems, *shape])
     problems = schema_problems(doc, _SCHEMA)
     if problems:
         raise PathFileError(problems)

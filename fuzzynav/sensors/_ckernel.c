@@ -11,9 +11,10 @@
  *      grazing).
  *
  * Arithmetic is plain IEEE double, written out (no complex type) and compiled without
- * contraction to FMA (-ffp-contract=off): a pose gives the same bits on every machine.
- * numpy may fuse multiply-adds where the CPU has them, so the two kernels agree to
- * rounding (~1e-15 m), not bit for bit.
+ * contraction to FMA (-ffp-contract=off), so a pose gives the same bits whatever the CPU
+ * offers; only atan2, cos and sin come from the platform's maths library. numpy may fuse
+ * multiply-adds where the CPU has them, so the two kernels agree to rounding (~1e-15 m),
+ * not bit for bit (a run's summary says which one cast).
  *
  * Tables are copied into the objects at construction (sizes bounded, formats checked),
  * so a cast touches no Python object but its pose and output buffers; Fan and Walls are

@@ -33,6 +33,7 @@ from fuzzynav.errors import ParameterError
 from fuzzynav.fuzzy.engine import Engine, InferenceResult
 from fuzzynav.fuzzy.model import RuleBase
 from fuzzynav.robot.platform import Platform
+from fuzzynav.sensors import RAY_CASTER
 from fuzzynav.sensors.sonar import SonarRing
 from fuzzynav.sim.loop import Controller, Observer, Outcome, Simulation, run
 from fuzzynav.sim.navsummary import navigation_summary
@@ -51,6 +52,8 @@ __all__ = [
     "run_navigation",
     "simulate",
 ]
+
+_PREALLOCATED_ROWS = 360_002  # one simulated hour at 100 Hz
 
 _EPS_S = 1e-9  # [s] time comparisons of firing and delivery against loop instants
 #: A firing whose echoes are still on their way: (ready time [s], group, ranges [m],
@@ -246,7 +249,8 @@ def simulate(world: World, controller: SensingController, config: RunConfig, *, 
     sim = NavigationSimulation(plant, controller, world, cfg.sonar, sonar_rng, goal_xy=goal,
                                goal_radius_m=cfg.goal_radius_m,
                                footprint_radius_m=cfg.footprint_radius_m)
-    capacity = math.ceil(cfg.duration_s / plant.dt_s) + 2
+    # Rows for the budget, up to a simulated hour: the buffers double if a run needs more.
+    capacity = min(math.ceil(cfg.duration_s / plant.dt_s) + 2, _PREALLOCATED_ROWS)
     recorder = TraceRecorder([plant], capacity=capacity)
     groups = cfg.sonar.schedule.groups
     trace = NavigationTrace(recorder, n_transducers=cfg.sonar.n_transducers, groups=groups,
@@ -257,8 +261,9 @@ def simulate(world: World, controller: SensingController, config: RunConfig, *, 
     trace.finish(engine)
     summary = navigation_summary(trace, world, outcome, start=start, goal=goal,
                                  footprint_radius_m=cfg.footprint_radius_m)
+    # ray_caster: the compiled and numpy kernels agree to rounding, not bit for bit
     summary.update(seed=seed, world=world.name, assembly=cfg.platform.kind.value,
-                   duration_s=cfg.duration_s)
+                   duration_s=cfg.duration_s, ray_caster=RAY_CASTER)
     return NavigationResult(outcome, summary, trace, cfg)
 
 

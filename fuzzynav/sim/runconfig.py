@@ -27,7 +27,9 @@ from fuzzynav.fuzzy.model import Mode
 from fuzzynav.robot.params import PlatformParams
 from fuzzynav.sensors.sonar import SonarRing
 
-__all__ = ["RunConfig"]
+__all__ = ["MAX_DURATION_S", "RunConfig"]
+
+MAX_DURATION_S = 86_400.0  # [s] the longest simulated run a RunConfig accepts
 
 
 @dataclass(frozen=True)
@@ -54,6 +56,9 @@ class RunConfig:
             value = getattr(self, name)
             if not (isinstance(value, int | float) and math.isfinite(value) and value > 0.0):
                 raise ParameterError(f"{name}: expected a finite number > 0, but got {value!r}")
+        if self.duration_s > MAX_DURATION_S:  # a day's trace is ~2 GB in memory already
+            raise ParameterError(f"duration_s: expected at most {MAX_DURATION_S:g} s (a day), "
+                                 f"but got {self.duration_s!r}")
         if not isinstance(self.sonar, SonarRing):
             raise ParameterError(f"sonar: expected a SonarRing, but got {self.sonar!r}")
         if not isinstance(self.platform, PlatformParams):

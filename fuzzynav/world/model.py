@@ -65,7 +65,8 @@ class World:
             raise ParameterError(f"World: expected obstacles as a shapely geometry, but got "
                                  f"{type(self.obstacles).__name__}")
         room = shapely.box(xmin, ymin, xmax, ymax)
-        obstacles = shapely.make_valid(self.obstacles).intersection(room)
+        # A plan: heights (GeoJSON allows them) are dropped, or edges would carry z columns.
+        obstacles = shapely.make_valid(shapely.force_2d(self.obstacles)).intersection(room)
         obstacles = _areal(obstacles)
         free = shapely.orient_polygons(_areal(room.difference(obstacles)))
         shapely.prepare(free)

@@ -194,3 +194,11 @@ def test_the_example_sweep_of_the_issue() -> None:
     assert sweep.n_runs == 2 * 2 * 2 * 20 * 2 == len(expand(sweep))
     assert sweep.duration_s == 120.0
     assert [r.path.name for r in sweep.rulebases] == ["navigator.yaml", "avoid.yaml"]
+
+
+def test_a_duration_beyond_a_day_is_refused(tmp_path: Path) -> None:
+    path = _write(tmp_path, f"worlds: [{ROOT}/worlds/empty.yaml]\n"
+                            f"rulebases: [{ROOT}/rulebases/avoid.yaml]\nseeds: 1\n"
+                            "duration: 1e12\n")
+    got = [p.split(": ", 1)[1] for p in _problems(path)]
+    assert got == ["duration: expected a number <= 86400.0, but got 1000000000000.0"]

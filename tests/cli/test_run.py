@@ -149,10 +149,19 @@ def test_the_progress_bar_shows_on_a_terminal_only(
 def test_a_run_on_the_numpy_ray_caster_says_so(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
                                                kernel: str, noted: bool) -> None:
     # An install without a C compiler still runs, 8 times slower: the user is told why.
-    monkeypatch.setattr("fuzzynav.sensors._cast.KERNEL", kernel)
+    monkeypatch.setattr("fuzzynav.sensors.RAY_CASTER", kernel)
+    monkeypatch.setattr("fuzzynav.sim.navigation.RAY_CASTER", kernel)  # as imported there
     r = _run(str(WORLDS / "empty.yaml"), "--duration", "0.5", "--out", str(tmp_path / "o"))
     assert r.exit_code == 0, r.output
     assert ("the compiled ray caster is not built" in r.stderr) is noted
     quiet = _run(str(WORLDS / "empty.yaml"), "--duration", "0.5", "--quiet", "--out",
                  str(tmp_path / "q"))
     assert quiet.exit_code == 0 and "ray caster" not in quiet.stderr
+    assert json.loads((tmp_path / "o" / "summary.json").read_text())["ray_caster"] == kernel
+
+
+def test_a_duration_beyond_a_day_is_a_user_error(tmp_path: Path) -> None:
+    # 1e12 s once tried to allocate petabytes for the trace (a traceback, not an error).
+    r = _run(str(WORLDS / "empty.yaml"), "--duration", "1e12", "--out", str(tmp_path / "o"))
+    assert r.exit_code == 1 and "Traceback" not in r.output + r.stderr
+    assert "duration_s: expected at most 86400 s (a day), but got 1000000000000.0" in r.stderr

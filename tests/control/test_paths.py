@@ -102,6 +102,15 @@ def test_yaml_non_finite_and_syntax(tmp_path: Path) -> None:
     with pytest.raises(PathFileError, match=r"l\.yaml:1:1: expected a mapping with "
                                             r"'via_points', but got a list of 1"):
         load_via_points(path)
+    # a refused tag inside does not hide that the file is not a mapping (nor the reverse)
+    path = _write(tmp_path, "t.yaml", "- !!python/object x\n- 3\n")
+    with pytest.raises(PathFileError) as caught:
+        load_via_points(path)
+    assert [str(p) for p in caught.value.problems] == [
+        f"{path}:1:1: expected a mapping with 'via_points', but got a list of 2",
+        f"{path}:1:3: [0]: tag '!!python/object' is not allowed: these files hold plain data "
+        "only",
+    ]
 
 
 def test_csv_file(tmp_path: Path) -> None:

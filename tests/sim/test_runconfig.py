@@ -67,6 +67,7 @@ def test_to_dict_lists_every_leaf_and_round_trips() -> None:
     ({"sonar.n_transducers": 2.5}, r"expected a whole number, but got 2.5"),
     ({"sonar.specular": 1}, r"run parameter 'sonar.specular': expected true or false"),
     ({"duration_s": -1}, r"duration_s: expected a finite number > 0, but got -1"),
+    ({"duration_s": 86_401}, r"duration_s: expected at most 86400 s \(a day\), but got 86401"),
     ({"duration_s.x": 1}, r"'duration_s' is a value, not a group"),
     ({"platform.true.wheel_radius_m": 0.1}, r"'true' is not set \(None\)"),
     ({"sonar": 3}, r"expected a SonarRing or one of its fields \('sonar.<field>'\)"),

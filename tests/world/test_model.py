@@ -89,3 +89,18 @@ def test_a_world_survives_pickling_for_worker_processes() -> None:
     assert ring.scan(copy, pose).tobytes() == before.tobytes()
     assert copy.collides(*pose[:2]) == world.collides(*pose[:2])
     assert copy.clearance(pose[0], pose[1]) == world.clearance(pose[0], pose[1])
+
+
+def test_heights_in_obstacle_coordinates_are_dropped() -> None:
+    # GeoJSON allows [x, y, z]: edges must stay (x0, y0, x1, y1), or the ray caster would
+    # read z as coordinates (15 of 24 beams once read 0.15 m in an empty stretch).
+    flat = World("flat", (0, 0, 10, 8), shapely.box(4, 3, 6, 5))
+    tall = World("tall", (0, 0, 10, 8),
+                 shapely.Polygon([(4, 3, 1.0), (6, 3, 1.0), (6, 5, 2.0), (4, 5, 2.0)]))
+    assert tall.edges.shape == flat.edges.shape and tall.edges.shape[1] == 4
+    assert tall.free_space.equals(flat.free_space)
+    from fuzzynav.sensors.sonar import SonarRing
+
+    ring = SonarRing.ideal()
+    assert np.abs(ring.scan(tall, (2.0, 4.0, 0.0)) - ring.scan(flat, (2.0, 4.0, 0.0))).max() \
+        <= 1e-12
