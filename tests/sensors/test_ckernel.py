@@ -3,6 +3,8 @@
 Both kernels run one algorithm; numpy may fuse multiply-adds where the CPU has them and the
 compiled kernel never does, so they agree to rounding, not bit for bit. Exactness against
 shapely is tests/sensors/test_exactness.py's (scans go through the compiled kernel).
+These tests need the extension built (pip install builds it where a C compiler exists): the
+fast path is what users run, so the suite fails rather than skips without it.
 """
 
 from __future__ import annotations
