@@ -19,8 +19,11 @@ from fuzzynav.sim.loop import Outcome
 from fuzzynav.sim.navtrace import NavigationTrace
 from fuzzynav.world.model import World
 
-__all__ = ["navigation_summary"]
+__all__ = ["SUMMARY_VERSION", "navigation_summary"]
 
+#: summary.json's shape, for readers of old files: 2 has poses as {x_m, y_m, psi_deg} objects
+#: (1, unmarked, had bare lists) and, for navigation, the ray caster used.
+SUMMARY_VERSION = 2
 _CHUNK = 65_536
 _STRIDE = 16        # rows between the exact clearances the minimum search starts from
 _SLACK_M = 1e-9     # [m] against rounding in the lower bounds (far above it, far below mm)
@@ -38,6 +41,7 @@ def navigation_summary(trace: NavigationTrace, world: World, outcome: Outcome, *
     clearance = _min_clearance(world, x, y) - footprint_radius_m
     defaults = trace.inferences.column("default")
     return {
+        "summary_version": SUMMARY_VERSION,
         "outcome": outcome.value,
         "terminated": outcome.terminated,
         "time_s": time_s,

@@ -32,6 +32,7 @@ from fuzzynav.robot.params import (
 )
 from fuzzynav.robot.platform import Platform
 from fuzzynav.sim.loop import Observer, Outcome, Simulation, run
+from fuzzynav.sim.navsummary import SUMMARY_VERSION
 from fuzzynav.sim.observers import TimeLimit
 from fuzzynav.sim.plant import PlatformPlant
 from fuzzynav.sim.trace import TraceRecorder
@@ -141,8 +142,8 @@ def run_tracking(
                              capacity=min(int(limit_s / plant.dt_s) + 2, 200_000))
     outcome = run(sim, [recorder, TimeLimit(limit_s), *observers])
     summary = tracking_summary(recorder, path.points)
-    summary.update(outcome=outcome.value, seed=seed, assembly=platform.kind.value,
-                   path_name=path.name)
+    summary.update(summary_version=SUMMARY_VERSION, outcome=outcome.value, seed=seed,
+                   assembly=platform.kind.value, path_name=path.name)
     return TrackingResult(outcome, recorder, summary)
 
 
