@@ -332,16 +332,6 @@ def test_via_point_csv_mutations(tmp_path: Path, data: st.DataObject) -> None:
 # ------------------------------------------------------------------ sweeps
 
 
-@pytest.fixture
-def sweep_dir(tmp_path: Path) -> Path:
-    """tmp/a/b/c: the shipped sweeps' ``../../../worlds/...`` resolve to the real files."""
-    for name in ("worlds", "rulebases"):
-        (tmp_path / name).symlink_to(ROOT / name)
-    deep = tmp_path / "a" / "b" / "c"
-    deep.mkdir(parents=True)
-    return deep
-
-
 @pytest.mark.parametrize("seed", SWEEPS, ids=lambda p: p.name)
 @FUZZ
 @given(data=st.data())

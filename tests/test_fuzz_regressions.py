@@ -31,16 +31,6 @@ from fuzzynav.world.io import load_world
 from tests.test_fuzz_inputs import ROOT, time_limit, write_file
 
 
-@pytest.fixture
-def sweep_dir(tmp_path: Path) -> Path:
-    """tmp/a/b/c: the shipped sweeps' ``../../../worlds/...`` resolve to the real files."""
-    for name in ("worlds", "rulebases"):
-        (tmp_path / name).symlink_to(ROOT / name)
-    deep = tmp_path / "a" / "b" / "c"
-    deep.mkdir(parents=True)
-    return deep
-
-
 def test_control_character_in_yaml_is_located(tmp_path: Path) -> None:
     # libyaml's reader error has no mark, only a byte offset: it used to give no line
     file = write_file(tmp_path, "rb.yaml", "name: é\ninputs: {}\nrules: [\x00]\n".encode())
