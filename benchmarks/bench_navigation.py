@@ -35,6 +35,7 @@ from pathlib import Path
 
 import numpy as np
 from _irsim import irsim_steps_per_s  # the script's own folder is on sys.path
+from _rings import ring_rays
 
 from fuzzynav.control.navigator import Navigator
 from fuzzynav.fuzzy.engine import Engine
@@ -97,10 +98,7 @@ def _parts(world: World, engine: Engine, repeats: int) -> dict[str, float]:
 def _textbook_scan(world: World, ring: SonarRing, pose: np.ndarray,
                    rng: np.random.Generator) -> np.ndarray:
     """24 readings the plain-numpy way: every ray against every edge, nearest per cone."""
-    axis = pose[2] + ring.angles_rad
-    heading = (axis[:, None] + ring.ray_offsets_rad).reshape(-1)
-    ends = np.repeat(axis, ring.rays_per_beam)
-    origins = pose[:2] + ring.ring_radius_m * np.stack([np.cos(ends), np.sin(ends)], axis=1)
+    origins, heading = ring_rays(ring, pose)
     hits = cast_segments(origins, heading, world.edges).reshape(24, -1).min(axis=1)
     noisy = hits * (1.0 + rng.uniform(-ring.noise, ring.noise, 24))
     return np.clip(np.where(hits <= ring.max_range_m, noisy, ring.max_range_m),

@@ -24,6 +24,7 @@ from collections.abc import Callable
 
 import numpy as np
 import shapely
+from _rings import ring_rays  # the script's own folder is on sys.path
 
 from fuzzynav.sensors import _cast, _kernel
 from fuzzynav.sensors._tables import wall_tables
@@ -60,18 +61,11 @@ def _poses(world: World, n: int, seed: int) -> np.ndarray:
     return np.array(out)
 
 
-def _rays(ring: SonarRing, pose: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    axis = np.repeat(pose[2] + ring.angles_rad, ring.rays_per_beam)
-    heading = (pose[2] + ring.angles_rad[:, None] + ring.ray_offsets_rad).reshape(-1)
-    origins = pose[:2] + ring.ring_radius_m * np.stack([np.cos(axis), np.sin(axis)], axis=1)
-    return origins, heading
-
-
 def _naive_shapely(world: World, ring: SonarRing) -> Callable[[np.ndarray], object]:
     walls = world.walls
 
     def scan(pose: np.ndarray) -> list[float]:
-        origins, heading = _rays(ring, pose)
+        origins, heading = ring_rays(ring, pose)
         out = []
         for o, h in zip(origins, heading, strict=True):
             end = o + ring.max_range_m * np.array([math.cos(h), math.sin(h)])
@@ -87,7 +81,7 @@ def _strtree(world: World, ring: SonarRing) -> Callable[[np.ndarray], object]:
     tree = shapely.STRtree(list(segments))
 
     def scan(pose: np.ndarray) -> list[float]:
-        origins, heading = _rays(ring, pose)
+        origins, heading = ring_rays(ring, pose)
         ends = origins + ring.max_range_m * np.stack([np.cos(heading), np.sin(heading)], 1)
         rays = np.asarray(shapely.linestrings(np.stack([origins, ends], axis=1)))
         ray_idx, seg_idx = tree.query(rays, predicate="intersects")
@@ -101,7 +95,7 @@ def _strtree(world: World, ring: SonarRing) -> Callable[[np.ndarray], object]:
 
 def _numpy_all_edges(world: World, ring: SonarRing) -> Callable[[np.ndarray], object]:
     def scan(pose: np.ndarray) -> np.ndarray:
-        origins, heading = _rays(ring, pose)
+        origins, heading = ring_rays(ring, pose)
         return cast_segments(origins, heading, world.edges)
     return scan
 

@@ -60,18 +60,19 @@ class _SimulatedTimeBar:
 
 
 def progress_observers(total_s: float, desc: str, *, quiet: bool) -> list[Observer]:
-    """A progress bar on a terminal (stderr) unless ``quiet``; and, unless ``quiet``, a
-    note on stderr when the sonar runs on the numpy ray caster (5 times slower)."""
-    if quiet:
-        return []
-    from fuzzynav.sensors import RAY_CASTER as KERNEL
-
-    if KERNEL != "c":
-        click.echo("note: the compiled ray caster is not built (no C compiler when fuzzynav "
-                   "was installed?): the sonar runs on numpy, about 5 times slower", err=True)
-    if not sys.stderr.isatty():
+    """A progress bar on a terminal (stderr) unless ``quiet``."""
+    if quiet or not sys.stderr.isatty():
         return []
     return [_SimulatedTimeBar(total_s, desc)]
+
+
+def note_ray_caster(*, quiet: bool) -> None:
+    """Unless ``quiet``, say on stderr when the sonar runs on the numpy ray caster."""
+    from fuzzynav.sensors import RAY_CASTER
+
+    if not quiet and RAY_CASTER != "c":
+        click.echo("note: the compiled ray caster is not built (no C compiler when fuzzynav "
+                   "was installed?): the sonar runs on numpy, about 5 times slower", err=True)
 
 
 def finish(result: NavigationResult, world: World, out: Path, *, plot: bool, gif: bool,

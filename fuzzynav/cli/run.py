@@ -22,7 +22,7 @@ from typing import TYPE_CHECKING
 
 import click
 
-from fuzzynav.cli._navrun import finish, parse_sets, progress_observers
+from fuzzynav.cli._navrun import finish, note_ray_caster, parse_sets, progress_observers
 
 if TYPE_CHECKING:
     from fuzzynav.sim.runconfig import RunConfig
@@ -67,6 +67,7 @@ def run(world_file: str, *, rulebase_file: str | None, mode: str | None, seed: i
         _navigate(world_file, rulebase, config, seed=seed, out=Path(out_dir), plot=plot,
                   gif=gif, quiet=quiet, watching=watch_files)
 
+    note_ray_caster(quiet=quiet)
     if watch_files:   # the flags are checked once, above; the files on every run
         from fuzzynav.cli._watch import exit_status, watch
 

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import click
 
-from fuzzynav.cli._navrun import finish, parse_sets, progress_observers
+from fuzzynav.cli._navrun import finish, note_ray_caster, parse_sets, progress_observers
 
 __all__ = ["teleop"]
 
@@ -45,6 +45,7 @@ def teleop(world_file: str, *, script_file: str, seed: int, duration_s: float | 
     script = read_joystick_csv(script_file)
     budget_s = duration_s if duration_s is not None else default_teleop_duration(script)
     config = RunConfig(duration_s=budget_s).with_overrides(overrides)
+    note_ray_caster(quiet=quiet)
     observers = progress_observers(config.duration_s, world.name, quiet=quiet)
     started = time.perf_counter()
     result = run_teleop(world, script, config, seed=seed, observers=observers)
