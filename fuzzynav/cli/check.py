@@ -54,14 +54,18 @@ def file_kind(path: str | Path, data: Any) -> FileKind | None:
 
 def unknown_kind_problem(doc: Document) -> Problem:
     """The problem for a file that is neither a rule base nor a world."""
+    from fuzzynav.errors import did_you_mean
+
     data = doc.data
-    found = (f"keys: {', '.join(sorted(map(str, data)))}" if isinstance(data, dict) and data
-             else "no keys")
+    keys = sorted(map(str, data)) if isinstance(data, dict) else []
+    found = f"keys: {', '.join(keys)}" if keys else "no keys"
+    known = (*RULEBASE_KEYS, *WORLD_KEYS, *VIA_POINT_KEYS, *SWEEP_KEYS)
+    hint = next((h for h in (did_you_mean(k, known) for k in keys) if h), "")
     return doc.problem((), f"cannot tell what this file is: expected a rule base (keys "
                            f"{', '.join(RULEBASE_KEYS)}), a world (keys "
                            f"{', '.join(WORLD_KEYS)}, or GeoJSON), a via-point list (key "
                            f"{', '.join(VIA_POINT_KEYS)}) or a sweep (keys "
-                           f"{', '.join(SWEEP_KEYS)}), but got {found}")
+                           f"{', '.join(SWEEP_KEYS)}), but got {found}{hint}")
 
 
 @click.command()

@@ -95,6 +95,10 @@ def test_unknown_kind(tmp_path: Path) -> None:
             "outputs, rules), a world (keys bounds, obstacles, or GeoJSON), a via-point list "
             "(key via_points) or a sweep (keys worlds, rulebases), but got keys: name, terms"
             ) in result.stderr
+    path.write_text("name: x\nbonds: [0, 0, 5, 5]\n")  # a misspelt key of one kind
+    result = _run(path)
+    assert result.exit_code == 1
+    assert "but got keys: bonds, name; did you mean 'bounds'?" in result.stderr
 
 
 def test_usage_error_is_exit_2() -> None:
