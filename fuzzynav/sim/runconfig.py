@@ -8,6 +8,10 @@ sonar ring (a `SonarRing`, whose fields are its keyword arguments) and the platf
     cfg.with_overrides({"sonar.noise": 0.0, "platform.kind": "lateral",
                         "platform.sensors.tach_noise_std_rad_s": 0.02, "duration_s": 60})
 
+The real platform's geometry (``platform.true``, None: the nominal one) takes its keys one by
+one: ``platform.true.wheel_radius_m=0.1002,0.0998,0.1001`` starts from the nominal geometry,
+so the keys not set stay nominal.
+
 Values are coerced to the type of the value they replace (an enum from its value string, a
 tuple from a list, a float from an int); the dataclasses themselves check the ranges. An
 unknown key is a `ParameterError` naming the valid keys at that level, with a did-you-mean.
@@ -97,6 +101,8 @@ def _replace(obj: Any, parts: list[str], value: Any, key: str) -> Any:
                              f"{did_you_mean(prefix + head, full)} (valid here: "
                              f"{', '.join(full)})")
     current = getattr(obj, head)
+    if current is None and len(parts) > 1:
+        current = _unset_group(obj, head)
     if len(parts) > 1:
         if not dataclasses.is_dataclass(current):
             if current is None:
@@ -112,6 +118,17 @@ def _replace(obj: Any, parts: list[str], value: Any, key: str) -> Any:
         raise ParameterError(f"run parameter '{key}' = {value!r}: {exc}") from None
     except (TypeError, ValueError) as exc:
         raise ParameterError(f"run parameter '{key}' = {value!r}: {exc}") from None
+
+
+def _unset_group(obj: Any, head: str) -> Any:
+    """The group an unset (None) field stands for, so its keys can be set one by one.
+
+    ``platform.true`` None means "the real platform is the nominal one": setting one of its
+    keys starts from a copy of ``platform.nominal`` (every other key stays nominal).
+    """
+    if isinstance(obj, PlatformParams) and head == "true":
+        return obj.nominal
+    return None
 
 
 def _coerce(current: Any, value: Any, key: str) -> Any:

@@ -69,7 +69,8 @@ def test_to_dict_lists_every_leaf_and_round_trips() -> None:
     ({"duration_s": -1}, r"duration_s: expected a finite number > 0, but got -1"),
     ({"duration_s": 86_401}, r"duration_s: expected at most 86400 s \(a day\), but got 86401"),
     ({"duration_s.x": 1}, r"'duration_s' is a value, not a group"),
-    ({"platform.true.wheel_radius_m": 0.1}, r"'true' is not set \(None\)"),
+    ({"platform.true.wheel_radius_m": [0.1, 0.1]}, r"wheel_radius_m: expected 3 values"),
+    ({"platform.true.wheel_radiu_m": 0.1}, r"did you mean 'platform.true.wheel_radius_m'"),
     ({"sonar": 3}, r"expected a SonarRing or one of its fields \('sonar.<field>'\)"),
     ({"goal": [1, 2, 3]}, r"goal: expected 2 finite numbers"),
 ])
@@ -85,3 +86,25 @@ def test_a_point_can_be_given_as_text_from_the_command_line() -> None:
     with pytest.raises(ParameterError, match=r"run parameter 'goal': expected numbers "
                                              r"separated by commas, but got '6,x'"):
         RunConfig().with_overrides({"goal": "6,x"})
+
+
+def test_true_geometry_keys_are_set_one_by_one_the_rest_stays_nominal() -> None:
+    from fuzzynav.sim.runconfig import RunConfig
+
+    config = RunConfig().with_overrides({
+        "platform.nominal.wheel_spacing_m": 0.2,
+        "platform.true.wheel_radius_m": "0.1002,0.0998,0.1001",
+        "platform.true.direction_error_rad": [0.0, 0.002, 0.0],
+        "platform.sensors.tach_scale_bias": "0.001,-0.002,0.003",
+    })
+    true = config.platform.true
+    assert true is not None
+    assert true.wheel_radius_m == (0.1002, 0.0998, 0.1001)
+    assert true.direction_error_rad == (0.0, 0.002, 0.0)
+    assert true.centre_distance_m == (0.35, 0.35, 0.35)  # not set: nominal
+    assert true.wheel_spacing_m == (0.2, 0.2, 0.2)  # the nominal set before it
+    assert config.platform.nominal.wheel_radius_m == (0.1, 0.1, 0.1)
+    assert config.platform.sensors.tach_scale_bias == (0.001, -0.002, 0.003)
+    lone = RunConfig().with_overrides({"platform.true.centre_distance_m": 0.351}).platform
+    assert lone.true is not None and lone.true.centre_distance_m == (0.351,) * 3
+    assert lone.true.wheel_radius_m == lone.nominal.wheel_radius_m
