@@ -60,6 +60,7 @@ _LAZY: dict[str, str] = {
     **dict.fromkeys(("run_tracking", "TrackingResult", "realistic_platform", "error_series"),
                     "fuzzynav.sim.track"),
     "RunConfig": "fuzzynav.sim.runconfig",
+    **dict.fromkeys(("settable_keys", "SettableKey"), "fuzzynav.sim.keys"),
     **dict.fromkeys(("run_navigation", "NavigationResult"), "fuzzynav.sim.navigation"),
     "run_teleop": "fuzzynav.sim.teleop",
     "shipped_rulebase": "fuzzynav.sim.shipped",
@@ -111,6 +112,7 @@ __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api
     "RunConfig",
     "RunSpec",
     "SensorParams",
+    "SettableKey",
     "Simulation",
     "SonarRing",
     "Source",
@@ -160,6 +162,7 @@ __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api
     "run_tracking",
     "saturate",
     "saturation_scale",
+    "settable_keys",
     "shaft_speeds",
     "shaft_speeds_polar",
     "shipped_rulebase",
@@ -230,6 +233,7 @@ if TYPE_CHECKING:  # what type checkers and editors see; mirrors _LAZY
     from fuzzynav.sim.loop import Outcome, Simulation
     from fuzzynav.sim.navigation import NavigationResult, run_navigation
     from fuzzynav.sim.observers import TimeLimit
+    from fuzzynav.sim.keys import SettableKey, settable_keys
     from fuzzynav.sim.runconfig import RunConfig
     from fuzzynav.sim.shipped import shipped_rulebase
     from fuzzynav.sim.teleop import run_teleop

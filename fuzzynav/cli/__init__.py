@@ -16,6 +16,7 @@ from fuzzynav.cli.check import check
 from fuzzynav.cli.convert import convert
 from fuzzynav.cli.fmt import fmt
 from fuzzynav.cli.infer import infer
+from fuzzynav.cli.keys import keys
 from fuzzynav.cli.plot import plot
 from fuzzynav.cli.run import run
 from fuzzynav.cli.scan import scan
@@ -30,6 +31,7 @@ main.add_command(check)
 main.add_command(convert)
 main.add_command(fmt)
 main.add_command(infer)
+main.add_command(keys)
 main.add_command(plot)
 main.add_command(run)
 main.add_command(scan)

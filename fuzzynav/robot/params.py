@@ -19,7 +19,7 @@ loop period                 10 ms          paper (100 Hz)
 tachometer scale bias       +0.5 % each    SPEC default (systematic)
 tachometer noise            0.01 rad/s     assumption (random, per reading)
 shaft encoders              off            paper's "next platform"; counts per revolution
-V_max, psidot_max           0.5, 1.0       SPEC defaults (for followers and joysticks)
+V_max, psidot_max           0.5, 1.0       SPEC defaults; every command is clipped to them
 ==========================  =============  ===============================================
 
 Longitudinal contact: wheel A is the *inner* wheel (L = Lc - d/2), wheel B the outer one
@@ -187,7 +187,9 @@ class PlatformParams:
     sensors: SensorParams = field(default_factory=SensorParams)
     loop_period_s: float = 0.01  # [s], 100 Hz
     odometry: OdometryScheme = OdometryScheme.MIDPOINT
-    v_max_m_s: float = 0.5  # [m/s], preset maximum for followers and joysticks
+    # Preset limits: the simulator clips every command (joystick, navigator, follower)
+    # to them, at most what the drives can give (`drive_limits`).
+    v_max_m_s: float = 0.5  # [m/s]
     psidot_max_rad_s: float = 1.0  # [rad/s]
 
     def __post_init__(self) -> None:
@@ -199,6 +201,31 @@ class PlatformParams:
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0.0):
                 raise ParameterError(f"{name}: expected > 0, but got {value}")
+        speed_m_s, spin_rad_s = self.drive_limits()
+        if self.v_max_m_s > speed_m_s * (1.0 + 1e-12):
+            raise ParameterError(
+                f"v_max_m_s: expected at most {speed_m_s:.4g} m/s (R w_max / cos 30 deg: the "
+                f"drives give no faster translation in any direction), but got "
+                f"{self.v_max_m_s}")
+        if self.psidot_max_rad_s > spin_rad_s * (1.0 + 1e-12):
+            raise ParameterError(
+                f"psidot_max_rad_s: expected at most {spin_rad_s:.4g} rad/s (R w_max / L with "
+                f"the shortest lever arm: the drives give no faster spin), but got "
+                f"{self.psidot_max_rad_s}")
+
+    def drive_limits(self) -> tuple[float, float]:
+        """The most the drives can give at w_max on the nominal platform: the speed [m/s] of
+        the best direction of pure translation (midway between two driven directions, each
+        at 30 deg off it: R w_max / cos 30 deg) and the spin rate [rad/s] with the shortest
+        lever arms (a longitudinal assembly's inner wheel, Lc - d/2). A preset limit above
+        these could never be met in any direction or contact state."""
+        g, w_max = self.nominal, self.drives.w_max_rad_s
+        half = 0.5 if self.kind is AssemblyKind.LONGITUDINAL else 0.0
+        arms = [lc - half * d for lc, d in zip(g.centre_distance_m, g.wheel_spacing_m,
+                                                 strict=True)]
+        speed = min(g.wheel_radius_m) * w_max / math.cos(math.radians(30.0))
+        spin = min(r * w_max / arm for r, arm in zip(g.wheel_radius_m, arms, strict=True))
+        return speed, spin
 
     @property
     def true_geometry(self) -> PlatformGeometry:

@@ -209,7 +209,7 @@ def _start_and_goal(world: World, config: RunConfig) -> tuple[tuple[float, float
         missing = " and no ".join(n for n, v in (("start", start), ("goal", goal)) if v is None)
         raise ParameterError(f"world '{world.name}' has no {missing}: give it in the world "
                              f"file or in RunConfig (on the command line: --set goal=X,Y, "
-                             f"--set start=X,Y,PSI_RAD)")
+                             f"--set start=X,Y,PSI_DEG)")
     return (start[0], start[1], start[2]), (goal[0], goal[1])
 
 

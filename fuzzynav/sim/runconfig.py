@@ -12,9 +12,13 @@ The real platform's geometry (``platform.true``, None: the nominal one) takes it
 one: ``platform.true.wheel_radius_m=0.1002,0.0998,0.1001`` starts from the nominal geometry,
 so the keys not set stay nominal.
 
-Values are coerced to the type of the value they replace (an enum from its value string, a
-tuple from a list, a float from an int); the dataclasses themselves check the ranges. An
-unknown key is a `ParameterError` naming the valid keys at that level, with a did-you-mean.
+Keys are the edge's names (files, ``--set``): a bare angle is in degrees (``start`` is
+x [m], y [m], psi [deg]), a suffix names the unit. Values are coerced to the type of the
+value they replace (an enum from its value string, a tuple from a list, a float from an
+int) and checked against the range `fuzzynav.sim.keyspec` gives the key (the error names
+key, value and range); the dataclasses check what ties keys together. An unknown key is a
+`ParameterError` naming the valid keys at that level, with a did-you-mean.
+`fuzzynav.sim.keys.settable_keys` lists them all.
 """
 
 from __future__ import annotations
@@ -30,6 +34,7 @@ from fuzzynav.errors import ParameterError, did_you_mean
 from fuzzynav.fuzzy.model import Mode
 from fuzzynav.robot.params import PlatformParams
 from fuzzynav.sensors.sonar import SonarRing
+from fuzzynav.sim.keyspec import check_override, to_edge
 
 __all__ = ["MAX_DURATION_S", "RunConfig"]
 
@@ -41,7 +46,8 @@ class RunConfig:
     """Everything a navigation run takes besides world, rule base and seed.
 
     ``mode`` None runs the rule base in its own arithmetic. ``start`` (x [m], y [m],
-    psi [rad]) and ``goal`` (x [m], y [m]) replace the world's when given.
+    psi [rad]; in degrees through `with_overrides`) and ``goal`` (x [m], y [m]) replace the
+    world's when given.
     """
 
     duration_s: float = 120.0            # simulated time budget [s]: then truncated
@@ -81,7 +87,8 @@ class RunConfig:
         return config
 
     def to_dict(self) -> dict[str, Any]:
-        """Every leaf as a dotted key -> plain value (enums as their values, tuples as lists)."""
+        """Every leaf as a dotted key -> its edge value (enums as their values, tuples as
+        lists, ``start``'s heading in degrees): what `with_overrides` takes back."""
         out: dict[str, Any] = {}
         _flatten(self, "", out)
         return out
@@ -111,7 +118,7 @@ def _replace(obj: Any, parts: list[str], value: Any, key: str) -> Any:
             raise ParameterError(f"run parameter '{key}': '{head}' is a value, not a group")
         new = _replace(current, parts[1:], value, key)
     else:
-        new = _coerce(current, value, key)
+        new = check_override(obj, head, _coerce(current, value, key), key)
     try:
         return dataclasses.replace(obj, **{head: new})
     except ParameterError as exc:
@@ -192,6 +199,6 @@ def _flatten(obj: Any, prefix: str, out: dict[str, Any]) -> None:
         elif isinstance(value, enum.Enum):
             out[prefix + name] = value.value
         elif isinstance(value, tuple):
-            out[prefix + name] = list(value)
+            out[prefix + name] = list(to_edge(obj, name, value))
         else:
             out[prefix + name] = value

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import pytest
 
 from fuzzynav.errors import ParameterError
@@ -25,7 +27,7 @@ def test_dotted_overrides_replace_leaves_and_leave_the_original_alone() -> None:
         "sonar.noise": 0, "duration_s": 60, "platform.kind": "lateral",
         "platform.sensors.tach_noise_std_rad_s": 0.02, "mode": "float",
         "sonar.blanking": "lost", "platform.nominal.wheel_radius_m": [0.1, 0.1, 0.101],
-        "start": [1, 2, 0.5],
+        "start": [1, 2, 90],
     })
     assert new.sonar.noise == 0.0 and isinstance(new.sonar.noise, float)
     assert new.duration_s == 60.0 and new.mode is Mode.FLOAT
@@ -33,7 +35,7 @@ def test_dotted_overrides_replace_leaves_and_leave_the_original_alone() -> None:
     assert new.platform.sensors.tach_noise_std_rad_s == 0.02
     assert new.sonar.blanking is Blanking.LOST
     assert new.platform.nominal.wheel_radius_m == (0.1, 0.1, 0.101)
-    assert new.start == (1.0, 2.0, 0.5)
+    assert new.start == (1.0, 2.0, math.pi / 2)  # degrees at the edge, radians inside
     # derived parts are rebuilt: the schedule follows the ring
     assert new.with_overrides({"sonar.max_range_m": 5.0}).sonar.schedule.period_s == \
         pytest.approx(2 * 5.0 / 343.0)
@@ -61,13 +63,14 @@ def test_to_dict_lists_every_leaf_and_round_trips() -> None:
                                     r"but got 'diagonal'"),
     ({"mode": "flaot"}, r"mode: expected one of board, float, but got 'flaot'; did you mean "
                         r"'float'"),
-    ({"sonar.noise": 2.0}, r"run parameter 'sonar.noise' = 2.0: SonarRing: noise: expected "
-                           r"a fraction in \[0, 1\], but got 2.0"),
+    ({"sonar.noise": 2.0}, r"run parameter 'sonar.noise' = 2: expected 0 <= value <= 1$"),
+    ({"sonar.min_range_m": 20.0}, r"run parameter 'sonar.min_range_m' = 20.0: SonarRing: "
+                                  r"min_range_m, max_range_m: expected 0 <= min < max"),
     ({"sonar.noise": "low"}, r"run parameter 'sonar.noise': expected a number, but got 'low'"),
     ({"sonar.n_transducers": 2.5}, r"expected a whole number, but got 2.5"),
     ({"sonar.specular": 1}, r"run parameter 'sonar.specular': expected true or false"),
-    ({"duration_s": -1}, r"duration_s: expected a finite number > 0, but got -1"),
-    ({"duration_s": 86_401}, r"duration_s: expected at most 86400 s \(a day\), but got 86401"),
+    ({"duration_s": -1}, r"'duration_s' = -1: expected 0 < value <= 86400 s"),
+    ({"duration_s": 86_401}, r"'duration_s' = 86401: expected 0 < value <= 86400 s"),
     ({"duration_s.x": 1}, r"'duration_s' is a value, not a group"),
     ({"platform.true.wheel_radius_m": [0.1, 0.1]}, r"wheel_radius_m: expected 3 values"),
     ({"platform.true.wheel_radiu_m": 0.1}, r"did you mean 'platform.true.wheel_radius_m'"),

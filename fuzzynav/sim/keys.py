@@ -1,0 +1,120 @@
+"""Every key `RunConfig.with_overrides` takes (``--set KEY=VALUE``, sweep ``overrides``).
+
+`settable_keys()` walks a default `RunConfig` and gives one `SettableKey` a leaf: its default
+(edge form: degrees where the name has no unit), unit, valid values (`fuzzynav.sim.keyspec`)
+and meaning, and the commands that take it. ``fuzzynav keys`` prints it; README's table is
+`keys_markdown()` (a test keeps them equal).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import enum
+import types
+import typing
+from dataclasses import dataclass
+from typing import Any
+
+from fuzzynav.sim import runconfig
+from fuzzynav.sim.keyspec import FieldSpec, spec_of, to_edge
+from fuzzynav.sim.runconfig import RunConfig
+
+__all__ = ["TRACK_KEYS", "SettableKey", "keys_markdown", "settable_keys"]
+
+#: What ``fuzzynav track`` takes of them (it has no world, sonar or rule base).
+TRACK_KEYS = ("duration_s", "platform.")
+
+
+@dataclass(frozen=True)
+class SettableKey:
+    """One run parameter as the edge sees it (``default`` as ``--set`` would write it)."""
+
+    key: str
+    kind: str          # number, integer, 3 numbers, choice, true/false, point
+    unit: str
+    default: Any
+    valid: str
+    help: str
+    commands: tuple[str, ...]
+
+    def default_text(self) -> str:
+        """The default as ``--set`` takes it (``1,2,90``, ``true``, ``null``)."""
+        value = self.default
+        if isinstance(value, list | tuple):
+            return ",".join(_text(v) for v in value)
+        return _text(value)
+
+
+def settable_keys() -> list[SettableKey]:
+    """Every key of a default `RunConfig`, in its order (module docstring)."""
+    out: list[SettableKey] = []
+    _walk(RunConfig(), "", out, unset=False)
+    return out
+
+
+def keys_markdown() -> str:
+    """The key list as README's Markdown table."""
+    lines = ["| key | default | unit | valid | what it is | commands |",
+             "|---|---|---|---|---|---|"]
+    for k in settable_keys():
+        valid = k.valid.replace("|", "\\|")
+        lines.append(f"| `{k.key}` | `{k.default_text()}` | {k.unit} | {valid} | "
+                     f"{k.help} | {', '.join(k.commands)} |")
+    return "\n".join(lines) + "\n"
+
+
+def _walk(obj: Any, prefix: str, out: list[SettableKey], *, unset: bool) -> None:
+    hints = typing.get_type_hints(type(obj))
+    for f in dataclasses.fields(obj):
+        if not f.init or f.name.startswith("_"):
+            continue
+        key = prefix + f.name
+        value = getattr(obj, f.name)
+        group = runconfig._unset_group(obj, f.name) if value is None else None
+        if dataclasses.is_dataclass(value) or group is not None:
+            _walk(value if group is None else group, key + ".", out,
+                  unset=unset or group is not None)
+            continue
+        spec = spec_of(obj, f.name)
+        if spec is None:
+            raise RuntimeError(f"run parameter '{key}' has no FieldSpec in "
+                               f"fuzzynav.sim.keyspec.FIELD_SPECS: add one")
+        out.append(_key(key, obj, f.name, value, hints[f.name], spec, unset=unset))
+
+
+def _key(key: str, owner: Any, name: str, value: Any, hint: Any, spec: FieldSpec, *,
+         unset: bool) -> SettableKey:
+    union = typing.get_origin(hint) in (typing.Union, types.UnionType)
+    kinds = [t for t in typing.get_args(hint) if t is not type(None)] if union else [hint]
+    enums = [t for t in kinds if isinstance(t, type) and issubclass(t, enum.Enum)]
+    valid = spec.valid()
+    if enums:
+        choice = enums[0]
+        kind = "choice"
+        valid = " | ".join(str(m.value) for m in choice) + (" | null" if spec.nullable else "")
+    elif bool in kinds:
+        kind, valid = "true/false", "true | false"
+    elif spec.elements:
+        kind = ",".join(spec.elements)
+    elif any(typing.get_origin(t) is tuple for t in kinds):
+        kind = "3 numbers (or one for all)"
+    elif int in kinds and float not in kinds:
+        kind = "integer"
+    else:
+        kind = "number"
+    default = "nominal" if unset else to_edge(owner, name, value)
+    if isinstance(default, enum.Enum):
+        default = default.value
+    elif isinstance(default, tuple):
+        default = list(default)
+    commands = ("run", "teleop", "track") if key.startswith(TRACK_KEYS) else ("run", "teleop")
+    return SettableKey(key, kind, spec.unit, default, valid, spec.help, commands)
+
+
+def _text(value: Any) -> str:
+    if value is None:
+        return "null"
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    return f"{value:g}" if isinstance(value, float) else str(value)
+
