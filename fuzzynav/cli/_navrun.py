@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING, Any
 
 import click
 
-from fuzzynav.cli._output import exit_if_interrupted, write_run
+from fuzzynav.cli._output import exit_if_interrupted, note_clipped, write_run
 
 if TYPE_CHECKING:
     from fuzzynav.sim.loop import Observer, Outcome, Simulation
@@ -96,6 +96,7 @@ def finish(result: NavigationResult, world: World, out: Path, *, plot: bool, gif
     write_run(out, result.summary, result.trace, draw if plot or gif else None)
     if not quiet:
         _report(result, out, wall_s, brief=brief)
+    note_clipped(result.summary, quiet=quiet)
     exit_if_interrupted(result.outcome)
 
 

@@ -12,7 +12,8 @@ from typing import Any, TypeVar
 
 import click
 
-__all__ = ["RunCommand", "duration_option", "quiet_option", "seed_option", "set_option"]
+__all__ = ["RunCommand", "directory_out", "duration_option", "quiet_option", "seed_option",
+           "set_option"]
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -24,7 +25,7 @@ class RunCommand(click.Command):
         super().format_epilog(ctx, formatter)
         from fuzzynav.sim.keys import settable_keys
 
-        rows = [(k.key, f"{k.default_text()}{f' [{k.unit}]' if k.unit else ''}; {k.valid}")
+        rows = [(k.key, f"default {k.default_text()}; {k.valid}")
                 for k in settable_keys() if ctx.info_name in k.commands]
         with formatter.section("Keys for --set (units, ranges: fuzzynav keys)"):
             formatter.write_dl(rows)
@@ -49,5 +50,13 @@ def quiet_option(f: F) -> F:
 
 def duration_option(default: float | None, help_text: str) -> Callable[[F], F]:
     return click.option("--duration", "duration_s",
-                        type=click.FloatRange(min=0, min_open=True, max=86_400.0),
+                        type=click.FloatRange(min=0, min_open=True),
                         default=default, show_default=default is not None, help=help_text)
+
+
+def directory_out(ctx: click.Context, param: click.Parameter, value: str | None) -> str | None:
+    """Callback of a directory --out: ``-`` (stdout, for file outputs) is refused here."""
+    if value == "-":
+        raise click.BadParameter("this is an output directory; '-' (stdout) is for file "
+                                 "outputs such as scan --output", ctx=ctx, param=param)
+    return value

@@ -12,7 +12,7 @@ import click
 if TYPE_CHECKING:
     from fuzzynav.sim.loop import Outcome
 
-__all__ = ["INTERRUPTED_EXIT", "exit_if_interrupted", "write_run"]
+__all__ = ["INTERRUPTED_EXIT", "exit_if_interrupted", "note_clipped", "write_run"]
 
 INTERRUPTED_EXIT = 130  # as a shell reports a process stopped by Ctrl-C (128 + SIGINT)
 
@@ -47,3 +47,16 @@ def exit_if_interrupted(outcome: Outcome) -> None:
     if outcome is Outcome.INTERRUPTED:
         click.echo("interrupted: wrote what was simulated", err=True)
         raise click.exceptions.Exit(INTERRUPTED_EXIT)
+
+
+def note_clipped(summary: Mapping[str, Any], *, quiet: bool) -> None:
+    """Unless ``quiet``, one note on stderr when commands were clipped to the preset limits."""
+    n = summary.get("clipped_commands", 0)
+    if quiet or not n:
+        return
+    limits = summary["command_limits"]
+    click.echo(f"note: {n} of {summary['steps']} commands "
+               f"({100 * summary['clipped_fraction']:.1f} %) asked for more than the preset "
+               f"limits (v_max_m_s {limits['v_max_m_s']:g} m/s, psidot_max_rad_s "
+               f"{limits['psidot_max_rad_s']:g} rad/s) and were clipped to them "
+               f"(summary.json: clipped_commands)", err=True)

@@ -23,6 +23,14 @@ from typing import TYPE_CHECKING
 import click
 
 from fuzzynav.cli._navrun import finish, note_ray_caster, parse_sets, progress_observers
+from fuzzynav.cli._options import (
+    RunCommand,
+    directory_out,
+    duration_option,
+    quiet_option,
+    seed_option,
+    set_option,
+)
 
 if TYPE_CHECKING:
     from fuzzynav.sim.runconfig import RunConfig
@@ -30,24 +38,20 @@ if TYPE_CHECKING:
 __all__ = ["run"]
 
 
-@click.command()
+@click.command(cls=RunCommand)
 @click.argument("world_file", metavar="WORLD", type=click.Path(dir_okay=False))
 @click.option("--rulebase", "rulebase_file", type=click.Path(dir_okay=False),
               help="Rule-base YAML (default: the shipped rulebases/navigator.yaml).")
 @click.option("--mode", type=click.Choice(["board", "float"]),
               help="Arithmetic (default: the rule base's own).")
-@click.option("--seed", type=int, default=0, show_default=True,
-              help="Seed of every random error source (platform and sonar).")
-@click.option("--duration", "duration_s", type=click.FloatRange(min=0, min_open=True),
-              default=120.0, show_default=True, help="Simulated time budget [s].")
-@click.option("--set", "sets", multiple=True, metavar="KEY=VALUE",
-              help="Override a run parameter, e.g. sonar.noise=0 or platform.kind=lateral "
-                   "(repeatable).")
+@seed_option
+@duration_option(120.0, "Simulated time budget [s].")
+@set_option
 @click.option("--out", "out_dir", type=click.Path(file_okay=False), default="run-out",
-              show_default=True, help="Output directory.")
+              show_default=True, callback=directory_out, help="Output directory.")
 @click.option("--plot", is_flag=True, help="Also write path.png.")
 @click.option("--gif", is_flag=True, help="Also write an animation, run.gif.")
-@click.option("--quiet", is_flag=True, help="No progress bar and no report.")
+@quiet_option
 @click.option("--watch", "watch_files", is_flag=True,
               help="Run again whenever WORLD or the rule base changes, into the same --out "
                    "(Ctrl-C stops); one line per run, no progress bar.")

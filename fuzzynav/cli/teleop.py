@@ -1,8 +1,10 @@
 """``fuzzynav teleop WORLD --script JOYSTICK.csv``: drive the navigation loop by joystick.
 
-The paper's teleoperated mode: a scripted joystick (columns t, vx, vy, psidot) instead of
-the rule base, in the same loop: sonar fired and recorded, collisions judged on the true
-pose. Writes what `fuzzynav run` writes; exits as it does.
+The paper's teleoperated mode: a scripted joystick (columns t, vx, vy and psidot_rad_s or
+psidot_deg_s; see `fuzzynav.control.joystick`) instead of the rule base, in the same loop:
+sonar fired and recorded, collisions judged on the true pose, every reading clipped to the
+platform's preset limits (counted in summary.json, one note on stderr). Writes what
+`fuzzynav run` writes; exits as it does.
 """
 
 from __future__ import annotations
@@ -13,25 +15,31 @@ from pathlib import Path
 import click
 
 from fuzzynav.cli._navrun import finish, note_ray_caster, parse_sets, progress_observers
+from fuzzynav.cli._options import (
+    RunCommand,
+    directory_out,
+    duration_option,
+    quiet_option,
+    seed_option,
+    set_option,
+)
 
 __all__ = ["teleop"]
 
 
-@click.command()
+@click.command(cls=RunCommand)
 @click.argument("world_file", metavar="WORLD", type=click.Path(dir_okay=False))
 @click.option("--script", "script_file", required=True, type=click.Path(dir_okay=False),
-              help="Joystick CSV: t [s], vx, vy [m/s], psidot [rad/s] (or psidot_deg).")
-@click.option("--seed", type=int, default=0, show_default=True,
-              help="Seed of every random error source (platform and sonar).")
-@click.option("--duration", "duration_s", type=click.FloatRange(min=0, min_open=True),
-              help="Simulated time [s] (default: the script's last reading + 2 s).")
-@click.option("--set", "sets", multiple=True, metavar="KEY=VALUE",
-              help="Override a run parameter, e.g. sonar.noise=0 (repeatable).")
+              help="Joystick CSV: t [s], vx, vy [m/s] and psidot_rad_s [rad/s] or "
+                   "psidot_deg_s [deg/s] (psidot: rad/s, deprecated).")
+@seed_option
+@duration_option(None, "Simulated time [s] (default: the script's last reading + 2 s).")
+@set_option
 @click.option("--out", "out_dir", type=click.Path(file_okay=False), default="teleop-out",
-              show_default=True, help="Output directory.")
+              show_default=True, callback=directory_out, help="Output directory.")
 @click.option("--plot", is_flag=True, help="Also write path.png.")
 @click.option("--gif", is_flag=True, help="Also write an animation, run.gif.")
-@click.option("--quiet", is_flag=True, help="No progress bar and no report.")
+@quiet_option
 def teleop(world_file: str, *, script_file: str, seed: int, duration_s: float | None,
            sets: tuple[str, ...], out_dir: str, plot: bool, gif: bool, quiet: bool) -> None:
     """Drive WORLD from its start with the joystick readings of a script."""

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from fuzzynav.sim import runconfig
-from fuzzynav.sim.keyspec import FieldSpec, spec_of, to_edge
+from fuzzynav.sim.keyspec import spec_of, to_edge
 from fuzzynav.sim.runconfig import RunConfig
 
 __all__ = ["TRACK_KEYS", "SettableKey", "keys_markdown", "settable_keys"]
@@ -64,7 +64,6 @@ def keys_markdown() -> str:
 
 
 def _walk(obj: Any, prefix: str, out: list[SettableKey], *, unset: bool) -> None:
-    hints = typing.get_type_hints(type(obj))
     for f in dataclasses.fields(obj):
         if not f.init or f.name.startswith("_"):
             continue
@@ -75,15 +74,16 @@ def _walk(obj: Any, prefix: str, out: list[SettableKey], *, unset: bool) -> None
             _walk(value if group is None else group, key + ".", out,
                   unset=unset or group is not None)
             continue
-        spec = spec_of(obj, f.name)
-        if spec is None:
-            raise RuntimeError(f"run parameter '{key}' has no FieldSpec in "
-                               f"fuzzynav.sim.keyspec.FIELD_SPECS: add one")
-        out.append(_key(key, obj, f.name, value, hints[f.name], spec, unset=unset))
+        out.append(_key(key, obj, f.name, unset=unset))
 
 
-def _key(key: str, owner: Any, name: str, value: Any, hint: Any, spec: FieldSpec, *,
-         unset: bool) -> SettableKey:
+def _key(key: str, owner: Any, name: str, *, unset: bool) -> SettableKey:
+    spec = spec_of(owner, name)
+    if spec is None:
+        raise RuntimeError(f"run parameter '{key}' has no FieldSpec in "
+                           f"fuzzynav.sim.keyspec.FIELD_SPECS: add one")
+    value = getattr(owner, name)
+    hint = typing.get_type_hints(type(owner))[name]
     union = typing.get_origin(hint) in (typing.Union, types.UnionType)
     kinds = [t for t in typing.get_args(hint) if t is not type(None)] if union else [hint]
     enums = [t for t in kinds if isinstance(t, type) and issubclass(t, enum.Enum)]

@@ -3,7 +3,9 @@
 One `Simulation.step` is one control cycle of the paper's computer:
 
 1. read the dead-reckoned estimate (x, y, psi) of the plant (never its true pose);
-2. ask the controller for a body command (|V|, theta, psidot);
+2. ask the controller for a body command (|V|, theta, psidot) and clip it to the
+   platform's preset limits (`CommandLimits`: whatever the source, joystick, rule base or
+   follower, no command goes past V_max and psidot_max; the clipped ones are counted);
 3. step the plant by one loop period under that command (the plant applies the paper's
    saturation).
 
@@ -20,7 +22,7 @@ import enum
 from collections.abc import Sequence
 from typing import Protocol
 
-__all__ = ["Controller", "Observer", "Outcome", "Plant", "Simulation", "run"]
+__all__ = ["CommandLimits", "Controller", "Observer", "Outcome", "Plant", "Simulation", "run"]
 
 
 class Outcome(enum.Enum):
@@ -79,15 +81,50 @@ class Controller(Protocol):
         ...
 
 
-class Simulation:
-    """A plant and a controller stepped together at the plant's loop period."""
+class CommandLimits:
+    """The platform's preset limits on a body command, |V| <= V_max and |psidot| <= psidot_max.
 
-    def __init__(self, plant: Plant, controller: Controller) -> None:
+    `clip` returns a command within them (the direction theta kept) and counts in
+    ``clipped`` the commands it had to change.
+    """
+
+    __slots__ = ("clipped", "psidot_max_rad_s", "v_max_m_s")
+
+    def __init__(self, v_max_m_s: float, psidot_max_rad_s: float) -> None:
+        self.v_max_m_s = v_max_m_s
+        self.psidot_max_rad_s = psidot_max_rad_s
+        self.clipped = 0
+
+    def clip(self, speed_mps: float, theta_rad: float,
+             psidot_radps: float) -> tuple[float, float, float]:
+        v, r = self.v_max_m_s, self.psidot_max_rad_s
+        if -v <= speed_mps <= v and -r <= psidot_radps <= r:
+            return speed_mps, theta_rad, psidot_radps
+        self.clipped += 1
+        return min(max(speed_mps, -v), v), theta_rad, min(max(psidot_radps, -r), r)
+
+    def summary(self, steps: int) -> dict[str, object]:
+        """The summary.json fields: the limits, and the commands clipped (count, share)."""
+        return {"command_limits": {"v_max_m_s": self.v_max_m_s,
+                                   "psidot_max_rad_s": self.psidot_max_rad_s},
+                "clipped_commands": self.clipped,
+                "clipped_fraction": self.clipped / steps if steps else 0.0}
+
+
+class Simulation:
+    """A plant and a controller stepped together at the plant's loop period.
+
+    ``limits`` (None: none) clip every command before the plant gets it.
+    """
+
+    def __init__(self, plant: Plant, controller: Controller,
+                 limits: CommandLimits | None = None) -> None:
         self.plant = plant
         self.controller = controller
+        self.limits = limits
         self.dt_s = plant.dt_s
         self.steps = 0
-        #: The last body command (|V|, theta, psidot) handed to the plant.
+        #: The last body command (|V|, theta, psidot) handed to the plant (clipped).
         self.command: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
     @property
@@ -99,6 +136,8 @@ class Simulation:
         """One control cycle; the outcome when the controller is done, else None."""
         x, y, psi = self.plant.estimate()
         command = self.controller.act(self.steps * self.dt_s, x, y, psi)
+        if self.limits is not None:
+            command = self.limits.clip(*command)
         self.plant.step(*command)
         self.command = command
         self.steps += 1

@@ -5,6 +5,7 @@ start towards its goal. One 100 Hz step (`NavigationSimulation.step`):
 
 1. the navigator gets the dead-reckoned estimate and returns the body command; it runs
    the rule base only when new readings arrived (the sonar rate), else holds its command;
+   the command is clipped to the platform's preset limits (`CommandLimits`, counted);
 2. the platform moves one loop period under it (with the paper's saturation);
 3. the simulator fires the sonar groups whose firing time falls in the period, each at the
    true pose at its firing time (interpolated over the period), and hands the readings to
@@ -35,7 +36,7 @@ from fuzzynav.fuzzy.model import RuleBase
 from fuzzynav.robot.platform import Platform
 from fuzzynav.sensors import RAY_CASTER
 from fuzzynav.sensors.sonar import SonarRing
-from fuzzynav.sim.loop import Controller, Observer, Outcome, Simulation, run
+from fuzzynav.sim.loop import CommandLimits, Controller, Observer, Outcome, Simulation, run
 from fuzzynav.sim.navsummary import navigation_summary
 from fuzzynav.sim.navtrace import NavigationTrace
 from fuzzynav.sim.observers import TimeLimit
@@ -94,7 +95,9 @@ class NavigationSimulation(Simulation):
                  sonar: SonarRing, sonar_rng: np.random.Generator, *,
                  goal_xy: tuple[float, float] | None, goal_radius_m: float,
                  footprint_radius_m: float) -> None:
-        super().__init__(plant, controller)
+        params = plant.platform.params
+        super().__init__(plant, controller,
+                         CommandLimits(params.v_max_m_s, params.psidot_max_rad_s))
         self.world = world
         self.sonar = sonar
         self.trace: NavigationTrace | None = None
@@ -104,6 +107,10 @@ class NavigationSimulation(Simulation):
         self._plant_step = plant.platform.step_polar
         self._act = controller.act
         self._sense = controller.sense
+        assert self.limits is not None  # set above (for mypy)
+        self._v_max = params.v_max_m_s
+        self._rate_max = params.psidot_max_rad_s
+        self._clip = self.limits.clip
         self._scan = sonar.scan_group
         self._rng = sonar_rng if (sonar.noise or sonar.dropout or sonar.crosstalk) else None
         self._schedule = sonar.schedule
@@ -133,6 +140,9 @@ class NavigationSimulation(Simulation):
         t0 = steps * dt_s
         x, y, psi = self._estimate.pose
         command = self._act(t0, x, y, psi)
+        v_max, rate_max = self._v_max, self._rate_max
+        if not (-v_max <= command[0] <= v_max and -rate_max <= command[2] <= rate_max):
+            command = self._clip(*command)
         nav = self.controller
         if nav.inferences != self._inferences:
             self._inferences = nav.inferences
@@ -264,6 +274,8 @@ def simulate(world: World, controller: SensingController, config: RunConfig, *, 
     # ray_caster: the compiled and numpy kernels agree to rounding, not bit for bit
     summary.update(seed=seed, world=world.name, assembly=cfg.platform.kind.value,
                    duration_s=cfg.duration_s, ray_caster=RAY_CASTER)
+    assert sim.limits is not None  # NavigationSimulation always clips (for mypy)
+    summary.update(sim.limits.summary(summary["steps"]))
     return NavigationResult(outcome, summary, trace, cfg)
 
 

@@ -22,8 +22,10 @@ from fuzzynav.world.model import World
 __all__ = ["SUMMARY_VERSION", "navigation_summary"]
 
 #: summary.json's shape, for readers of old files: 2 has poses as {x_m, y_m, psi_deg} objects
-#: (1, unmarked, had bare lists) and, for navigation, the ray caster used.
-SUMMARY_VERSION = 2
+#: (1, unmarked, had bare lists) and, for navigation, the ray caster used; 3 names speeds
+#: ``_m_s`` (mean_speed_m_s, was mean_speed_mps) and counts the commands clipped to the
+#: preset limits (command_limits, clipped_commands, clipped_fraction).
+SUMMARY_VERSION = 3
 _CHUNK = 65_536
 _STRIDE = 16        # rows between the exact clearances the minimum search starts from
 _SLACK_M = 1e-9     # [m] against rounding in the lower bounds (far above it, far below mm)
@@ -47,7 +49,7 @@ def navigation_summary(trace: NavigationTrace, world: World, outcome: Outcome, *
         "time_s": time_s,
         "steps": trace.rows - 1,
         "path_length_m": path_m,
-        "mean_speed_mps": path_m / time_s if time_s > 0 else 0.0,
+        "mean_speed_m_s": path_m / time_s if time_s > 0 else 0.0,
         "min_clearance_m": clearance,
         "odometry_error_m": float(math.hypot(x[-1] - ex[-1], y[-1] - ey[-1])),
         "heading_odometry_error_deg": math.degrees(float(epsi[-1] - psi[-1])),

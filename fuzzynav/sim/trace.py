@@ -27,7 +27,7 @@ if TYPE_CHECKING:
 __all__ = ["COMMAND_COLUMNS", "RowBuffer", "TraceRecorder", "Traceable"]
 
 #: The command applied over the step that ended at the row's time.
-COMMAND_COLUMNS = ("cmd_speed_mps", "cmd_theta_rad", "cmd_psidot_radps")
+COMMAND_COLUMNS = ("cmd_speed_m_s", "cmd_theta_rad", "cmd_psidot_rad_s")
 _CHUNK_ROWS = 1024      # rows gathered in the list before they go into the numpy buffer
 
 

@@ -31,7 +31,7 @@ from fuzzynav.robot.params import (
     SensorParams,
 )
 from fuzzynav.robot.platform import Platform
-from fuzzynav.sim.loop import Observer, Outcome, Simulation, run
+from fuzzynav.sim.loop import CommandLimits, Observer, Outcome, Simulation, run
 from fuzzynav.sim.navsummary import SUMMARY_VERSION
 from fuzzynav.sim.observers import TimeLimit
 from fuzzynav.sim.plant import PlatformPlant
@@ -126,9 +126,16 @@ def run_tracking(
     seed: int,
     time_limit_s: float | None = None,
     observers: Sequence[Observer] = (),
+    limits: tuple[float | None, float | None] = (None, None),
 ) -> TrackingResult:
     """Follow ``path`` on a platform built from ``platform`` and ``seed``; start on its first
-    via point. ``observers`` run beside the recorder and the time limit (e.g. progress)."""
+    via point. ``observers`` run beside the recorder and the time limit (e.g. progress).
+
+    Every command is clipped to preset limits (V_max [m/s], psidot_max [rad/s]): those of
+    ``limits``, where None (the default) takes the path's own maxima (its ``limits``: the
+    follower's preset maxima of SPEC 4, so a follower within them is never clipped).
+    ``platform.v_max_m_s`` and ``psidot_max_rad_s`` are for the navigation loop.
+    """
     rng = np.random.default_rng(seed)
     start = tuple(float(v) for v in path.points[0])
     phases = tuple(float(v) for v in rng.uniform(0.0, 2.0 * math.pi, 3))
@@ -136,14 +143,18 @@ def run_tracking(
     plant = PlatformPlant(robot)
     follower = Follower(path.points, path.params, limit=plant.saturation_factor)
     controller = FollowerController(follower, plant.dt_s)
-    sim = Simulation(plant, controller)
+    v_max, rate_max = limits
+    clip = CommandLimits(path.params.speed_max_mps if v_max is None else v_max,
+                         path.params.turn_rate_max_radps if rate_max is None else rate_max)
+    sim = Simulation(plant, controller, clip)
     limit_s = default_time_limit(path) if time_limit_s is None else time_limit_s
     recorder = TraceRecorder([plant, controller],
                              capacity=min(int(limit_s / plant.dt_s) + 2, 200_000))
     outcome = run(sim, [recorder, TimeLimit(limit_s), *observers])
     summary = tracking_summary(recorder, path.points)
     summary.update(summary_version=SUMMARY_VERSION, outcome=outcome.value, seed=seed,
-                   assembly=platform.kind.value, path_name=path.name)
+                   assembly=platform.kind.value, path_name=path.name,
+                   **clip.summary(summary["steps"]))
     return TrackingResult(outcome, recorder, summary)
 
 

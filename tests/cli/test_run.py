@@ -39,7 +39,7 @@ def test_a_run_writes_summary_trace_plot_and_gif(tmp_path: Path) -> None:
     table = pq.read_table(out / "trace.parquet")
     assert table.num_rows == 301
     names = table.column_names
-    for col in ("time_s", "x_m", "est_x_m", "cmd_speed_mps", "w1_rad_s", "sonar_00_m",
+    for col in ("time_s", "x_m", "est_x_m", "cmd_speed_m_s", "w1_rad_s", "sonar_00_m",
                 "sonar_23_m", "rule"):
         assert col in names
     assert (out / "path.png").read_bytes()[:4] == b"\x89PNG"

@@ -33,8 +33,8 @@ def test_the_script_is_held_between_readings_and_recorded(tmp_path: Path) -> Non
     t = pq.read_table(out / "trace.parquet").to_pandas()
     # the command applied over the step that ends at row k was read at (k - 1) h
     read_at = t["time_s"].to_numpy() - 0.01
-    speed, theta = t["cmd_speed_mps"].to_numpy(), t["cmd_theta_rad"].to_numpy()
-    rate = t["cmd_psidot_radps"].to_numpy()
+    speed, theta = t["cmd_speed_m_s"].to_numpy(), t["cmd_theta_rad"].to_numpy()
+    rate = t["cmd_psidot_rad_s"].to_numpy()
     first = (read_at >= 0.5 - 1e-9) & (read_at < 1.5 - 1e-9)
     assert np.allclose(speed[first], math.hypot(0.2, 0.1))
     assert np.allclose(theta[first], math.atan2(0.1, 0.2))

@@ -121,11 +121,11 @@ def test_recorder_rows_grow_past_capacity() -> None:
     recorder = TraceRecorder([plant], capacity=2)
     run(sim, [recorder, TimeLimit(0.1)])
     assert recorder.rows == 11
-    assert recorder.columns == ("time_s", "cmd_speed_mps", "cmd_theta_rad", "cmd_psidot_radps",
+    assert recorder.columns == ("time_s", "cmd_speed_m_s", "cmd_theta_rad", "cmd_psidot_rad_s",
                                 "x_m", "calls")
     np.testing.assert_allclose(recorder.column("time_s"), np.arange(11) * 0.01, atol=1e-15)
     np.testing.assert_allclose(recorder.column("x_m"), np.arange(11) * 0.01, atol=1e-14)
-    np.testing.assert_array_equal(recorder.column("cmd_speed_mps"), [0.0] + [1.0] * 10)
+    np.testing.assert_array_equal(recorder.column("cmd_speed_m_s"), [0.0] + [1.0] * 10)
     assert not recorder.data.flags.writeable
 
 

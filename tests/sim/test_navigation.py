@@ -170,7 +170,7 @@ def test_commands_are_the_engine_outputs_held_between_inferences() -> None:
     # the ring reports in full at 6 x 62.4 ms; its first command is in the next row
     assert inf[0, 0] == math.ceil(6 * 2 * 10.7 / 343.0 / 0.01 - 1e-9) + 1
     batch = engine.infer_batch({n: inf[:, 2 + k] for k, n in enumerate(names)})
-    speed = res.trace.column("cmd_speed_mps")
+    speed = res.trace.column("cmd_speed_m_s")
     theta = res.trace.column("cmd_theta_rad")
     at = np.searchsorted(inf[:, 0], np.arange(len(speed)), side="right") - 1
     assert np.all(speed[at < 0] == 0.0)
@@ -204,7 +204,7 @@ def test_summary_fields_agree_with_independent_computations_on_the_trace() -> No
     assert s["inferences"] == len(res.trace.inferences.data)
     assert (s["rulebase"], s["mode"], s["seed"], s["world"]) == (
         "avoid-obstacles", "board", 7, "office")
-    assert (s["summary_version"], s["ray_caster"]) == (2, "c")
+    assert (s["summary_version"], s["ray_caster"]) == (3, "c")
 
 
 def test_an_interruption_keeps_what_was_simulated() -> None:

@@ -76,8 +76,8 @@ def test_summary_against_independent_computations() -> None:
 def test_trace_holds_truth_estimate_target_commands_and_contacts() -> None:
     result = run_tracking(_square(), realistic_platform(LON), seed=1)
     frame = result.trace.frame()
-    for name in (*PLANT_COLUMNS, "time_s", "cmd_speed_mps", "cmd_theta_rad",
-                 "cmd_psidot_radps", "target_x_m", "target_y_m", "target_psi_rad",
+    for name in (*PLANT_COLUMNS, "time_s", "cmd_speed_m_s", "cmd_theta_rad",
+                 "cmd_psidot_rad_s", "target_x_m", "target_y_m", "target_psi_rad",
                  "target_index"):
         assert name in frame.columns
     assert frame["contact_state"].dtype == np.int64
@@ -86,7 +86,7 @@ def test_trace_holds_truth_estimate_target_commands_and_contacts() -> None:
     assert frame["target_index"].is_monotonic_increasing
     # The run ends at rest: the last rows hold the stop command and still shafts.
     tail = frame.tail(3)
-    assert (tail["cmd_speed_mps"] == 0.0).all()
+    assert (tail["cmd_speed_m_s"] == 0.0).all()
     assert np.abs(tail[["w1_rad_s", "w2_rad_s", "w3_rad_s"]].to_numpy()).max() < 1e-2
 
 
