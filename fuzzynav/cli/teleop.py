@@ -10,6 +10,7 @@ platform's preset limits (counted in summary.json, one note on stderr). Writes w
 from __future__ import annotations
 
 import time
+import warnings
 from pathlib import Path
 
 import click
@@ -50,7 +51,11 @@ def teleop(world_file: str, *, script_file: str, seed: int, duration_s: float | 
 
     overrides = parse_sets(sets)
     world = load_world(world_file)
-    script = read_joystick_csv(script_file)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", FutureWarning)
+        script = read_joystick_csv(script_file)
+    for warning in caught if not quiet else ():
+        click.echo(f"note: {warning.message}", err=True)
     budget_s = duration_s if duration_s is not None else default_teleop_duration(script)
     config = RunConfig(duration_s=budget_s).with_overrides(overrides)
     note_ray_caster(quiet=quiet)

@@ -1,19 +1,24 @@
 """The scripted joystick of the paper's teleoperation mode: a CSV of body commands over time.
 
-A file has a header naming the columns ``t, vx, vy, psidot`` (any order) and one joystick
-reading a row: time [s], Vx and Vy [m/s] in the platform frame, ψ̇ [rad/s]. A column
-``psidot_deg`` [deg/s] may stand instead of ``psidot``. Blank lines and lines starting with
-``#`` are skipped; times must start at or after 0 and increase strictly. Every problem of a
-file is reported at once, as ``FILE:LINE:COL: column: message``.
+A file has a header naming the columns ``t, vx, vy`` and one rate column (any order) and one
+joystick reading a row: time [s], Vx and Vy [m/s] in the platform frame, ψ̇ in
+``psidot_rad_s`` [rad/s] or ``psidot_deg_s`` [deg/s]. Two older names still read, with
+their old meaning and a `FutureWarning`: ``psidot`` [rad/s] and ``psidot_deg`` [deg/s]
+(names that broke the rule "a bare angle is degrees, a suffix names the unit"). Blank lines
+and lines starting with ``#`` are skipped; times must start at or after 0 and increase
+strictly. Every problem of a file is reported at once, as ``FILE:LINE:COL: column:
+message``.
 
 The platform holds each reading until the next one (zero-order hold, sampled at its loop
-instants); before the first reading the command is zero. The platform's own saturation
-(w_max) limits what a reading can ask for.
+instants); before the first reading the command is zero. In the navigation loop
+(`fuzzynav.sim.teleop`) every reading is clipped to the platform's preset limits (V_max,
+psidot_max) and counted; the platform's own saturation (w_max) applies after that.
 """
 
 from __future__ import annotations
 
 import math
+import warnings
 from bisect import bisect_right
 from dataclasses import dataclass
 from pathlib import Path
@@ -26,10 +31,14 @@ from fuzzynav.errors import ParameterError, Problem
 from fuzzynav.robot.platform import Platform
 from fuzzynav.robot.trace import PlatformTrace
 
-__all__ = ["JoystickScript", "drive_platform", "read_joystick_csv"]
+__all__ = ["DEPRECATED_COLUMNS", "JoystickScript", "drive_platform", "read_joystick_csv"]
 
 _REQUIRED = ("t", "vx", "vy")
-_RATE_COLUMNS = ("psidot", "psidot_deg")
+#: The rate column (exactly one), and its unit: factor to rad/s.
+_RATE_COLUMNS = {"psidot_rad_s": 1.0, "psidot_deg_s": math.pi / 180.0,
+                 "psidot": 1.0, "psidot_deg": math.pi / 180.0}
+#: Deprecated rate columns -> the name to use instead.
+DEPRECATED_COLUMNS = {"psidot": "psidot_rad_s", "psidot_deg": "psidot_deg_s"}
 
 
 @dataclass(frozen=True)
@@ -93,8 +102,14 @@ def drive_platform(
 
 def read_joystick_csv(path: str | Path) -> JoystickScript:
     """Read a joystick script (module docstring); raises PathFileError with every problem."""
-    table = read_numeric_csv(path, _REQUIRED, one_of=_RATE_COLUMNS, check=_time_problems)
-    rate = table["psidot"] if "psidot" in table else np.radians(table["psidot_deg"])
+    table = read_numeric_csv(path, _REQUIRED, one_of=tuple(_RATE_COLUMNS),
+                             check=_time_problems)
+    column = next(name for name in _RATE_COLUMNS if name in table)
+    if column in DEPRECATED_COLUMNS:
+        warnings.warn(f"{path}: column '{column}' is deprecated: name it "
+                      f"'{DEPRECATED_COLUMNS[column]}' (same unit)", FutureWarning,
+                      stacklevel=2)
+    rate = table[column] * _RATE_COLUMNS[column]
     return JoystickScript(times_s=table["t"].copy(),
                           commands=np.column_stack([table["vx"], table["vy"], rate]))
 

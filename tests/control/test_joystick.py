@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -22,19 +23,36 @@ def _write(tmp_path: Path, text: str) -> Path:
 
 
 def test_reads_a_script_in_any_column_order(tmp_path: Path) -> None:
-    path = _write(tmp_path, "# teleop\nvx, t, psidot, vy\n0.1, 0, 0.5, 0\n\n0.0, 1.5, -0.5, 0.2\n")
+    path = _write(tmp_path, "# teleop\nvx, t, psidot_rad_s, vy\n0.1, 0, 0.5, 0\n\n"
+                            "0.0, 1.5, -0.5, 0.2\n")
     script = read_joystick_csv(path)
     np.testing.assert_array_equal(script.times_s, [0.0, 1.5])
     np.testing.assert_array_equal(script.commands, [[0.1, 0.0, 0.5], [0.0, 0.2, -0.5]])
 
 
-def test_psidot_in_degrees_is_converted(tmp_path: Path) -> None:
-    script = read_joystick_csv(_write(tmp_path, "t,vx,vy,psidot_deg\n0,0,0,90\n"))
-    assert script.commands[0, 2] == pytest.approx(math.pi / 2)
+@pytest.mark.parametrize(("column", "value", "rad_s"), [
+    ("psidot_rad_s", 0.5, 0.5), ("psidot_deg_s", 90.0, math.pi / 2)])
+def test_rate_columns_carry_their_unit(tmp_path: Path, column: str, value: float,
+                                       rad_s: float) -> None:
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # the current names warn of nothing
+        script = read_joystick_csv(_write(tmp_path, f"t,vx,vy,{column}\n0,0,0,{value}\n"))
+    assert script.commands[0, 2] == pytest.approx(rad_s, rel=1e-15)
+
+
+@pytest.mark.parametrize(("column", "value", "rad_s", "new"), [
+    ("psidot", 0.5, 0.5, "psidot_rad_s"), ("psidot_deg", 90.0, math.pi / 2, "psidot_deg_s")])
+def test_old_rate_columns_still_read_with_a_deprecation(tmp_path: Path, column: str,
+                                                         value: float, rad_s: float,
+                                                         new: str) -> None:
+    path = _write(tmp_path, f"t,vx,vy,{column}\n0,0,0,{value}\n")
+    with pytest.warns(FutureWarning, match=rf"column '{column}' is deprecated: name it '{new}'"):
+        script = read_joystick_csv(path)
+    assert script.commands[0, 2] == pytest.approx(rad_s, rel=1e-15)
 
 
 def test_every_problem_is_reported_with_file_line_and_column(tmp_path: Path) -> None:
-    path = _write(tmp_path, "t,vx,vy,psidot\n0,0.1,0,0\n0.5,abc,0,0\n0.4,0,0,0\n1.0,0,0\n")
+    path = _write(tmp_path, "t,vx,vy,psidot_rad_s\n0,0.1,0,0\n0.5,abc,0,0\n0.4,0,0,0\n1.0,0,0\n")
     with pytest.raises(PathFileError) as info:
         read_joystick_csv(path)
     lines = str(info.value).splitlines()
@@ -48,7 +66,8 @@ def test_every_problem_is_reported_with_file_line_and_column(tmp_path: Path) -> 
 def test_unknown_column_suggests_the_nearest_name(tmp_path: Path) -> None:
     path = _write(tmp_path, "t,vx,vy,psi_dot\n0,0,0,0\n")
     with pytest.raises(PathFileError, match=r"stick.csv:1:9: psi_dot: unknown column 'psi_dot'; "
-                       r"expected t, vx, vy, psidot, psidot_deg; did you mean 'psidot'\?"):
+                       r"expected t, vx, vy, psidot_rad_s, psidot_deg_s, psidot, psidot_deg; "
+                       r"did you mean 'psidot'\?"):
         read_joystick_csv(path)
 
 
@@ -56,11 +75,12 @@ def test_missing_and_doubled_rate_columns(tmp_path: Path) -> None:
     with pytest.raises(PathFileError, match=r"1:1: missing column 'vy'"):
         read_joystick_csv(_write(tmp_path, "t,vx,psidot\n0,0,0\n"))
     with pytest.raises(PathFileError, match=r"stick\.csv:1:16: psidot_deg: expected exactly one "
-                       r"of the columns 'psidot' or 'psidot_deg', but got 'psidot' and "
-                       r"'psidot_deg'$"):
+                       r"of the columns 'psidot_rad_s' or 'psidot_deg_s' or 'psidot' or "
+                       r"'psidot_deg', but got 'psidot' and 'psidot_deg'$"):
         read_joystick_csv(_write(tmp_path, "t,vx,vy,psidot,psidot_deg\n0,0,0,0,0\n"))
     with pytest.raises(PathFileError, match=r"stick\.csv:1:1: expected exactly one of the "
-                       r"columns 'psidot' or 'psidot_deg', but got neither"):
+                       r"columns 'psidot_rad_s' or 'psidot_deg_s' or 'psidot' or 'psidot_deg', "
+                       r"but got neither"):
         read_joystick_csv(_write(tmp_path, "t,vx,vy\n0,0,0\n"))
 
 
@@ -70,9 +90,9 @@ def test_empty_missing_and_negative_time(tmp_path: Path) -> None:
     with pytest.raises(PathFileError, match="no such file"):
         read_joystick_csv(tmp_path / "absent.csv")
     with pytest.raises(PathFileError, match=r"2:1: t: expected a time >= 0 s, but got -1"):
-        read_joystick_csv(_write(tmp_path, "t,vx,vy,psidot\n-1,0,0,0\n"))
+        read_joystick_csv(_write(tmp_path, "t,vx,vy,psidot_rad_s\n-1,0,0,0\n"))
     with pytest.raises(PathFileError, match="expected at least one joystick reading"):
-        read_joystick_csv(_write(tmp_path, "t,vx,vy,psidot\n"))
+        read_joystick_csv(_write(tmp_path, "t,vx,vy,psidot_rad_s\n"))
 
 
 def test_zero_order_hold() -> None:
