@@ -12,7 +12,8 @@ import click
 if TYPE_CHECKING:
     from fuzzynav.sim.loop import Outcome
 
-__all__ = ["INTERRUPTED_EXIT", "exit_if_interrupted", "note_clipped", "write_run"]
+__all__ = ["INTERRUPTED_EXIT", "exit_if_interrupted", "note_clipped", "write_run",
+           "write_text_output"]
 
 INTERRUPTED_EXIT = 130  # as a shell reports a process stopped by Ctrl-C (128 + SIGINT)
 
@@ -60,3 +61,17 @@ def note_clipped(summary: Mapping[str, Any], *, quiet: bool) -> None:
                f"limits (v_max_m_s {limits['v_max_m_s']:g} m/s, psidot_max_rad_s "
                f"{limits['psidot_max_rad_s']:g} rad/s) and were clipped to them "
                f"(summary.json: clipped_commands)", err=True)
+
+
+def write_text_output(path: str, text: str) -> None:
+    """``text`` to the file ``path``, or to stdout for ``-`` (as every --output takes it).
+
+    A file that cannot be written is a click `FileError` (exit 1).
+    """
+    if path == "-":
+        click.echo(text, nl=False)
+        return
+    try:
+        Path(path).write_text(text, encoding="utf-8")
+    except OSError as exc:
+        raise click.FileError(path, hint=exc.strerror or str(exc)) from None
