@@ -14,6 +14,8 @@ from typing import TYPE_CHECKING
 
 import click
 
+from fuzzynav.cli._options import directory_out
+
 if TYPE_CHECKING:
     from fuzzynav.fuzzy.model import RuleBase
     from fuzzynav.rulebase.analysis import Analysis
@@ -29,6 +31,7 @@ _MAX_DEFAULT_PAIRS = 15
               help="Arithmetic of the coverage figures (default: the rule base's).")
 @click.option("--json", "as_json", is_flag=True, help="Print JSON instead of the report.")
 @click.option("--out", "out_dir", type=click.Path(file_okay=False), default=None,
+              callback=directory_out,
               help="Directory for the coverage maps and analysis.json.")
 @click.option("--grid", type=click.IntRange(min=2), default=None,
               help="Grid points per input (default: about 3.2 million points in all).")

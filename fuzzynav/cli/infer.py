@@ -5,16 +5,19 @@ ignored). CSV out: the inputs, one column per output, then ``no_rule_fired`` (ou
 took their default), ``clipped`` (inputs clipped to their range), both space-separated
 names, and ``strongest_rule`` (its index, -1 when none fired); rows in input order.
 Numbers are written in Python's shortest round-trip form: ``float(text) == value``.
+``--output -`` writes the CSV to stdout.
 """
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import json
 import math
-from collections.abc import Sequence
+import sys
+from collections.abc import Iterator, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, TextIO
 
 import click
 
@@ -33,7 +36,8 @@ __all__ = ["infer"]
               help="An input value; repeat for every input. Prints JSON.")
 @click.option("--input", "input_csv", type=click.Path(dir_okay=False), default=None,
               help="CSV of input rows (a column per input).")
-@click.option("--output", "output_csv", type=click.Path(dir_okay=False), default=None,
+@click.option("--output", "output_csv", type=click.Path(dir_okay=False, allow_dash=True),
+              default=None,
               help="CSV to write: inputs, outputs and flags per row.")
 def infer(rulebase: str, mode: str | None, assignments: tuple[str, ...],
           input_csv: str | None, output_csv: str | None) -> None:
@@ -106,14 +110,15 @@ def read_input_csv(path: str, names: Sequence[str]) -> dict[str, FloatArray]:
 
 def write_output_csv(path: str, engine: Engine, columns: dict[str, FloatArray],
                      out: BatchResult) -> None:
-    """Inputs, outputs and flags per row, numbers in shortest round-trip form."""
+    """Inputs, outputs and flags per row, numbers in shortest round-trip form (``-``:
+    stdout)."""
     ins, outs = engine.input_names, engine.output_names
     in_cols = [columns[n].tolist() for n in ins]
     out_cols = [out.outputs[n].tolist() for n in outs]
     no_rule = [out.no_rule_fired[n].tolist() for n in outs]
     clipped = [out.clipped[n].tolist() for n in ins]
     strongest = out.strongest_rule.tolist()
-    with Path(path).open("w", newline="", encoding="utf-8") as handle:
+    with _opened(path) as handle:
         writer = csv.writer(handle, lineterminator="\n")
         writer.writerow([*ins, *outs, "no_rule_fired", "clipped", "strongest_rule"])
         for r in range(out.n_rows):
@@ -123,3 +128,13 @@ def write_output_csv(path: str, engine: Engine, columns: dict[str, FloatArray],
                 " ".join(n for n, f in zip(outs, no_rule, strict=True) if f[r]),
                 " ".join(n for n, f in zip(ins, clipped, strict=True) if f[r]),
                 strongest[r]])
+
+
+@contextlib.contextmanager
+def _opened(path: str) -> Iterator[TextIO]:
+    """The file ``path`` for writing, or stdout for ``-`` (left open)."""
+    if path == "-":
+        yield sys.stdout
+        return
+    with Path(path).open("w", newline="", encoding="utf-8") as handle:
+        yield handle

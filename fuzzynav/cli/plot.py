@@ -6,11 +6,14 @@ A world file draws the world instead (`fuzzynav.viz.world`); the kind of the fil
 
 from __future__ import annotations
 
+import sys
 from typing import TYPE_CHECKING
 
 import click
 
 if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
     from fuzzynav.yamlsource import Document
 
 __all__ = ["plot"]
@@ -18,8 +21,8 @@ __all__ = ["plot"]
 
 @click.command()
 @click.argument("file", type=click.Path(dir_okay=False))
-@click.option("--out", "out", required=True, type=click.Path(dir_okay=False),
-              help="Image to write (.png, .svg, .pdf).")
+@click.option("--out", "out", required=True, type=click.Path(dir_okay=False, allow_dash=True),
+              help="Image to write (.png, .svg, .pdf; - writes a PNG to stdout).")
 @click.option("--surface", default=None, metavar="IN1,IN2",
               help="Two inputs for the control surface (default: the first two).")
 @click.option("--output", "output", default=None, metavar="OUT",
@@ -74,11 +77,7 @@ def _plot_world(doc: Document, out: str, pose: str | None) -> None:
     where = parse_pose(pose) if pose is not None else None
     world = world_from_document(doc)
     fig = plot_world(world, where)
-    try:
-        fig.savefig(out, dpi=130)
-    except (OSError, ValueError) as exc:
-        raise click.FileError(out, hint=str(exc)) from None
-    click.echo(f"wrote {out}")
+    _save(fig, out, dpi=130)
 
 
 def _plot_rulebase(file: str, out: str, pair: tuple[str, str] | None, output: str | None,
@@ -91,8 +90,16 @@ def _plot_rulebase(file: str, out: str, pair: tuple[str, str] | None, output: st
 
     rb = load_rulebase(file)
     fig = plot_rulebase(rb, surface=pair, output=output, mode=mode)
+    _save(fig, out, dpi=110)
+
+
+def _save(fig: Figure, out: str, *, dpi: int) -> None:
+    """``fig`` to the image file ``out``, or as PNG to stdout for ``-``."""
+    if out == "-":
+        fig.savefig(sys.stdout.buffer, format="png", dpi=dpi)
+        return
     try:
-        fig.savefig(out, dpi=110)
+        fig.savefig(out, dpi=dpi)
     except (OSError, ValueError) as exc:
         raise click.FileError(out, hint=str(exc)) from None
     click.echo(f"wrote {out}")

@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING, Any
 
 import click
 
+from fuzzynav.cli._options import directory_out
 from fuzzynav.cli._output import INTERRUPTED_EXIT
 
 if TYPE_CHECKING:
@@ -53,6 +54,7 @@ class _Bar:
 @click.command()
 @click.argument("sweep_file", metavar="SWEEP", type=click.Path(dir_okay=False))
 @click.option("--out", "out_dir", required=True, type=click.Path(file_okay=False),
+              callback=directory_out,
               help="Output folder (results.parquet, runs/, traces/); reused to resume.")
 @click.option("--workers", type=click.IntRange(min=1),
               help="Local worker processes (default: the CPUs available; 1 runs here).")

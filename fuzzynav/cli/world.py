@@ -6,6 +6,8 @@ from pathlib import Path
 
 import click
 
+from fuzzynav.cli._output import write_text_output
+
 __all__ = ["world"]
 
 
@@ -18,8 +20,8 @@ def world() -> None:
 @click.option("--seed", type=int, required=True, help="Seed: the same seed, the same file.")
 @click.option("--obstacles", type=click.IntRange(min=0), required=True,
               help="Number of obstacles to place.")
-@click.option("--out", "out", required=True, type=click.Path(dir_okay=False),
-              help="World YAML to write.")
+@click.option("--out", "out", required=True, type=click.Path(dir_okay=False, allow_dash=True),
+              help="World YAML to write (- for stdout).")
 @click.option("--size", default="12,8", metavar="W,H", show_default=True,
               help="Width and height of the room [m].")
 def random_world(seed: int, obstacles: int, out: str, size: str) -> None:
@@ -34,9 +36,7 @@ def random_world(seed: int, obstacles: int, out: str, size: str) -> None:
     from fuzzynav.world.generate import random_world_yaml
 
     text = random_world_yaml(np.random.default_rng(seed), obstacles, (w, h),
-                             name=Path(out).stem)
-    try:
-        Path(out).write_text(text, encoding="utf-8")
-    except OSError as exc:
-        raise click.FileError(out, hint=str(exc)) from None
-    click.echo(f"wrote {out}")
+                             name="random" if out == "-" else Path(out).stem)
+    write_text_output(out, text)
+    if out != "-":
+        click.echo(f"wrote {out}")
