@@ -183,10 +183,16 @@ def check_override(owner: object, name: str, value: Any, key: str) -> Any:
 
 
 def from_edge(spec: FieldSpec | None, value: Any) -> Any:
-    """An edge value in SI: the spec's degree elements in radians."""
-    if spec is None or not spec.degrees or not isinstance(value, tuple | list):
+    """An edge value in SI: the spec's degree elements in radians (a value of another
+    shape is left for the dataclass to refuse, as given)."""
+    if spec is None or not spec.degrees or not _point(value, len(spec.elements)):
         return value
     return tuple(math.radians(v) if i in spec.degrees else v for i, v in enumerate(value))
+
+
+def _point(value: Any, n: int) -> bool:
+    return isinstance(value, tuple | list) and len(value) == n and all(
+        isinstance(v, int | float) and not isinstance(v, bool) for v in value)
 
 
 def to_edge(owner: object, name: str, value: Any) -> Any:

@@ -82,6 +82,9 @@ def test_default_is_accepted_and_out_of_range_refused_naming_key_value_range(
     ("start", "2,2,5000", r"'start' = 2,2,5000: expected x_m finite, y_m finite, "
                           r"-3600 <= psi_deg <= 3600"),
     ("sonar.ring_radius_m", -0.1, r"'sonar.ring_radius_m' = -0.1: expected 0 <= value <= 2 m"),
+    ("start", [1, 2, "x"], r"'start' = \[1, 2, 'x'\]: start: expected 3 numbers"),
+    ("start", [1, 2, 3, 4], r"start: expected 3 finite numbers, but got \[1, 2, 3, 4\]"),
+    ("sonar.noise", math.nan, r"'sonar.noise' = nan: expected 0 <= value <= 1"),
 ])
 def test_named_refusals(key: str, value: object, expected: str) -> None:
     with pytest.raises(ParameterError, match=expected):
