@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from fuzzynav.sim import runconfig
-from fuzzynav.sim.keyspec import spec_of, to_edge
+from fuzzynav.sim.keyspec import FieldSpec, spec_of, to_edge
 from fuzzynav.sim.runconfig import RunConfig
 
 __all__ = ["TRACK_KEYS", "SettableKey", "keys_markdown", "settable_keys"]
@@ -83,25 +83,7 @@ def _key(key: str, owner: Any, name: str, *, unset: bool) -> SettableKey:
         raise RuntimeError(f"run parameter '{key}' has no FieldSpec in "
                            f"fuzzynav.sim.keyspec.FIELD_SPECS: add one")
     value = getattr(owner, name)
-    hint = typing.get_type_hints(type(owner))[name]
-    union = typing.get_origin(hint) in (typing.Union, types.UnionType)
-    kinds = [t for t in typing.get_args(hint) if t is not type(None)] if union else [hint]
-    enums = [t for t in kinds if isinstance(t, type) and issubclass(t, enum.Enum)]
-    valid = spec.valid()
-    if enums:
-        choice = enums[0]
-        kind = "choice"
-        valid = " | ".join(str(m.value) for m in choice) + (" | null" if spec.nullable else "")
-    elif bool in kinds:
-        kind, valid = "true/false", "true | false"
-    elif spec.elements:
-        kind = ",".join(spec.elements)
-    elif any(typing.get_origin(t) is tuple for t in kinds):
-        kind = "3 numbers (or one for all)"
-    elif int in kinds and float not in kinds:
-        kind = "integer"
-    else:
-        kind = "number"
+    kind, valid = _kind(typing.get_type_hints(type(owner))[name], spec)
     default = "nominal" if unset else to_edge(owner, name, value)
     if isinstance(default, enum.Enum):
         default = default.value
@@ -109,6 +91,23 @@ def _key(key: str, owner: Any, name: str, *, unset: bool) -> SettableKey:
         default = list(default)
     commands = ("run", "teleop", "track") if key.startswith(TRACK_KEYS) else ("run", "teleop")
     return SettableKey(key, kind, spec.unit, default, valid, spec.help, commands)
+
+
+def _kind(hint: Any, spec: FieldSpec) -> tuple[str, str]:
+    """What a key takes, from its field's type: (kind, valid values in words)."""
+    union = typing.get_origin(hint) in (typing.Union, types.UnionType)
+    kinds = [t for t in typing.get_args(hint) if t is not type(None)] if union else [hint]
+    enums = [t for t in kinds if isinstance(t, type) and issubclass(t, enum.Enum)]
+    if enums:
+        null = " | null" if spec.nullable else ""
+        return "choice", " | ".join(str(m.value) for m in enums[0]) + null
+    if bool in kinds:
+        return "true/false", "true | false"
+    if spec.elements:
+        return ",".join(spec.elements), spec.valid()
+    if any(typing.get_origin(t) is tuple for t in kinds):
+        return "3 numbers (or one for all)", spec.valid()
+    return ("integer" if int in kinds and float not in kinds else "number"), spec.valid()
 
 
 def _text(value: Any) -> str:
