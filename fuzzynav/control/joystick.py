@@ -77,14 +77,17 @@ def drive_platform(
     """Step ``platform`` for ``duration_s`` seconds under ``script``; returns the cycles run.
 
     At each loop instant t_k = k h (script time counts from this call) the reading held at
-    t_k is sent as the body command. ``trace`` (if given) records every cycle.
+    t_k is sent as the body command, clipped to the platform's preset limits as in the
+    navigation loop: |V| to ``v_max_m_s`` (direction kept), ψ̇ to ±``psidot_max_rad_s``.
+    ``trace`` (if given) records every cycle.
     """
     if not (math.isfinite(duration_s) and duration_s >= 0.0):
         raise ParameterError(f"duration_s: expected a finite time >= 0, but got {duration_s}")
     period = platform.params.loop_period_s
     cycles = round(duration_s / period)
     times = script.times_s.tolist()
-    rows = script.commands.tolist()
+    rows = [_clipped(vx, vy, rate, platform.params.v_max_m_s, platform.params.psidot_max_rad_s)
+            for vx, vy, rate in script.commands.tolist()]
     at = -1  # index of the reading in force
     step = platform.step
     for k in range(cycles):
@@ -98,6 +101,13 @@ def drive_platform(
         if trace is not None:
             trace.record()
     return cycles
+
+
+def _clipped(vx: float, vy: float, rate: float, v_max: float,
+             rate_max: float) -> tuple[float, float, float]:
+    speed = math.hypot(vx, vy)
+    scale = v_max / speed if speed > v_max else 1.0
+    return vx * scale, vy * scale, min(max(rate, -rate_max), rate_max)
 
 
 def read_joystick_csv(path: str | Path) -> JoystickScript:

@@ -116,3 +116,13 @@ def test_drive_platform_sends_the_held_reading_each_cycle() -> None:
     np.testing.assert_allclose(p.true_pose, (0.06, 0.0, 0.2), atol=1e-12)
     with pytest.raises(ParameterError, match="duration_s: expected a finite time >= 0"):
         drive_platform(p, script, -1.0)
+
+
+def test_drive_platform_clips_readings_to_the_preset_limits() -> None:
+    params = PlatformParams(kind=AssemblyKind.LATERAL, sensors=SensorParams.ideal(),
+                            drives=DriveParams(tau_s=0.0))
+    script = JoystickScript(np.array([0.0, 1.0]), np.array([[3.0, 4.0, 0.0], [0.0, 0.0, -5.0]]))
+    p = Platform(params, None)
+    drive_platform(p, script, 2.0)
+    # 1 s at 0.5 m/s along (3, 4)/5, then 1 s spinning at -1 rad/s (psidot_max)
+    np.testing.assert_allclose(p.true_pose, (0.3, 0.4, -1.0), atol=1e-12)
