@@ -6,7 +6,7 @@
     modes: [board, float]                # optional: default the rule base's own
     seeds: {start: 0, count: 20}         # or a list of seeds [0, 1, 7]
     duration: 120                        # optional: simulated seconds per run
-    overrides:                           # optional grid over RunConfig's dotted keys
+    overrides:                           # optional grid over the --set keys (fuzzynav keys)
       sonar.noise: [0.0, 0.01]
 
 The cross product of every list is the set of runs (`fuzzynav.batch.grid`). Loading checks
