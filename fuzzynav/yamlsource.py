@@ -8,10 +8,8 @@ nothing is ever constructed from a tag; duplicate keys are errors. Structure is 
 against a JSON Schema (the same schema editors use), and jsonschema's errors are rewritten
 into our template: "expected X, but got Y", with the valid names and a did-you-mean.
 
-A document is bounded before anything walks it: at most `MAX_DOCUMENT_BYTES` of text and
-`MAX_DOCUMENT_NODES` nodes once aliases are expanded. libyaml shares an aliased node, so a
-"billion laughs" file parses in milliseconds, but every walk over the data (building it,
-schema validation, positions) expands it; it is refused at the alias that crosses the bound.
+A document is bounded before anything walks it (`fuzzynav.yamlbounds`): at most
+`MAX_DOCUMENT_BYTES` of text and `MAX_DOCUMENT_NODES` nodes once aliases are expanded.
 """
 
 from __future__ import annotations
@@ -28,32 +26,18 @@ from typing import Any, cast
 import jsonschema
 import yaml
 
-try:  # libyaml's C parser: ~100x faster than a pure-Python one on a 250-rule file
-    from yaml.cyaml import CParser as _CParser  # type: ignore[attr-defined]
-except ImportError:  # pragma: no cover - wheels ship it; a source build may not
-    from yaml.composer import Composer as _Composer
-    from yaml.parser import Parser as _PyParser
-    from yaml.reader import Reader as _Reader
-    from yaml.scanner import Scanner as _Scanner
-
-    class _CParser(_Reader, _Scanner, _PyParser, _Composer):  # type: ignore[no-redef]
-        def __init__(self, stream: str) -> None:
-            _Reader.__init__(self, stream)
-            _Scanner.__init__(self)
-            _PyParser.__init__(self)
-            _Composer.__init__(self)
-
 from fuzzynav.errors import Problem, did_you_mean
+from fuzzynav.yamlbounds import (
+    MAX_DOCUMENT_BYTES,
+    MAX_DOCUMENT_NODES,
+    YamlParser,
+    byte_position,
+    bytes_problem,
+    size_problem,
+)
 
 __all__ = ["MAX_DOCUMENT_BYTES", "MAX_DOCUMENT_NODES", "Document", "KeyPath", "decode_problem",
            "describe", "load_document", "parse_document", "schema_problems"]
-
-#: The most bytes a YAML/JSON file may hold (shipped files hold at most ~10 KB).
-MAX_DOCUMENT_BYTES = 4 * 1024 * 1024
-#: The most nodes (scalars, lists, mappings, keys included) a document may expand to, an alias
-#: counting as the size of what it names (shipped files: at most ~600). Building and checking
-#: this many takes seconds; a 20,000-edge world is ~60,000.
-MAX_DOCUMENT_NODES = 250_000
 
 KeyPath = tuple[str | int, ...]
 
@@ -115,7 +99,7 @@ def load_document(path: str | Path, *, keep_going: bool = False) -> Document | l
     except OSError as exc:
         return [Problem(name, None, None, "", f"cannot read file: {exc}")]
     if len(data) > MAX_DOCUMENT_BYTES:
-        return [_bytes_problem(name, data)]
+        return [bytes_problem(name, data)]
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError as exc:
@@ -125,24 +109,11 @@ def load_document(path: str | Path, *, keep_going: bool = False) -> Document | l
     return parse_document(text, name, keep_going=keep_going)
 
 
-def _bytes_problem(file: str, data: bytes) -> Problem:
-    """The file is longer than the bound: located at its first byte beyond it."""
-    line, col = _byte_position(data, MAX_DOCUMENT_BYTES)
-    return Problem(file, line, col, "", f"expected a file of at most {MAX_DOCUMENT_BYTES:,} "
-                                        "bytes (4 MiB), but it goes on past that here")
-
-
 def decode_problem(file: str, exc: UnicodeDecodeError) -> Problem:
     """The located problem of a file that is not UTF-8 (``exc`` from decoding its bytes)."""
-    line, col = _byte_position(exc.object, exc.start)
+    line, col = byte_position(exc.object, exc.start)
     return Problem(file, line, col, "", f"expected UTF-8 text, but got byte "
                                         f"0x{exc.object[exc.start]:02x}")
-
-
-def _byte_position(data: bytes, offset: int) -> tuple[int, int]:
-    """1-based (line, column in characters) of byte ``offset`` of UTF-8 ``data``."""
-    before = data[:offset].decode("utf-8", errors="replace").removeprefix("\ufeff")  # unseen
-    return before.count("\n") + 1, len(before) - (before.rfind("\n") + 1) + 1
 
 
 def parse_document(text: str, file: str = "<string>", *, keep_going: bool = False
@@ -154,15 +125,9 @@ def parse_document(text: str, file: str = "<string>", *, keep_going: bool = Fals
     key, an integer beyond the float range) do not stop it: the offending value is left out
     (None) and the problems ride along in ``Document.build_problems`` for `schema_problems`
     to report with the rest. Only a loader that validates with `schema_problems` may ask."""
-    if len(text) > MAX_DOCUMENT_BYTES // 4:  # a character is at most 4 bytes
-        data = text.encode("utf-8", errors="replace")
-        if len(data) > MAX_DOCUMENT_BYTES:
-            return [_bytes_problem(file, data)]
-    # Aliases are written '*name'; without one, a document has at most ~1 node a byte.
-    if "*" in text or len(text) > MAX_DOCUMENT_NODES // 2:
-        too_big = _expansion_problem(text, file)
-        if too_big is not None:
-            return [too_big]
+    too_big = size_problem(text, file)
+    if too_big is not None:
+        return [too_big]
     try:
         loader = _Loader(text)
         try:
@@ -175,7 +140,7 @@ def parse_document(text: str, file: str = "<string>", *, keep_going: bool = Fals
         what = " ".join(str(s) for s in (exc.context, exc.problem) if s)
         return [Problem(file, line, col, "", f"invalid YAML: {what}")]
     except yaml.reader.ReaderError as exc:  # libyaml counts its position in UTF-8 bytes
-        line, col = _byte_position(text.encode("utf-8", errors="replace"), exc.position)
+        line, col = byte_position(text.encode("utf-8", errors="replace"), exc.position)
         return [Problem(file, line, col, "", "invalid YAML: expected printable text, but got "
                                              f"character {_char(exc.character)} ({exc.reason})")]
     except yaml.YAMLError as exc:
@@ -193,64 +158,12 @@ def parse_document(text: str, file: str = "<string>", *, keep_going: bool = Fals
     return doc
 
 
-def _expansion_problem(text: str, file: str) -> Problem | None:
-    """The problem of a document whose expanded size passes `MAX_DOCUMENT_NODES` (or that
-    holds an alias inside the node it names, a cycle), at the alias or node that does it.
-
-    One pass over the parser's events, which share nothing: an anchored node's expanded
-    size is recorded when it ends, and an alias adds that size. A syntax error is left for
-    the composer to report."""
-    parser = _CParser(text)
-    sizes: dict[str, int] = {}
-    open_nodes: list[tuple[str | None, int]] = []  # (anchor, count before it)
-    count = 0
-    try:
-        while (event := parser.get_event()) is not None:
-            if isinstance(event, yaml.AliasEvent):
-                anchor = str(event.anchor)
-                if any(a == anchor for a, _ in open_nodes):
-                    return _node_problem(file, event, f"alias '*{anchor}' stands inside the "
-                                         "node it names: a cycle, which plain data cannot hold")
-                count += sizes.get(anchor, 1)
-            elif isinstance(event, yaml.ScalarEvent | yaml.CollectionStartEvent):
-                count += 1
-                if isinstance(event, yaml.CollectionStartEvent):
-                    open_nodes.append((event.anchor, count - 1))
-                elif event.anchor is not None:
-                    sizes[event.anchor] = 1
-            elif isinstance(event, yaml.CollectionEndEvent):
-                opened, before = open_nodes.pop()
-                if opened is not None:
-                    sizes[opened] = count - before
-            if count > MAX_DOCUMENT_NODES:
-                return _node_problem(file, event, _too_many(event, sizes))
-    except yaml.YAMLError:
-        return None
-    finally:
-        parser.dispose()
-    return None
-
-
-def _too_many(event: yaml.Event, sizes: dict[str, int]) -> str:
-    bound = f"expected at most {MAX_DOCUMENT_NODES:,} nodes once aliases are expanded"
-    if isinstance(event, yaml.AliasEvent):
-        return (f"{bound}, but alias '*{event.anchor}' here (a node of "
-                f"{sizes.get(str(event.anchor), 1):,}) brings the document past that")
-    return f"{bound}, but the document goes on past that here"
-
-
-def _node_problem(file: str, event: yaml.Event, message: str) -> Problem:
-    mark = event.start_mark  # the parser marks every event
-    line, col = (mark.line + 1, mark.column + 1) if mark is not None else (None, None)
-    return Problem(file, line, col, "", message)
-
-
-class _Loader(_CParser, yaml.resolver.BaseResolver):
+class _Loader(YamlParser, yaml.resolver.BaseResolver):
     """libyaml's parser with YAML 1.2 core-schema scalars (``yes`` stays text, ``1e-3``
     is a number), and no constructor at all: we only compose nodes."""
 
     def __init__(self, stream: str) -> None:
-        _CParser.__init__(self, stream)
+        YamlParser.__init__(self, stream)
         yaml.resolver.BaseResolver.__init__(self)
 
 

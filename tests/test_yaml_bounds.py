@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from fuzzynav import yamlsource
+from fuzzynav import yamlbounds
 from fuzzynav.batch import load_sweep
 from fuzzynav.control.paths import load_via_points
 from fuzzynav.errors import InputFileError
@@ -98,11 +98,11 @@ def test_a_document_of_too_many_plain_nodes_is_refused_before_it_is_built() -> N
 def test_the_bound_counts_an_alias_as_what_it_names(monkeypatch: pytest.MonkeyPatch) -> None:
     # mapping 1, key a 1, [1, 2] 3, key b 1, the list 1: 7; each *a adds 3 -> 10, 13, 16
     text = "a: &a [1, 2]\nb: [*a, *a, *a]\n"
-    monkeypatch.setattr(yamlsource, "MAX_DOCUMENT_NODES", 16)
+    monkeypatch.setattr(yamlbounds, "MAX_DOCUMENT_NODES", 16)
     doc = parse_document(text, "t.yaml")
     assert isinstance(doc, Document)
     assert doc.data == {"a": [1, 2], "b": [[1, 2]] * 3}
-    monkeypatch.setattr(yamlsource, "MAX_DOCUMENT_NODES", 15)
+    monkeypatch.setattr(yamlbounds, "MAX_DOCUMENT_NODES", 15)
     assert [str(p) for p in parse_document(text, "t.yaml")] == [  # type: ignore[union-attr]
         "t.yaml:2:13: expected at most 15 nodes once aliases are expanded, but alias '*a' here "
         "(a node of 3) brings the document past that"]
