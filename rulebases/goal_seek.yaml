@@ -15,40 +15,39 @@
 name: goal-seek
 description: Travel straight at the goal, turning to face it; slow near it.
 engine: {mode: board, resolution: 101}
-board: {elements: 64, grade_bits: 4, rules_per_chip: 102, inputs_per_rule: 4,
-        outputs_per_rule: 2, chips: 1}
+board: {elements: 64, grade_bits: 4, rules_per_chip: 102, inputs_per_rule: 4, outputs_per_rule: 2, chips: 1}
 inputs:
   goal_bearing:
     range: [-180, 180]                 # goal direction in the platform frame [deg]
     source: goal_bearing
     terms:
       hard_right: {trapezoid: [-180, -180, -90, -45]}
-      right:      {trapezoid: [-90, -45, -20, -4]}
-      ahead:      {triangle: [-20, 0, 20]}
-      left:       {trapezoid: [4, 20, 45, 90]}
-      hard_left:  {trapezoid: [45, 90, 180, 180]}
+      right: {trapezoid: [-90, -45, -20, -4]}
+      ahead: {triangle: [-20, 0, 20]}
+      left: {trapezoid: [4, 20, 45, 90]}
+      hard_left: {trapezoid: [45, 90, 180, 180]}
   goal_distance:
     range: [0.0, 5.0]                  # [m]
     source: goal_distance
     terms:
-      close:  {trapezoid: [0.0, 0.0, 0.3, 0.8]}
+      close: {trapezoid: [0.0, 0.0, 0.3, 0.8]}
       medium: {triangle: [0.4, 1.0, 1.8]}
-      far:    {trapezoid: [1.2, 2.0, 5.0, 5.0]}
+      far: {trapezoid: [1.2, 2.0, 5.0, 5.0]}
       anywhere: {trapezoid: [0.0, 0.0, 5.0, 5.0]}
   front:
     range: [0.0, 4.0]                  # [m]
     source: {sonar: [23, 0, 1], reduce: min}
     terms:
       near: {trapezoid: [0.0, 0.0, 0.4, 0.8]}
-      far:  {trapezoid: [0.4, 0.8, 4.0, 4.0]}
+      far: {trapezoid: [0.4, 0.8, 4.0, 4.0]}
 outputs:
   speed:                               # |V| [m/s]
     range: [0.0, 0.6]
     default: 0.0
     terms:
-      slow:   {triangle: [0.05, 0.15, 0.25]}
+      slow: {triangle: [0.05, 0.15, 0.25]}
       cruise: {triangle: [0.25, 0.38, 0.5]}
-      fast:   {trapezoid: [0.45, 0.58, 0.6, 0.6]}
+      fast: {trapezoid: [0.45, 0.58, 0.6, 0.6]}
   heading:                             # theta = goal_bearing + this [deg]
     range: [-30, 30]
     default: 0.0
@@ -60,10 +59,10 @@ outputs:
     default: 0.0
     terms:
       right_fast: {trapezoid: [-60, -60, -45, -25]}
-      right:      {triangle: [-35, -18, 0]}
-      none:       {triangle: [-8, 0, 8]}
-      left:       {triangle: [0, 18, 35]}
-      left_fast:  {trapezoid: [25, 45, 60, 60]}
+      right: {triangle: [-35, -18, 0]}
+      none: {triangle: [-8, 0, 8]}
+      left: {triangle: [0, 18, 35]}
+      left_fast: {trapezoid: [25, 45, 60, 60]}
 rules:
   # Direction of travel: at the goal, always (the platform is holonomic).
   - if goal_distance is anywhere then heading is at_goal

@@ -34,57 +34,56 @@
 name: navigator
 description: Seek the goal, avoid obstacles, follow the wall on the right while the goal is hidden.
 engine: {mode: board, resolution: 101}
-board: {elements: 64, grade_bits: 4, rules_per_chip: 102, inputs_per_rule: 4,
-        outputs_per_rule: 2, chips: 1}
+board: {elements: 64, grade_bits: 4, rules_per_chip: 102, inputs_per_rule: 4, outputs_per_rule: 2, chips: 1}
 inputs:
   front:                               # straight ahead [m]
     range: [0.0, 4.0]
     source: {sonar: [0], reduce: min}
     terms:
       very_near: {trapezoid: [0.0, 0.0, 0.3, 0.5]}
-      near:   {trapezoid: [0.0, 0.0, 0.45, 0.8]}
+      near: {trapezoid: [0.0, 0.0, 0.45, 0.8]}
       medium: {triangle: [0.45, 1.0, 1.6]}
-      far:    {trapezoid: [1.0, 1.8, 4.0, 4.0]}
+      far: {trapezoid: [1.0, 1.8, 4.0, 4.0]}
   front_left:                          # 15-45 deg left [m]
     range: [0.0, 4.0]
     source: {sonar: [1, 2, 3], reduce: min}
     terms:
-      near:   {trapezoid: [0.0, 0.0, 0.3, 0.6]}
-      far:    {trapezoid: [0.3, 0.8, 4.0, 4.0]}
+      near: {trapezoid: [0.0, 0.0, 0.3, 0.6]}
+      far: {trapezoid: [0.3, 0.8, 4.0, 4.0]}
   front_right:                         # 15-45 deg right [m]
     range: [0.0, 4.0]
     source: {sonar: [21, 22, 23], reduce: min}
     terms:
-      near:   {trapezoid: [0.0, 0.0, 0.3, 0.6]}
-      far:    {trapezoid: [0.3, 0.8, 4.0, 4.0]}
+      near: {trapezoid: [0.0, 0.0, 0.3, 0.6]}
+      far: {trapezoid: [0.3, 0.8, 4.0, 4.0]}
   left:                                # 60-120 deg left [m]
     range: [0.0, 4.0]
     source: {sonar: [4, 5, 6, 7, 8], reduce: min}
     terms:
-      near:   {trapezoid: [0.0, 0.0, 0.25, 0.45]}
+      near: {trapezoid: [0.0, 0.0, 0.25, 0.45]}
   right:                               # 75-90 deg right: the followed wall [m]
     range: [0.0, 4.0]
     source: {sonar: [18, 19], reduce: min}
     terms:
-      near:   {trapezoid: [0.0, 0.0, 0.2, 0.35]}
-      ok:     {trapezoid: [0.2, 0.35, 0.6, 0.9]}
-      far:    {trapezoid: [0.6, 0.9, 4.0, 4.0]}
+      near: {trapezoid: [0.0, 0.0, 0.2, 0.35]}
+      ok: {trapezoid: [0.2, 0.35, 0.6, 0.9]}
+      far: {trapezoid: [0.6, 0.9, 4.0, 4.0]}
   goal_bearing:                        # goal direction, platform frame [deg]
     range: [-180, 180]
     source: goal_bearing
     terms:
       hard_right: {trapezoid: [-180, -180, -90, -45]}
-      right:      {trapezoid: [-90, -45, -20, -4]}
-      ahead:      {triangle: [-20, 0, 20]}
-      left:       {trapezoid: [4, 20, 45, 90]}
-      hard_left:  {trapezoid: [45, 90, 180, 180]}
+      right: {trapezoid: [-90, -45, -20, -4]}
+      ahead: {triangle: [-20, 0, 20]}
+      left: {trapezoid: [4, 20, 45, 90]}
+      hard_left: {trapezoid: [45, 90, 180, 180]}
   goal_fine:                           # the same, finely quantized [deg]
     range: [-20, 20]
     source: goal_bearing
     terms:
-      right:  {trapezoid: [-20, -20, -10, 0]}
-      zero:   {triangle: [-4, 0, 4]}
-      left:   {trapezoid: [0, 10, 20, 20]}
+      right: {trapezoid: [-20, -20, -10, 0]}
+      zero: {triangle: [-4, 0, 4]}
+      left: {trapezoid: [0, 10, 20, 20]}
   goal_range:                          # sonar range toward the goal [m]
     range: [0.0, 4.0]
     source: goal_range
@@ -95,13 +94,13 @@ inputs:
     source: goal_free
     terms:
       blocked: {trapezoid: [-3.0, -3.0, -0.4, 0.0]}
-      free:    {trapezoid: [-0.4, 0.0, 3.0, 3.0]}
+      free: {trapezoid: [-0.4, 0.0, 3.0, 3.0]}
   following:                           # memory: follow, one inference ago
     range: [0.0, 1.0]
     source: {previous: follow}
     terms:
       off: {trapezoid: [0.0, 0.0, 0.35, 0.65]}
-      on:  {trapezoid: [0.35, 0.65, 1.0, 1.0]}
+      on: {trapezoid: [0.35, 0.65, 1.0, 1.0]}
   turning:                             # memory: turn_rate, one inference ago [deg/s]
     range: [-60, 60]
     source: {previous: turn_rate}
@@ -112,34 +111,34 @@ outputs:
     range: [0.0, 0.6]
     default: 0.0
     terms:
-      stop:   {triangle: [0.0, 0.0, 0.08]}
-      slow:   {triangle: [0.05, 0.15, 0.25]}
+      stop: {triangle: [0.0, 0.0, 0.08]}
+      slow: {triangle: [0.05, 0.15, 0.25]}
       cruise: {triangle: [0.25, 0.38, 0.5]}
-      fast:   {trapezoid: [0.45, 0.58, 0.6, 0.6]}
+      fast: {trapezoid: [0.45, 0.58, 0.6, 0.6]}
   heading:                             # theta, platform frame [deg]
     range: [-60, 60]
     default: 0.0
     terms:
-      right:    {triangle: [-60, -30, 0]}
+      right: {triangle: [-60, -30, 0]}
       straight: {triangle: [-15, 0, 15]}
-      left:     {triangle: [0, 30, 60]}
+      left: {triangle: [0, 30, 60]}
   turn_rate:                           # psi-dot [deg/s], counter-clockwise positive
     range: [-60, 60]
     default: 0.0
     terms:
       right_fast: {trapezoid: [-60, -60, -45, -25]}
-      right:      {triangle: [-35, -18, 0]}
+      right: {triangle: [-35, -18, 0]}
       slight_right: {triangle: [-20, -10, 0]}
-      none:       {triangle: [-8, 0, 8]}
+      none: {triangle: [-8, 0, 8]}
       slight_left: {triangle: [0, 10, 20]}
-      left:       {triangle: [0, 18, 35]}
-      left_fast:  {trapezoid: [25, 45, 60, 60]}
+      left: {triangle: [0, 18, 35]}
+      left_fast: {trapezoid: [25, 45, 60, 60]}
   follow:                              # 0: seek the goal, 1: follow the wall
     range: [0.0, 1.0]
     default: 0.0
     terms:
       off: {trapezoid: [0.0, 0.0, 0.1, 0.3]}
-      on:  {trapezoid: [0.7, 0.9, 1.0, 1.0]}
+      on: {trapezoid: [0.7, 0.9, 1.0, 1.0]}
 rules:
   # ---- arbitration: seek the goal, or follow the wall until the way to the goal is free
   - if goal_free is free then follow is off

@@ -10,22 +10,22 @@ inputs:
   service:
     range: [0, 10]
     terms:
-      poor:      {triangle: [0, 0, 5]}
-      average:   {triangle: [0, 5, 10]}
-      good:      {triangle: [5, 10, 10]}
+      poor: {triangle: [0, 0, 5]}
+      average: {triangle: [0, 5, 10]}
+      good: {triangle: [5, 10, 10]}
   food:
     range: [0, 10]
     terms:
-      rancid:    {trapezoid: [0, 0, 1, 3]}
+      rancid: {trapezoid: [0, 0, 1, 3]}
       delicious: {trapezoid: [7, 9, 10, 10]}
 outputs:
   tip:
     range: [0, 25]          # [% of the bill]
     default: 15             # when no rule fires: a plain tip
     terms:
-      low:       {triangle: [0, 5, 10]}
-      medium:    {triangle: [10, 15, 20]}
-      high:      {triangle: [20, 25, 25]}
+      low: {triangle: [0, 5, 10]}
+      medium: {triangle: [10, 15, 20]}
+      high: {triangle: [20, 25, 25]}
 rules:
   - if service is poor or food is rancid then tip is low
   - if service is average then tip is medium

@@ -14,50 +14,49 @@
 name: wall-follow
 description: Follow the wall on the right; turn left at inside corners, right round ends.
 engine: {mode: board, resolution: 101}
-board: {elements: 64, grade_bits: 4, rules_per_chip: 102, inputs_per_rule: 4,
-        outputs_per_rule: 2, chips: 1}
+board: {elements: 64, grade_bits: 4, rules_per_chip: 102, inputs_per_rule: 4, outputs_per_rule: 2, chips: 1}
 inputs:
   front:
     range: [0.0, 4.0]                  # straight ahead [m]
     source: {sonar: [0], reduce: min}
     terms:
       near: {trapezoid: [0.0, 0.0, 0.45, 0.8]}
-      far:  {trapezoid: [1.0, 1.8, 4.0, 4.0]}
+      far: {trapezoid: [1.0, 1.8, 4.0, 4.0]}
   front_right:
     range: [0.0, 4.0]                  # 15-30 deg to the right [m]
     source: {sonar: [22, 23], reduce: min}
     terms:
       near: {trapezoid: [0.0, 0.0, 0.3, 0.6]}
-      far:  {trapezoid: [0.3, 0.8, 4.0, 4.0]}
+      far: {trapezoid: [0.3, 0.8, 4.0, 4.0]}
   right:
     range: [0.0, 4.0]                  # 75-105 deg to the right [m]
     source: {sonar: [17, 18, 19], reduce: min}
     terms:
       near: {trapezoid: [0.0, 0.0, 0.2, 0.35]}
-      ok:   {trapezoid: [0.2, 0.35, 0.6, 0.9]}
-      far:  {trapezoid: [0.6, 0.9, 4.0, 4.0]}
+      ok: {trapezoid: [0.2, 0.35, 0.6, 0.9]}
+      far: {trapezoid: [0.6, 0.9, 4.0, 4.0]}
 outputs:
   speed:                               # |V| [m/s]
     range: [0.0, 0.6]
     default: 0.0
     terms:
-      stop:   {triangle: [0.0, 0.0, 0.08]}
-      slow:   {triangle: [0.05, 0.15, 0.25]}
+      stop: {triangle: [0.0, 0.0, 0.08]}
+      slow: {triangle: [0.05, 0.15, 0.25]}
       cruise: {triangle: [0.25, 0.38, 0.5]}
-      fast:   {trapezoid: [0.45, 0.58, 0.6, 0.6]}
+      fast: {trapezoid: [0.45, 0.58, 0.6, 0.6]}
   heading:                             # theta, platform frame [deg]
     range: [-60, 60]
     default: 0.0
     terms:
       straight: {triangle: [-15, 0, 15]}
-      left:     {triangle: [0, 30, 60]}
+      left: {triangle: [0, 30, 60]}
   turn_rate:                           # psi-dot [deg/s], counter-clockwise positive
     range: [-60, 60]
     default: 0.0
     terms:
-      right:     {triangle: [-35, -18, 0]}
-      none:      {triangle: [-8, 0, 8]}
-      left:      {triangle: [0, 18, 35]}
+      right: {triangle: [-35, -18, 0]}
+      none: {triangle: [-8, 0, 8]}
+      left: {triangle: [0, 18, 35]}
       left_fast: {trapezoid: [25, 45, 60, 60]}
 rules:
   # A wall ahead (inside corner, or the wall first met head-on): stop and turn left

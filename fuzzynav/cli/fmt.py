@@ -1,8 +1,10 @@
 """``fuzzynav fmt RULEBASE...``: rewrite rule bases in canonical form, keeping comments.
 
 ``--check`` writes nothing and exits 1 when any file would change (for CI and pre-commit);
-``--diff`` also prints a unified diff of the changes. See `fuzzynav.rulebase.fmt` for the
-canonical form. A file with problems is not touched: its problems are listed, exit 1.
+``--diff`` writes nothing either and prints a unified diff of the changes, alone on stdout
+(the lines saying what would change go to stderr), so that it can go to ``patch``; like
+black and ruff, it exits 0 unless ``--check`` is given too. See `fuzzynav.rulebase.fmt` for
+the canonical form. A file with problems is not touched: its problems are listed, exit 1.
 """
 
 from __future__ import annotations
@@ -23,7 +25,8 @@ __all__ = ["fmt"]
 @click.argument("files", nargs=-1, required=True, type=click.Path(dir_okay=False))
 @click.option("--check", "check_only", is_flag=True,
               help="Change nothing; exit 1 if any file would be reformatted.")
-@click.option("--diff", "show_diff", is_flag=True, help="Print a diff of the changes.")
+@click.option("--diff", "show_diff", is_flag=True,
+              help="Change nothing; print a diff of what would change.")
 def fmt(files: tuple[str, ...], check_only: bool, show_diff: bool) -> None:
     """Rewrite rule-base FILES in canonical form (key order, rule spacing, flow terms)."""
     from fuzzynav.errors import RuleBaseError
@@ -40,15 +43,15 @@ def fmt(files: tuple[str, ...], check_only: bool, show_diff: bool) -> None:
             problems.extend(exc.problems)
             continue
         if original == canonical:
-            click.echo(f"{file}: already formatted")
+            click.echo(f"{file}: already formatted", err=show_diff)
             continue
         changed += 1
         if show_diff:
             click.echo("".join(difflib.unified_diff(
                 original.splitlines(keepends=True), canonical.splitlines(keepends=True),
                 fromfile=file, tofile=f"{file} (formatted)")), nl=False)
-        if check_only:
-            click.echo(f"{file}: would be reformatted")
+        if check_only or show_diff:
+            click.echo(f"{file}: would be reformatted", err=show_diff)
         else:
             Path(file).write_text(canonical, encoding="utf-8")
             click.echo(f"{file}: reformatted")

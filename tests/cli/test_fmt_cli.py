@@ -34,10 +34,47 @@ def test_check_mode_changes_nothing_and_exits_1(tmp_path: Path) -> None:
     path.write_text(MESSY)
     result = _run("fmt", "--check", "--diff", path)
     assert result.exit_code == 1
-    assert f"{path}: would be reformatted" in result.stdout
+    assert f"{path}: would be reformatted" in result.stderr
     assert "-  - if   x is lo then y is lo\n" in result.stdout
     assert "+  - if x is lo then y is lo\n" in result.stdout
     assert path.read_text() == MESSY
+    check = _run("fmt", "--check", path)
+    assert (check.exit_code, check.stdout) == (1, f"{path}: would be reformatted\n")
+    assert path.read_text() == MESSY
+
+
+def test_diff_only_prints_the_diff_and_writes_nothing(tmp_path: Path) -> None:
+    # issue 12 item 2: --diff used to rewrite the file
+    path, done = tmp_path / "t.yaml", tmp_path / "done.yaml"
+    path.write_text(MESSY)
+    done.write_text(MESSY)
+    assert _run("fmt", done).exit_code == 0
+    before = path.stat().st_mtime_ns
+    result = _run("fmt", "--diff", path, done)
+    assert result.exit_code == 0                      # as black and ruff: --check decides
+    assert path.read_text() == MESSY and path.stat().st_mtime_ns == before
+    assert result.stderr == f"{path}: would be reformatted\n{done}: already formatted\n"
+    # stdout is the diff alone: applied to the file it gives the formatted text
+    diff = result.stdout.splitlines(keepends=True)
+    assert diff[:2] == [f"--- {path}\n", f"+++ {path} (formatted)\n"]
+    assert _patched(MESSY, diff[2:]) == done.read_text()
+
+
+def _patched(text: str, hunks: list[str]) -> str:
+    """Apply a unified diff's hunks (difflib's output) to ``text``."""
+    old, out, at = text.splitlines(keepends=True), [], 0
+    for line in hunks:
+        if line.startswith("@@"):
+            start = int(line.split()[1].lstrip("-").split(",")[0]) - 1
+            out += old[at:start]
+            at = start
+        elif line.startswith((" ", "-")):
+            if line.startswith(" "):
+                out.append(line[1:])
+            at += 1
+        elif line.startswith("+"):
+            out.append(line[1:])
+    return "".join(out + old[at:])
 
 
 def test_rewrite_then_already_formatted(tmp_path: Path) -> None:
@@ -49,6 +86,15 @@ def test_rewrite_then_already_formatted(tmp_path: Path) -> None:
     assert text.startswith("name: t   # the name\ninputs:\n  x:\n    range: [0, 1]\n")
     assert _run("fmt", "--check", path).stdout == f"{path}: already formatted\n"
     assert _run("check", path).exit_code == 0
+
+
+def test_shipped_rulebases_are_canonical() -> None:
+    # issue 12 item 2; .ci/run runs the same command
+    files = sorted((ROOT / "rulebases").glob("*.yaml"))
+    assert len(files) == 5
+    result = _run("fmt", "--check", *files)
+    assert result.exit_code == 0, result.output
+    assert result.stdout == "".join(f"{f}: already formatted\n" for f in files)
 
 
 def test_shipped_rulebases_stay_loadable_after_fmt(tmp_path: Path) -> None:
