@@ -36,14 +36,14 @@ inputs:
       ok: {trapezoid: [0.2, 0.35, 0.6, 0.9]}
       far: {trapezoid: [0.6, 0.9, 4.0, 4.0]}
 outputs:
-  speed:                               # |V| [m/s]
-    range: [0.0, 0.6]
+  speed:                               # |V| [m/s], within the platform's V_max
+    range: [0.0, 0.5]
     default: 0.0
     terms:
       stop: {triangle: [0.0, 0.0, 0.08]}
-      slow: {triangle: [0.05, 0.15, 0.25]}
+      slow: {triangle: [0.1, 0.15, 0.2]}
       cruise: {triangle: [0.25, 0.38, 0.5]}
-      fast: {trapezoid: [0.45, 0.58, 0.6, 0.6]}
+      fast: {trapezoid: [0.43, 0.45, 0.5, 0.5]}
   heading:                             # theta, platform frame [deg]
     range: [-60, 60]
     default: 0.0
