@@ -27,6 +27,7 @@ from pathlib import Path
 from typing import Any
 
 from fuzzynav.errors import FuzzyNavError, InputFileError, Problem, SweepFileError
+from fuzzynav.filekind import FileKind, other_kind
 from fuzzynav.fuzzy.model import Mode
 from fuzzynav.rulebase import rulebase_from_document
 from fuzzynav.sim.runconfig import MAX_DURATION_S, RunConfig
@@ -133,6 +134,9 @@ def load_sweep(path: str | Path) -> Sweep:
     Override values are checked against ``RunConfig()``, which every run starts from.
     """
     loaded = load_document(path, keep_going=True)
+    other = other_kind(path, FileKind.SWEEP, loaded)   # a rule base given as a sweep...
+    if other:
+        raise SweepFileError(other)
     if isinstance(loaded, list):
         raise SweepFileError(loaded)
     _single_items_as_lists(loaded)
@@ -275,11 +279,21 @@ def _frozen(value: Any) -> Any:
 
 
 def _check_world(item: InputFile) -> list[Problem]:
-    return _problems_of(lambda: world_from_document(item.document()))
+    return _problems_of(lambda: _as(item, FileKind.WORLD, world_from_document))
 
 
 def _check_rulebase(item: InputFile) -> list[Problem]:
-    return _problems_of(lambda: rulebase_from_document(item.document()))
+    return _problems_of(lambda: _as(item, FileKind.RULEBASE, rulebase_from_document))
+
+
+def _as(item: InputFile, kind: FileKind, build: Callable[[Document], object]) -> object:
+    """``build`` the file's document, unless it is of another known kind (a rule base
+    listed under ``worlds``...): then the one problem that says so."""
+    doc = item.document()
+    other = other_kind(item.path, kind, doc)
+    if other:
+        raise SweepFileError(other)
+    return build(doc)
 
 
 def _problems_of(build: Callable[[], object]) -> list[Problem]:

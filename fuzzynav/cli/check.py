@@ -2,70 +2,25 @@
 
 Prints "FILE: ok" on stdout for every good file (its warnings on stderr), and every problem
 of every bad file on stderr, then exits 0 when all are fine and 1 when any has a problem.
-The kind of a file is told by its content (`file_kind`), so one command checks them all.
+The kind of a file is told by its content (`fuzzynav.filekind`), so one command checks them
+all: a CSV by its header (a joystick script, or via points); a sonar log is recognised, and
+said to be one, but not checked.
 """
 
 from __future__ import annotations
 
-import enum
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import click
+
+from fuzzynav.filekind import FileKind, file_kind, unknown_kind_problem
 
 if TYPE_CHECKING:
     from fuzzynav.errors import Problem
     from fuzzynav.yamlsource import Document
 
 __all__ = ["FileKind", "check", "file_kind", "unknown_kind_problem"]
-
-RULEBASE_KEYS = ("inputs", "outputs", "rules")
-WORLD_KEYS = ("bounds", "obstacles")
-VIA_POINT_KEYS = ("via_points",)
-SWEEP_KEYS = ("worlds", "rulebases")
-
-
-class FileKind(enum.Enum):
-    RULEBASE = "rule base"
-    WORLD = "world"
-    VIA_POINTS = "via-point list"
-    SWEEP = "sweep"
-
-
-def file_kind(path: str | Path, data: Any) -> FileKind | None:
-    """What a file holds, told by its keys (a ``.geojson`` or GeoJSON FeatureCollection is a
-    world, a ``.csv`` a via-point list); None when it is none of them."""
-    suffix = Path(path).suffix.lower()
-    if suffix == ".geojson":
-        return FileKind.WORLD
-    if suffix == ".csv":
-        return FileKind.VIA_POINTS
-    if not isinstance(data, dict):
-        return None
-    by_keys = ((WORLD_KEYS, FileKind.WORLD), (RULEBASE_KEYS, FileKind.RULEBASE),
-               (VIA_POINT_KEYS, FileKind.VIA_POINTS), (SWEEP_KEYS, FileKind.SWEEP))
-    if data.get("type") == "FeatureCollection":
-        return FileKind.WORLD
-    for keys, kind in by_keys:
-        if any(key in data for key in keys):
-            return kind
-    return None
-
-
-def unknown_kind_problem(doc: Document) -> Problem:
-    """The problem for a file that is neither a rule base nor a world."""
-    from fuzzynav.errors import did_you_mean
-
-    data = doc.data
-    keys = sorted(map(str, data)) if isinstance(data, dict) else []
-    found = f"keys: {', '.join(keys)}" if keys else "no keys"
-    known = (*RULEBASE_KEYS, *WORLD_KEYS, *VIA_POINT_KEYS, *SWEEP_KEYS)
-    hint = next((h for h in (did_you_mean(k, known) for k in keys) if h), "")
-    return doc.problem((), f"cannot tell what this file is: expected a rule base (keys "
-                           f"{', '.join(RULEBASE_KEYS)}), a world (keys "
-                           f"{', '.join(WORLD_KEYS)}, or GeoJSON), a via-point list (key "
-                           f"{', '.join(VIA_POINT_KEYS)}) or a sweep (keys "
-                           f"{', '.join(SWEEP_KEYS)}), but got {found}{hint}")
 
 
 @click.command()
@@ -110,7 +65,7 @@ def _check_file(file: str) -> tuple[list[Problem], list[Problem]]:
     from fuzzynav.yamlsource import load_document
 
     if file.lower().endswith(".csv"):
-        return _check_loader(file, FileKind.VIA_POINTS), []
+        return _check_csv(file), []
     loaded = load_document(file, keep_going=True)  # every loader below validates it
     if isinstance(loaded, list):
         return loaded, []
@@ -124,13 +79,32 @@ def _check_file(file: str) -> tuple[list[Problem], list[Problem]]:
     return [*loaded.build_problems, unknown_kind_problem(loaded)], []
 
 
+def _check_csv(file: str) -> list[Problem]:
+    """A joystick script or a via-point list, told by the header (unknown: via points,
+    whose problems then name the columns expected)."""
+    from fuzzynav.filekind import identify
+
+    found = identify(file)
+    if found is not None and found.kind is FileKind.SONAR_LOG:
+        return [found.problem(f"this is a sonar log{found.evidence}, which fuzzynav check "
+                              f"does not check; {found.goes()}")]
+    kind = found.kind if found is not None else FileKind.VIA_POINTS
+    return _check_loader(file, kind)
+
+
 def _check_loader(file: str, kind: FileKind) -> list[Problem]:
-    """Problems of a via-point or sweep file, through its own loader."""
+    """Problems of a via-point, joystick or sweep file, through its own loader."""
+    from collections.abc import Callable
+
     from fuzzynav.batch import load_sweep
+    from fuzzynav.control.joystick import read_joystick_csv
     from fuzzynav.control.paths import load_via_points
     from fuzzynav.errors import InputFileError
 
-    loader = load_via_points if kind is FileKind.VIA_POINTS else load_sweep
+    loaders: dict[FileKind, Callable[[str], object]] = {
+        FileKind.VIA_POINTS: load_via_points, FileKind.SWEEP: load_sweep,
+        FileKind.JOYSTICK: read_joystick_csv}
+    loader = loaders[kind]
     try:
         loader(file)
     except InputFileError as exc:

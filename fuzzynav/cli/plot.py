@@ -1,7 +1,7 @@
 """``fuzzynav plot FILE --out FILE.png``: draw a rule base (membership functions, surface).
 
 A world file draws the world instead (`fuzzynav.viz.world`); the kind of the file decides
-(`fuzzynav.cli.check.file_kind`).
+(`fuzzynav.filekind`); any other kind is named, with what draws it.
 """
 
 from __future__ import annotations
@@ -14,6 +14,8 @@ import click
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
+    from fuzzynav.errors import Problem
+    from fuzzynav.filekind import Identified
     from fuzzynav.yamlsource import Document
 
 __all__ = ["plot"]
@@ -36,24 +38,36 @@ def plot(file: str, out: str, surface: str | None, output: str | None,
     """Draw FILE to --out: a rule base (membership functions, a control surface) or a
     world (walls, obstacles, start, goal, the robot and its sonar cones at --pose)."""
     pair = _surface_pair(surface)
-    from fuzzynav.cli.check import FileKind, file_kind, unknown_kind_problem
     from fuzzynav.errors import RuleBaseError
+    from fuzzynav.filekind import FileKind, identify
     from fuzzynav.yamlsource import load_document
 
-    loaded = load_document(file)
+    loaded = None if file.lower().endswith(".csv") else load_document(file)
     if isinstance(loaded, list):
         raise RuleBaseError(loaded)
-    kind = file_kind(file, loaded.data)
-    if kind is FileKind.WORLD:
+    found = identify(file, loaded)
+    if found is not None and found.kind is FileKind.WORLD and loaded is not None:
         _plot_world(loaded, out, pose)
         return
-    if kind in (FileKind.VIA_POINTS, FileKind.SWEEP):
-        hint = "fuzzynav track PATH --plot" if kind is FileKind.VIA_POINTS else "notebook 04"
-        raise RuleBaseError([loaded.problem((), f"plot draws rule bases and worlds, but this "
-                                                f"is a {kind.value}; see {hint}")])
-    if kind is not FileKind.RULEBASE:
-        raise RuleBaseError([unknown_kind_problem(loaded)])
+    if found is None or found.kind is not FileKind.RULEBASE:
+        raise RuleBaseError([_not_plotted(file, found, loaded)])
     _plot_rulebase(file, out, pair, output, mode)
+
+
+def _not_plotted(file: str, found: Identified | None, loaded: Document | None) -> Problem:
+    """The problem of a file plot does not draw: what it is, and what draws it."""
+    from fuzzynav.errors import Problem
+    from fuzzynav.filekind import FileKind, unknown_kind_problem
+
+    if found is None:
+        return (unknown_kind_problem(loaded) if loaded is not None else
+                Problem(file, 1, 1, "", "plot draws rule bases and worlds, but this is a CSV "
+                                        "file of no known kind"))
+    hints = {FileKind.VIA_POINTS: "see fuzzynav track PATH --plot",
+             FileKind.SWEEP: "see notebook 04",
+             FileKind.JOYSTICK: "see fuzzynav teleop WORLD --script FILE --plot"}
+    return found.problem(f"plot draws rule bases and worlds, but this is a {found.kind.value}"
+                         f"{found.evidence}; {hints.get(found.kind, found.goes())}")
 
 
 def _surface_pair(surface: str | None) -> tuple[str, str] | None:

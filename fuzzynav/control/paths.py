@@ -31,6 +31,7 @@ from fuzzynav._types import ArrayLike, FloatArray
 from fuzzynav.control.follower import FollowerParams
 from fuzzynav.csvsource import NumericTable, read_numeric_csv
 from fuzzynav.errors import ParameterError, PathFileError, Problem, did_you_mean
+from fuzzynav.filekind import FileKind, other_kind
 from fuzzynav.yamlsource import Document, describe, load_document, schema_problems
 
 __all__ = [
@@ -134,6 +135,9 @@ def load_via_points(path: str | Path) -> ViaPointPath:
     if name.lower().endswith(".csv"):
         return _load_csv(Path(path))
     loaded = load_document(path, keep_going=True)
+    other = other_kind(path, FileKind.VIA_POINTS, loaded)   # a world given as a path...
+    if other:
+        raise PathFileError(other)
     if isinstance(loaded, list):
         raise PathFileError(loaded)
     return _from_document(loaded)
@@ -172,6 +176,9 @@ def _from_document(doc: Document) -> ViaPointPath:
 
 
 def _load_csv(path: Path) -> ViaPointPath:
+    other = other_kind(path, FileKind.VIA_POINTS)   # a joystick script given as a path...
+    if other:
+        raise PathFileError(other)
     table = read_numeric_csv(path, _CSV_COLUMNS, check=_at_least_one_point)
     points = np.column_stack([table["x"], table["y"], np.radians(table["psi_deg"])])
     return ViaPointPath(name=path.stem, points=points)

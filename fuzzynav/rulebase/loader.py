@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 
 from fuzzynav.errors import ParameterError, Problem, RuleBaseError, did_you_mean
+from fuzzynav.filekind import FileKind, other_kind
 from fuzzynav.fuzzy.membership import Gaussian, MembershipFunction, Points, Trapezoid, Triangle
 from fuzzynav.fuzzy.model import (
     BoardConfig,
@@ -61,6 +62,9 @@ def load_rulebase(path: str | Path) -> RuleBase:
 def read_rulebase(path: str | Path) -> tuple[RuleBase, Document]:
     """Like `load_rulebase`, also returning the document (positions, for warnings)."""
     loaded = load_document(path, keep_going=True)
+    other = other_kind(path, FileKind.RULEBASE, loaded)   # a world given as a rule base...
+    if other:
+        raise RuleBaseError(other)
     if isinstance(loaded, list):
         raise RuleBaseError(loaded)
     try:

@@ -7,7 +7,7 @@ from pathlib import Path
 from click.testing import CliRunner, Result
 
 from fuzzynav.cli import main
-from fuzzynav.cli.check import FileKind, file_kind
+from fuzzynav.filekind import FileKind, file_kind
 
 ROOT = Path(__file__).resolve().parents[2]
 DATA = ROOT / "tests" / "data" / "rulebases"

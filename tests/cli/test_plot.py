@@ -70,5 +70,15 @@ def test_a_via_point_file_is_not_plotted_but_pointed_to_track(tmp_path: Path) ->
     square = Path(__file__).resolve().parents[2] / "worlds" / "trajectories" / "square.yaml"
     result = CliRunner().invoke(main, ["plot", str(square), "--out", str(tmp_path / "x.png")])
     assert result.exit_code == 1
-    assert "square.yaml:2:1: plot draws rule bases and worlds, but this is a via-point list; " \
-           "see fuzzynav track PATH --plot" in result.stderr
+    assert "square.yaml:7:1: via_points: plot draws rule bases and worlds, but this is a " \
+           "via-point list (keys via_points); see fuzzynav track PATH --plot" in result.stderr
+
+
+def test_a_joystick_script_is_not_plotted_but_pointed_to_teleop(tmp_path: Path) -> None:
+    joy = tmp_path / "joy.csv"
+    joy.write_text("# a script\nt,vx,vy,psidot\n0,0.1,0,0\n")
+    result = CliRunner().invoke(main, ["plot", str(joy), "--out", str(tmp_path / "x.png")])
+    assert result.exit_code == 1
+    assert result.stderr.splitlines()[0] == (
+        f"{joy}:2:1: plot draws rule bases and worlds, but this is a joystick script (columns "
+        "vx, vy, psidot); see fuzzynav teleop WORLD --script FILE --plot")
