@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING, Any
 
 import click
 
+from fuzzynav.cli._numbers import fixed
 from fuzzynav.cli._output import exit_if_interrupted, note_clipped, write_run
 
 if TYPE_CHECKING:
@@ -111,7 +112,7 @@ def _report(result: NavigationResult, out: Path, wall_s: float, *, brief: bool) 
     lines = [
         head,
         f"  path length      {s['path_length_m']:.2f} m",
-        f"  min clearance    {100 * s['min_clearance_m']:.1f} cm",
+        f"  min clearance    {fixed(100 * s['min_clearance_m'], '.1f')} cm",
         f"  odometry error   {100 * s['odometry_error_m']:.2f} cm",
     ]
     if s["goal_distance_m"] is not None:

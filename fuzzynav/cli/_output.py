@@ -24,15 +24,17 @@ class _Trace(Protocol):
 
 def write_run(out: Path, summary: Mapping[str, Any], trace: _Trace,
               draw: Callable[[], None] | None = None) -> None:
-    """OUT/summary.json and OUT/trace.parquet, then ``draw()`` (the plots, into OUT).
+    """OUT/summary.json (rounded for reading: `fuzzynav.cli._numbers`) and OUT/trace.parquet
+    (full precision), then ``draw()`` (the plots, into OUT).
 
     A directory or file that cannot be written is a `ParameterError` (exit 1).
     """
+    from fuzzynav.cli._numbers import edge_rounded
     from fuzzynav.errors import ParameterError
 
     try:
         out.mkdir(parents=True, exist_ok=True)
-        (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n",
+        (out / "summary.json").write_text(json.dumps(edge_rounded(summary), indent=2) + "\n",
                                           encoding="utf-8")
         trace.write_parquet(out / "trace.parquet")
         if draw is not None:

@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING
 
 import click
 
+from fuzzynav.cli._numbers import fixed
 from fuzzynav.cli._options import directory_out
 
 if TYPE_CHECKING:
@@ -105,7 +106,7 @@ def _coverage_lines(a: Analysis) -> list[str]:
     for out, frac in a.uncovered_by_output.items():
         lines.append(f"  {out}: takes its default on {_pct(frac)}")
     for point in a.uncovered_examples:
-        lines.append("  e.g. " + ", ".join(f"{k}={v:.4g}" for k, v in point.items()))
+        lines.append("  e.g. " + ", ".join(f"{k}={fixed(v, '.4g')}" for k, v in point.items()))
     return [*lines, ""]
 
 
@@ -144,7 +145,7 @@ def _quantization_lines(a: Analysis) -> list[str]:
         return []
     lines = ["quantization (|board - float| over the grid):"]
     for out, q in a.quantization.items():
-        where = ", ".join(f"{k}={v:.4g}" for k, v in q.where.items())
+        where = ", ".join(f"{k}={fixed(v, '.4g')}" for k, v in q.where.items())
         lines.append(f"  {out}: max {q.max_error:.4g} at {where} (board {q.board_value:.4g}, "
                      f"float {q.float_value:.4g}); mean {q.mean_error:.4g}")
         if q.default_disagreements:

@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING, Any
 import click
 
 from fuzzynav.cli._navrun import parse_sets
+from fuzzynav.cli._numbers import fixed
 from fuzzynav.cli._options import (
     RunCommand,
     directory_out,
@@ -199,7 +200,7 @@ def _report(result: TrackingResult, out: Path, wall_s: float) -> None:
         f"  end error        {100 * s['end_error_m']:.2f} cm",
         f"  odometry error   {100 * s['odometry_error_m']:.2f} cm",
         f"  max tracking     {100 * s['max_tracking_error_m']:.2f} cm",
-        f"  rotation error   {s['rotation_error_deg']:+.3f} deg of "
+        f"  rotation error   {fixed(s['rotation_error_deg'], '+.3f')} deg of "
         f"{s['total_rotation_commanded_deg']:.1f} deg"
         + (f" ({rot:.2f} %)" if rot is not None and math.isfinite(rot) else ""),
         f"  written to       {out}",
