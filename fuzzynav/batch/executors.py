@@ -21,8 +21,8 @@ from fuzzynav.batch.grid import RunSpec
 from fuzzynav.batch.worker import RunFunction, RunRecord, execute_run
 from fuzzynav.errors import FuzzyNavError, ParameterError
 
-__all__ = ["DaskExecutor", "Executor", "LocalPool", "Serial", "available_cpus", "bind",
-           "make_executor"]
+__all__ = ["DASK_MISSING", "DaskExecutor", "Executor", "LocalPool", "Serial", "available_cpus",
+           "bind", "make_executor"]
 
 _Task = Callable[[RunSpec], RunRecord]
 _LOST = ("{what} under a run ({exc}); the finished runs are stored: run the same command "
@@ -81,15 +81,19 @@ class LocalPool:
         self._pool.shutdown(wait=True, cancel_futures=True)
 
 
+#: What a sweep on a cluster says where Dask is not installed.
+DASK_MISSING = ("--scheduler runs the sweep on a Dask cluster, and Dask is not installed; it is "
+                "an extra: pip install 'fuzzynav[dask]'")
+
+
 class DaskExecutor:
     """Runs on an existing Dask distributed cluster, by its scheduler address."""
 
     def __init__(self, address: str, *, timeout_s: float = 10.0) -> None:
         try:
             from distributed import Client
-        except ImportError:  # pragma: no cover - a dependency; only a broken install lacks it
-            raise ParameterError("--scheduler needs dask.distributed: "
-                                 "pip install 'dask[distributed]'") from None
+        except ImportError:  # an extra: `pip install .` leaves it out (~40 MB, 15 packages)
+            raise ParameterError(DASK_MISSING) from None
         try:
             self._client = Client(address, timeout=timeout_s,  # type: ignore[no-untyped-call]
                                   set_as_default=False)

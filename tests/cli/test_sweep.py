@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import sys
+import tomllib
 from pathlib import Path
 
 import pandas as pd
+import pytest
 from click.testing import CliRunner
 
 from fuzzynav.cli import main
@@ -81,3 +84,24 @@ def test_missing_sweep_file(tmp_path: Path) -> None:
     result = _invoke(str(tmp_path / "nope.yaml"), "--out", str(tmp_path / "o"))
     assert result.exit_code == 1
     assert result.stderr.startswith(f"{tmp_path / 'nope.yaml'}: no such file")
+
+
+def test_scheduler_without_dask_says_which_extra(tmp_path: Path,
+                                                  monkeypatch: pytest.MonkeyPatch) -> None:
+    # issue 12 item 11: Dask is the extra fuzzynav[dask]; without it, one clear line, exit 1
+    monkeypatch.setitem(sys.modules, "distributed", None)  # `import distributed` fails
+    result = CliRunner().invoke(main, ["sweep", str(SMALL), "--out", str(tmp_path / "o"),
+                                       "--scheduler", "tcp://127.0.0.1:1"])
+    assert result.exit_code == 1
+    assert result.stderr == ("Error: --scheduler runs the sweep on a Dask cluster, and Dask is "
+                             "not installed; it is an extra: pip install 'fuzzynav[dask]'\n")
+    assert "Traceback" not in result.output
+    assert not (tmp_path / "o").exists()       # nothing written
+
+
+def test_the_core_install_leaves_dask_out() -> None:
+    with (ROOT / "pyproject.toml").open("rb") as stream:
+        project = tomllib.load(stream)["project"]
+    assert not any(d.startswith("dask") for d in project["dependencies"])
+    assert project["optional-dependencies"]["dask"] == ["dask[distributed]>=2024.1"]
+    assert "dask[distributed]>=2024.1" in project["optional-dependencies"]["test"]
