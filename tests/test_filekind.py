@@ -113,12 +113,15 @@ def test_check_checks_a_joystick_script_as_one(tmp_path: Path) -> None:
     good = _sample(FileKind.JOYSTICK, tmp_path)
     bad = tmp_path / "bad.csv"
     bad.write_text("t,vx,vy,psidot\n0,0.1,0,0\n0,0,0,0.2\n")  # time does not increase
-    result = _run("check", good, bad)
+    new = tmp_path / "new.csv"
+    new.write_text(JOYSTICK.replace("psidot", "psidot_rad_s"))
+    result = _run("check", good, bad, new)
     assert result.exit_code == 1
-    assert result.stdout == f"{good}: ok\n"
+    assert result.stdout == f"{good}: ok\n{new}: ok\n"
     assert result.stderr.splitlines() == [
+        f"{good}: warning: column 'psidot' is deprecated: name it 'psidot_rad_s' (same unit)",
         f"{bad}:3:1: t: expected times that increase strictly, but got 0 after 0",
-        "Error: 1 problem in 1 of 2 files"]
+        "Error: 1 problem in 1 of 3 files"]
 
 
 def test_check_names_a_sonar_log_it_does_not_check(tmp_path: Path) -> None:

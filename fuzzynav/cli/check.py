@@ -65,7 +65,7 @@ def _check_file(file: str) -> tuple[list[Problem], list[Problem]]:
     from fuzzynav.yamlsource import load_document
 
     if file.lower().endswith(".csv"):
-        return _check_csv(file), []
+        return _check_csv(file)
     loaded = load_document(file, keep_going=True)  # every loader below validates it
     if isinstance(loaded, list):
         return loaded, []
@@ -75,11 +75,11 @@ def _check_file(file: str) -> tuple[list[Problem], list[Problem]]:
     if kind is FileKind.WORLD:
         return _check_world(loaded), []
     if kind is not None:
-        return _check_loader(file, kind), []
+        return _check_loader(file, kind)
     return [*loaded.build_problems, unknown_kind_problem(loaded)], []
 
 
-def _check_csv(file: str) -> list[Problem]:
+def _check_csv(file: str) -> tuple[list[Problem], list[Problem]]:
     """A joystick script or a via-point list, told by the header (unknown: via points,
     whose problems then name the columns expected)."""
     from fuzzynav.filekind import identify
@@ -87,29 +87,34 @@ def _check_csv(file: str) -> list[Problem]:
     found = identify(file)
     if found is not None and found.kind is FileKind.SONAR_LOG:
         return [found.problem(f"this is a sonar log{found.evidence}, which fuzzynav check "
-                              f"does not check; {found.goes()}")]
+                              f"does not check; {found.goes()}")], []
     kind = found.kind if found is not None else FileKind.VIA_POINTS
     return _check_loader(file, kind)
 
 
-def _check_loader(file: str, kind: FileKind) -> list[Problem]:
-    """Problems of a via-point, joystick or sweep file, through its own loader."""
+def _check_loader(file: str, kind: FileKind) -> tuple[list[Problem], list[Problem]]:
+    """(errors, warnings) of a via-point, joystick or sweep file, through its own loader;
+    what it warns of (an old column name) is a warning of the file's."""
+    import warnings
     from collections.abc import Callable
 
     from fuzzynav.batch import load_sweep
     from fuzzynav.control.joystick import read_joystick_csv
     from fuzzynav.control.paths import load_via_points
-    from fuzzynav.errors import InputFileError
+    from fuzzynav.errors import InputFileError, Problem
+    from fuzzynav.rulebase.lint import WARNING
 
     loaders: dict[FileKind, Callable[[str], object]] = {
         FileKind.VIA_POINTS: load_via_points, FileKind.SWEEP: load_sweep,
         FileKind.JOYSTICK: read_joystick_csv}
-    loader = loaders[kind]
-    try:
-        loader(file)
-    except InputFileError as exc:
-        return list(exc.problems)
-    return []
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", FutureWarning)
+        try:
+            loaders[kind](file)
+        except InputFileError as exc:
+            return list(exc.problems), []
+    return [], [Problem(file, None, None, "", WARNING + str(w.message).removeprefix(f"{file}: "))
+                for w in caught if issubclass(w.category, FutureWarning)]
 
 
 def _check_world(doc: Document) -> list[Problem]:

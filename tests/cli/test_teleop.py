@@ -79,7 +79,8 @@ def test_a_script_beyond_v_max_goes_at_most_v_max_clipped_and_flagged(tmp_path: 
     assert r.exit_code == 0, r.stderr
     s = json.loads((out / "summary.json").read_text())
     assert s["command_limits"] == {"v_max_m_s": 0.5, "psidot_max_rad_s": 1.0}
-    assert s["clipped_commands"] == 400 and s["clipped_fraction"] == 400 / 600
+    # summary.json rounds to 6 decimals (fuzzynav.cli._numbers)
+    assert s["clipped_commands"] == 400 and s["clipped_fraction"] == round(400 / 600, 6)
     assert r.stderr.count("note: 400 of 600 commands (66.7 %) asked for more than the "
                           "preset limits (v_max_m_s 0.5 m/s, psidot_max_rad_s 1 rad/s)") == 1
     t = pq.read_table(out / "trace.parquet").to_pandas()
