@@ -36,7 +36,8 @@ def test_track_writes_summary_and_trace(tmp_path: Path) -> None:
     trace = pd.read_parquet(out / "trace.parquet")
     assert len(trace) == summary["steps"] + 1
     last = trace.iloc[-1]
-    assert summary["end_error_m"] == pytest.approx(math.hypot(last["x_m"], last["y_m"]))
+    # summary.json to 1 µm (fuzzynav.cli._numbers), the trace in full
+    assert summary["end_error_m"] == pytest.approx(math.hypot(last["x_m"], last["y_m"]), abs=5e-7)
     assert summary["duration_s"] == pytest.approx(last["time_s"])
     assert not (out / "path.png").exists()
 
