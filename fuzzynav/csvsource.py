@@ -8,6 +8,7 @@ quoted 1.5 and a quoted cell may hold commas, but not line breaks). Each problem
 starts: a missing or unreadable file, an empty file, a missing, unknown (did you mean) or
 doubled column, a row with too few or too many cells, a cell that is not a finite number.
 Columns with an empty name, and with ``allow_extra`` unknown ones, are carried but not read.
+Columns listed in ``empty_ok`` read an empty cell as NaN (a reading that is missing).
 """
 
 from __future__ import annotations
@@ -77,6 +78,7 @@ def read_numeric_csv(
     allow_extra: bool = False,
     check: Callable[[NumericTable], Iterable[Problem]] | None = None,
     error_cls: type[InputFileError] = PathFileError,
+    empty_ok: Iterable[str] = (),
 ) -> NumericTable:
     """Read the float columns ``required`` (and exactly one of ``one_of``) from a CSV file.
 
@@ -102,7 +104,8 @@ def read_numeric_csv(
     problems += header_problems
     names = [text for _, text in header]
     index = {column: names.index(column) for column in used}
-    table, row_problems = _read_rows(name, header_no, lines[1:], len(header), index)
+    table, row_problems = _read_rows(name, header_no, lines[1:], len(header), index,
+                                     empty_ok=frozenset(empty_ok))
     problems += _capped(row_problems)
     if check is not None and not header_problems:
         problems += check(table)
@@ -207,7 +210,8 @@ def _one_of_problems(file: str, line_no: int, header: _Cells, one_of: Sequence[s
 
 
 def _read_rows(file: str, header_no: int, lines: list[tuple[int, str]], width: int,
-               index: dict[str, int]) -> tuple[NumericTable, list[Problem]]:
+               index: dict[str, int], *, empty_ok: frozenset[str] = frozenset()
+               ) -> tuple[NumericTable, list[Problem]]:
     """The table of the columns ``index`` (name -> cell), NaN for bad cells; the problems."""
     values = {name: np.full(len(lines), math.nan) for name in index}
     cols: dict[str, list[int | None]] = {name: [] for name in index}
@@ -221,7 +225,7 @@ def _read_rows(file: str, header_no: int, lines: list[tuple[int, str]], width: i
                                     f"but got {len(cells)}"))
         for name, k in index.items():
             cols[name].append(cells[k][0] if k < len(cells) else None)
-            if k < len(cells):
+            if k < len(cells) and not (name in empty_ok and not cells[k][1]):
                 values[name][r] = _number(file, line_no, cells[k], name, problems)
     table = NumericTable(file, header_no, values, tuple(n for n, _ in lines),
                          {name: tuple(c) for name, c in cols.items()})

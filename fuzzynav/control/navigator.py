@@ -149,6 +149,21 @@ class Navigator:
             self._infer(x_m, y_m, psi_rad)
         return self.command
 
+    def infer_at(self, readings_m: Sequence[float], x_m: float, y_m: float,
+                 psi_rad: float) -> InferenceResult:
+        """Run the rule base once on a full set of readings [m] and the estimate, as `act`
+        does when new readings arrived (the held command and the ``previous`` outputs move
+        on): the same arithmetic, for replaying a log."""
+        if len(readings_m) != self.n_transducers:
+            raise ParameterError(f"readings_m: expected {self.n_transducers} readings, but "
+                                 f"got {len(readings_m)}")
+        self.readings = [float(r) for r in readings_m]
+        self._unread.clear()
+        self._fresh = False
+        self._infer(x_m, y_m, psi_rad)
+        assert self.last_result is not None
+        return self.last_result
+
     def rule_inputs(self, x_m: float, y_m: float, psi_rad: float) -> dict[str, float]:
         """The crisp rule inputs (file units: m, deg) for the estimate and current readings."""
         return dict(zip(self.engine.input_names, self._input_values(x_m, y_m, psi_rad),

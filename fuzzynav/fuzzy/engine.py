@@ -260,6 +260,20 @@ class Engine:
                            dict(zip(names, empty, strict=True)), clipped_flags, strongest,
                            self._mode)
 
+    def firing_batch(self, inputs: Mapping[str, npt.ArrayLike]) -> FloatArray:
+        """Per row and rule, shape (N, rules): the firing strength after its weight, in
+        [0, 1], as `InferenceResult.firing` gives it for one row (inputs clipped first)."""
+        self._check_names(inputs)
+        raw = self._columns(inputs)
+        xs = [np.clip(c, lo, hi) for c, lo, hi in zip(raw, self._lo, self._hi, strict=True)]
+        n_rows = raw[0].shape[0] if raw else 1
+        out = np.empty((n_rows, len(self._rulebase.rules)))
+        for start in range(0, n_rows, _CHUNK_ROWS):
+            rows = slice(start, min(start + _CHUNK_ROWS, n_rows))
+            strengths = self._arith.strengths_batch([x[rows] for x in xs])
+            out[rows] = self._plan.rule_firing_batch(strengths).T / self._arith.full_scale
+        return out
+
     def _batch_chunk(self, xs: Sequence[FloatArray], rows: slice, values: list[FloatArray],
                      empty: list[BoolArray], strongest: npt.NDArray[np.int64]) -> None:
         strengths = self._arith.strengths_batch(xs)

@@ -205,10 +205,21 @@ class NavigationSimulation(Simulation):
         return float(self.world.clearance(x, y))
 
     def _log_inference(self, row: int, nav: SensingController) -> None:
-        if self.trace is not None:
-            default = 1.0 if nav.last_result is not None and nav.last_result.no_rule_fired \
-                else 0.0
-            self.trace.inferences.append((row, default, *nav.last_inputs))
+        # Per inference: a few list extends (the rest is found at the end, in batches).
+        result = nav.last_result
+        if self.trace is None or result is None:
+            return
+        log = self.trace.inferences
+        pending = log.pending
+        pending.append(row)
+        if log.output_names:        # recording the fuzzy variables (else the rows only)
+            pending += nav.last_inputs
+            outputs = result.outputs
+            pending += outputs.values()
+            empty = result.no_rule_fired
+            pending += [1.0 if n in empty else 0.0 for n in outputs]
+        if len(pending) >= log.flush_at:
+            log.flush()
 
 
 def _start_and_goal(world: World, config: RunConfig) -> tuple[tuple[float, float, float],
@@ -224,19 +235,21 @@ def _start_and_goal(world: World, config: RunConfig) -> tuple[tuple[float, float
 
 
 def run_navigation(world: World, rulebase: RuleBase | Engine, config: RunConfig | None = None,
-                   *, seed: int, observers: Sequence[Observer] = ()) -> NavigationResult:
+                   *, seed: int, observers: Sequence[Observer] = (),
+                   record_fuzzy: bool = True) -> NavigationResult:
     """Navigate ``world`` from its start to its goal with ``rulebase`` (module docstring).
 
     ``rulebase`` may be a compiled `Engine` (reused across runs: compiling is the slow
     part of a short run); ``config.mode`` then must be None or the engine's mode.
     ``observers`` run after the recorder and the time limit (e.g. progress, interruption).
+    ``record_fuzzy=False`` leaves the fuzzy variables out of the trace (for benchmarks).
     """
     cfg = RunConfig() if config is None else config
     engine = _engine(rulebase, cfg)
     start, goal = _start_and_goal(world, cfg)
     navigator = Navigator(engine, goal, n_transducers=cfg.sonar.n_transducers)
     result = simulate(world, navigator, cfg, seed=seed, start=start, goal=goal,
-                      engine=engine, observers=observers)
+                      engine=engine, observers=observers, record_fuzzy=record_fuzzy)
     result.summary.update(rulebase=engine.rulebase.name, rulebase_file=engine.rulebase.file,
                           mode=engine.mode.value)
     return result
@@ -244,11 +257,12 @@ def run_navigation(world: World, rulebase: RuleBase | Engine, config: RunConfig 
 
 def simulate(world: World, controller: SensingController, config: RunConfig, *, seed: int,
              start: tuple[float, float, float], goal: tuple[float, float] | None,
-             engine: Engine | None = None,
-             observers: Sequence[Observer] = ()) -> NavigationResult:
+             engine: Engine | None = None, observers: Sequence[Observer] = (),
+             record_fuzzy: bool = True) -> NavigationResult:
     """Run ``controller`` in the navigation loop from ``start`` (goal None: none to reach).
 
-    ``engine`` is the controller's rule base, if it has one (for the strongest rules).
+    ``engine`` is the controller's rule base, if it has one: with ``record_fuzzy`` the
+    trace holds its variables (`fuzzynav.sim.inferlog`), else only the inference rows.
     """
     cfg = config
     platform_rng, sonar_rng = np.random.default_rng(seed).spawn(2)
@@ -263,14 +277,17 @@ def simulate(world: World, controller: SensingController, config: RunConfig, *, 
     capacity = min(math.ceil(cfg.duration_s / plant.dt_s) + 2, _PREALLOCATED_ROWS)
     recorder = TraceRecorder([plant], capacity=capacity)
     groups = cfg.sonar.schedule.groups
+    if not record_fuzzy:
+        engine = None
     trace = NavigationTrace(recorder, n_transducers=cfg.sonar.n_transducers, groups=groups,
                             input_names=engine.input_names if engine else (),
+                            output_names=engine.output_names if engine else (),
                             capacity=capacity)
     sim.trace = trace
     outcome = run(sim, [recorder, TimeLimit(cfg.duration_s), *observers])
     trace.finish(engine)
     summary = navigation_summary(trace, world, outcome, start=start, goal=goal,
-                                 footprint_radius_m=cfg.footprint_radius_m)
+                                 footprint_radius_m=cfg.footprint_radius_m, engine=engine)
     # ray_caster: the compiled and numpy kernels agree to rounding, not bit for bit
     summary.update(seed=seed, world=world.name, assembly=cfg.platform.kind.value,
                    duration_s=cfg.duration_s, ray_caster=RAY_CASTER)

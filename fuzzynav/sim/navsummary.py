@@ -3,13 +3,16 @@
 Units SI, headings in degrees (a file edge). ``min_clearance_m`` is the smallest gap
 between the footprint circle and any wall or obstacle over the recorded loop instants
 (negative: they overlapped); ``odometry_error_m`` the final distance between the true and
-the dead-reckoned position.
+the dead-reckoned position. ``strongest_rule_share``: per rule that was ever the strongest,
+the share of the run's rows (time) during which it was, largest first; the rows before the
+first inference or where no rule fired count as ``no_rule_share``. A rule base with named
+rule blocks adds ``strongest_block_share`` likewise (see `rule_blocks`).
 """
 
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -19,13 +22,18 @@ from fuzzynav.sim.loop import Outcome
 from fuzzynav.sim.navtrace import NavigationTrace
 from fuzzynav.world.model import World
 
-__all__ = ["SUMMARY_VERSION", "navigation_summary"]
+if TYPE_CHECKING:
+    from fuzzynav.fuzzy.engine import Engine
+    from fuzzynav.fuzzy.model import RuleBase
+
+__all__ = ["SUMMARY_VERSION", "navigation_summary", "rule_blocks"]
 
 #: summary.json's shape, for readers of old files: 2 has poses as {x_m, y_m, psi_deg} objects
 #: (1, unmarked, had bare lists) and, for navigation, the ray caster used; 3 names speeds
 #: ``_m_s`` (mean_speed_m_s, was mean_speed_mps) and counts the commands clipped to the
-#: preset limits (command_limits, clipped_commands, clipped_fraction).
-SUMMARY_VERSION = 3
+#: preset limits (command_limits, clipped_commands, clipped_fraction); 4 adds the
+#: strongest-rule shares, footprint and goal radii (and the trace its fuzzy variables).
+SUMMARY_VERSION = 4
 _CHUNK = 65_536
 _STRIDE = 16        # rows between the exact clearances the minimum search starts from
 _SLACK_M = 1e-9     # [m] against rounding in the lower bounds (far above it, far below mm)
@@ -33,7 +41,8 @@ _SLACK_M = 1e-9     # [m] against rounding in the lower bounds (far above it, fa
 
 def navigation_summary(trace: NavigationTrace, world: World, outcome: Outcome, *,
                        start: tuple[float, float, float], goal: tuple[float, float] | None,
-                       footprint_radius_m: float) -> dict[str, Any]:
+                       footprint_radius_m: float,
+                       engine: Engine | None = None) -> dict[str, Any]:
     """The summary fields of a run (without the run's identity: rule base, seed, ...)."""
     col = trace.steps.column
     x, y, psi = col("x_m"), col("y_m"), col("psi_rad")
@@ -41,8 +50,8 @@ def navigation_summary(trace: NavigationTrace, world: World, outcome: Outcome, *
     time_s = float(col("time_s")[-1])
     path_m = float(np.sum(np.hypot(np.diff(x), np.diff(y))))
     clearance = _min_clearance(world, x, y) - footprint_radius_m
-    defaults = trace.inferences.column("default")
-    return {
+    log = trace.inferences
+    summary = {
         "summary_version": SUMMARY_VERSION,
         "outcome": outcome.value,
         "terminated": outcome.terminated,
@@ -61,8 +70,47 @@ def navigation_summary(trace: NavigationTrace, world: World, outcome: Outcome, *
         "final_estimated_pose": pose_fields(ex[-1], ey[-1], epsi[-1]),
         "sonar_firings": trace.firings.rows,
         "inferences": trace.inferences.rows,
-        "inferences_with_default": int(np.sum(defaults)),
+        "inferences_with_default": int(np.sum(np.any(log.no_rule(), axis=1))),
     }
+    if engine is not None:
+        summary.update(_shares(trace, engine.rulebase))
+    return summary
+
+
+def rule_blocks(rulebase: RuleBase) -> dict[str, tuple[int, ...]] | None:
+    """Named rule blocks as {name: rule indices}, None for a rule base without blocks.
+
+    The hook for rule blocks (issue 13): a `RuleBase` exposing ``blocks`` as a mapping of
+    block name to rule indices, or a sequence of objects with ``name`` and ``rules``.
+    """
+    blocks = getattr(rulebase, "blocks", None)
+    if not blocks:
+        return None
+    if isinstance(blocks, dict):
+        return {str(k): tuple(int(r) for r in v) for k, v in blocks.items()}
+    return {str(b.name): tuple(int(r) for r in b.rules) for b in blocks}
+
+
+def _shares(trace: NavigationTrace, rulebase: RuleBase) -> dict[str, Any]:
+    """Share of the run's rows each rule (and block) was the strongest (module docstring)."""
+    log = trace.inferences
+    total = max(trace.rows, 1)
+    held = log.held_rows(trace.rows)
+    top = log.top_rules[:, 0] if len(log.top_rules) else np.empty(0, dtype=np.int64)
+    n_rules = len(rulebase.rules)
+    rows_by_rule = np.bincount(top[top >= 0], weights=held[top >= 0], minlength=n_rules)
+    shares = [{"rule": r, "text": rulebase.rules[r].text, "share": float(rows_by_rule[r] / total)}
+              for r in np.argsort(-rows_by_rule, kind="stable").tolist() if rows_by_rule[r] > 0]
+    out: dict[str, Any] = {
+        "strongest_rule_share": shares,
+        "no_rule_share": float(1.0 - np.sum(rows_by_rule) / total),
+    }
+    blocks = rule_blocks(rulebase)
+    if blocks is not None:
+        by_block = {name: float(sum(rows_by_rule[r] for r in rules) / total)
+                    for name, rules in blocks.items()}
+        out["strongest_block_share"] = dict(sorted(by_block.items(), key=lambda kv: -kv[1]))
+    return out
 
 
 def _min_clearance(world: World, x: FloatArray, y: FloatArray) -> float:

@@ -10,10 +10,13 @@ and ~6 MB of events, where a full per-step table would take ~140 MB; the benchma
 measures the run at ~77 MB and writing its Parquet at ~115 MB (tracemalloc peaks).
 
 Columns of the per-step table, after `TraceRecorder`'s (``time_s``, ``cmd_*``, the
-plant's): ``sonar_00_m`` .. ``sonar_23_m`` (float32), the latest reading the navigator holds
-at the row's time (NaN before the transducer first reported), and ``rule``, the strongest
-rule (rule-base order, -1 if none fired or none ran yet) of the inference that gave the
-row's command.
+plant's): ``sonar_00_m`` .. ``sonar_23_m`` (float64, exactly what the navigator saw), the
+latest reading the navigator holds at the row's time (NaN before the transducer first
+reported), then the fuzzy variables of `fuzzynav.sim.inferlog` (``inference``, ``in_*``,
+``out_*``, ``rule_1..3``, ``strength_1..3``, ``no_rule_*``, ``clipped_*``).
+
+The rule base runs at the start of a step, on the estimate and readings of the row
+before: the row flagged ``inference`` is the one whose ``cmd_*`` it gave.
 """
 
 from __future__ import annotations
@@ -25,7 +28,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import numpy.typing as npt
 
-from fuzzynav._types import FloatArray, IntArray
+from fuzzynav._types import FloatArray
+from fuzzynav.sim.inferlog import InferenceLog
 from fuzzynav.sim.trace import RowBuffer, TraceRecorder
 
 if TYPE_CHECKING:
@@ -78,23 +82,21 @@ class NavigationTrace:
     navigator holds the readings), the true pose at the firing time (``x_m``, ``y_m``,
     ``psi_rad``) and one range per transducer of the group (``r0_m`` ..), for every firing
     whose echoes reached the navigator (those still in flight at the end are left out).
-    ``inferences``
-    rows: ``row`` (trace row whose command it gave), a ``default`` flag (some output took
-    its default: no rule concluding it fired) and the crisp inputs in engine order.
+    ``inferences``: the `InferenceLog` (row, inputs, outputs, no-rule flags per inference).
     """
 
     def __init__(self, steps: TraceRecorder, *, n_transducers: int,
                  groups: tuple[tuple[int, ...], ...], input_names: Sequence[str],
-                 capacity: int) -> None:
+                 capacity: int, output_names: Sequence[str] = ()) -> None:
         self.steps = steps
         self.n_transducers = n_transducers
         self.input_names = tuple(input_names)
         events = max(capacity // 4, 16)
         self.firings = EventLog(("time_s", "group", "row", "x_m", "y_m", "psi_rad",
                                  *(f"r{k}_m" for k in range(len(groups[0])))), events)
-        self.inferences = EventLog(("row", "default", *self.input_names), events)
+        self.inferences = InferenceLog(self.input_names, output_names, events)
         self.groups = groups
-        self._strongest: IntArray | None = None
+        self._finished = False
 
     @property
     def rows(self) -> int:
@@ -104,7 +106,7 @@ class NavigationTrace:
     @property
     def columns(self) -> tuple[str, ...]:
         """Names of the per-step table's columns."""
-        return (*self.steps.columns, *self.reading_columns, "rule")
+        return (*self.steps.columns, *self.reading_columns, *self.inferences.columns())
 
     @property
     def reading_columns(self) -> tuple[str, ...]:
@@ -114,23 +116,24 @@ class NavigationTrace:
         """One per-step column by name."""
         if name in self.steps.columns:
             return self.steps.column(name)
-        if name == "rule":
-            return self.strongest_rules()
-        return self.readings()[:, self.reading_columns.index(name)]
+        if name in self.reading_columns:
+            return self.readings()[:, self.reading_columns.index(name)]
+        self._check_finished()
+        return self.inferences.arrays(0, self.rows)[name]
 
     def finish(self, engine: Engine | None) -> None:
-        """Find each inference's strongest rule, in one batch through the same engine."""
-        inputs = self.inferences.data[:, 2:]
-        if engine is None or len(inputs) == 0:
-            self._strongest = np.empty(0, dtype=np.int64)
-            return
-        batch = engine.infer_batch({n: inputs[:, k] for k, n in enumerate(self.input_names)})
-        self._strongest = np.asarray(batch.strongest_rule, dtype=np.int64)
+        """Find each inference's strongest rules, in batches through the same engine."""
+        self.inferences.finish(engine)
+        self._finished = True
 
-    def readings(self, start: int = 0, stop: int | None = None) -> npt.NDArray[np.float32]:
+    def _check_finished(self) -> None:
+        if not self._finished:
+            raise RuntimeError("NavigationTrace.finish(engine) has not been called")
+
+    def readings(self, start: int = 0, stop: int | None = None) -> FloatArray:
         """The readings the navigator holds at rows start..stop, (rows, n_transducers)."""
         every_row = np.arange(start, self.rows if stop is None else min(stop, self.rows))
-        out = np.empty((len(every_row), self.n_transducers), dtype=np.float32)
+        out = np.empty((len(every_row), self.n_transducers))
         data = self.firings.data
         rows = data[:, 2].astype(np.int64)
         group = data[:, 1].astype(np.int64)
@@ -142,17 +145,6 @@ class NavigationTrace:
                 out[:, j] = values[at]
         return out
 
-    def strongest_rules(self, start: int = 0, stop: int | None = None) -> IntArray:
-        """Per row (start..stop) the strongest rule of the inference that gave its command
-        (-1: none fired, or none ran yet)."""
-        if self._strongest is None:
-            raise RuntimeError("NavigationTrace.finish(engine) has not been called")
-        every_row = np.arange(start, self.rows if stop is None else min(stop, self.rows))
-        rows = self.inferences.column("row").astype(np.int64)
-        at = np.searchsorted(rows, every_row, side="right") - 1
-        padded = np.concatenate([self._strongest, [-1]])
-        return np.asarray(padded[at], dtype=np.int64)   # at == -1 picks the -1 pad
-
     def arrays(self, start: int = 0, stop: int | None = None) -> dict[str, npt.NDArray[Any]]:
         """Every per-step column (rows start..stop) as a numpy array; whole numbers int64."""
         out: dict[str, npt.NDArray[Any]] = {}
@@ -163,7 +155,9 @@ class NavigationTrace:
         readings = self.readings(start, stop)
         for j, name in enumerate(self.reading_columns):
             out[name] = np.ascontiguousarray(readings[:, j])
-        out["rule"] = self.strongest_rules(start, stop)
+        self._check_finished()
+        stop = self.rows if stop is None else min(stop, self.rows)
+        out.update(self.inferences.arrays(start, stop))
         return out
 
     def frame(self) -> pd.DataFrame:
@@ -178,13 +172,22 @@ class NavigationTrace:
         import pyarrow as pa
         import pyarrow.parquet as pq
 
-        kinds = {np.dtype(np.float64): pa.float64(), np.dtype(np.float32): pa.float32(),
-                 np.dtype(np.int64): pa.int64()}
+        kinds = {np.dtype(np.float64): pa.float64(), np.dtype(np.int64): pa.int64(),
+                 np.dtype(np.bool_): pa.bool_()}
         schema = pa.schema([(n, kinds[v.dtype]) for n, v in self.arrays(0, 1).items()])
         with pq.ParquetWriter(str(path), schema) as writer:
             for start in range(0, max(self.rows, 1), chunk_rows):
                 columns = self.arrays(start, start + chunk_rows)
                 # straight from numpy buffers: pa.array would import pandas to check them
-                arrays = [pa.Array.from_buffers(kinds[v.dtype], len(v), [None, pa.py_buffer(v)])
+                arrays = [pa.Array.from_buffers(kinds[v.dtype], len(v), [None, _buffer(v)])
                           for v in columns.values()]
                 writer.write_table(pa.Table.from_arrays(arrays, schema=schema))
+
+
+def _buffer(values: npt.NDArray[Any]) -> Any:
+    """The Arrow data buffer of a numpy column (booleans bit-packed, as Arrow keeps them)."""
+    import pyarrow as pa
+
+    if values.dtype == np.bool_:
+        return pa.py_buffer(np.packbits(values, bitorder="little"))
+    return pa.py_buffer(values)
