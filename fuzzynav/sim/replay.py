@@ -85,10 +85,10 @@ def replay(log: str | Path, rulebase: str | Path | RuleBase | None = None, *,
     summary = record.summary if record is not None else {}
     engine = rb.engine(mode if mode is not None else summary.get("mode"))
     uses_goal = any(v.source.kind in _GOAL_KINDS for v in rb.inputs.values())
-    data = (_trace_log(record, uses_goal) if record is not None
+    where = _goal(goal, summary, uses_goal, path)
+    data = (_trace_log(record) if record is not None
             else _robot_log(path, rb, uses_goal,
                             SonarRing().max_range_m if max_range_m is None else max_range_m))
-    where = _goal(goal, summary, uses_goal, path)
     nav = Navigator(engine, where, n_transducers=data.readings.shape[1],
                     named_inputs=named_inputs)
     return _run(nav, engine, data)
@@ -132,7 +132,7 @@ def _goal(goal: tuple[float, float] | None, summary: Mapping[str, Any], uses_goa
     return 0.0, 0.0     # never used: no input has a goal source
 
 
-def _trace_log(record: RunRecord, uses_goal: bool) -> _Log:
+def _trace_log(record: RunRecord) -> _Log:
     sonar = tuple(n for n in record.names if n.startswith("sonar_") and n.endswith("_m"))
     cols = record.columns(["time_s", "inference", *sonar, *_ESTIMATE])
     rows = np.flatnonzero(cols["inference"])

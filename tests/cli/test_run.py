@@ -40,7 +40,7 @@ def test_a_run_writes_summary_trace_plot_and_gif(tmp_path: Path) -> None:
     assert table.num_rows == 301
     names = table.column_names
     for col in ("time_s", "x_m", "est_x_m", "cmd_speed_m_s", "w1_rad_s", "sonar_00_m",
-                "sonar_23_m", "rule"):
+                "sonar_23_m", "rule_1", "in_front", "out_speed"):
         assert col in names
     assert (out / "path.png").read_bytes()[:4] == b"\x89PNG"
     assert (out / "run.gif").read_bytes()[:6] == b"GIF89a"

@@ -159,26 +159,33 @@ def test_readings_columns_hold_the_latest_delivered_reading() -> None:
                 assert math.isnan(got)
             else:
                 value = mine[-1][6 + groups[int(mine[-1][1])].index(j)]
-                assert got == np.float32(value)
+                assert got == value   # float64: exactly what the navigator saw
 
 
 def test_commands_are_the_engine_outputs_held_between_inferences() -> None:
     res = run_navigation(room(), AVOID, RunConfig(duration_s=4.0), seed=6)
     engine = AVOID.engine()
-    inf = res.trace.inferences.data
+    log = res.trace.inferences
+    rows, ins = log.row_numbers(), log.inputs()
     names = engine.input_names
     # the ring reports in full at 6 x 62.4 ms; its first command is in the next row
-    assert inf[0, 0] == math.ceil(6 * 2 * 10.7 / 343.0 / 0.01 - 1e-9) + 1
-    batch = engine.infer_batch({n: inf[:, 2 + k] for k, n in enumerate(names)})
+    assert rows[0] == math.ceil(6 * 2 * 10.7 / 343.0 / 0.01 - 1e-9) + 1
+    batch = engine.infer_batch({n: ins[:, k] for k, n in enumerate(names)})
     speed = res.trace.column("cmd_speed_m_s")
     theta = res.trace.column("cmd_theta_rad")
-    at = np.searchsorted(inf[:, 0], np.arange(len(speed)), side="right") - 1
+    at = np.searchsorted(rows, np.arange(len(speed)), side="right") - 1
     assert np.all(speed[at < 0] == 0.0)
     assert np.allclose(speed[at >= 0], batch["speed"][at[at >= 0]], atol=1e-12)
     assert np.allclose(theta[at >= 0], np.radians(batch["heading"][at[at >= 0]]), atol=1e-12)
-    rule = res.trace.column("rule")
+    rule = res.trace.column("rule_1")
     assert np.array_equal(rule[at >= 0], batch.strongest_rule[at[at >= 0]])
     assert np.all(rule[at < 0] == -1)
+    # the recorded outputs are what was commanded, exactly (heading in degrees)
+    assert np.array_equal(res.trace.column("out_speed")[at >= 0], speed[at >= 0])
+    assert np.array_equal(np.radians(res.trace.column("out_heading")[at >= 0]),
+                          theta[at >= 0])
+    flagged = np.flatnonzero(res.trace.column("inference"))
+    assert np.array_equal(flagged, rows)
 
 
 def test_summary_fields_agree_with_independent_computations_on_the_trace() -> None:
@@ -201,7 +208,7 @@ def test_summary_fields_agree_with_independent_computations_on_the_trace() -> No
     assert [estimated["x_m"], estimated["y_m"]] == list(est[-1])
     assert world.goal is not None
     assert s["goal_distance_m"] == pytest.approx(math.dist(xy[-1], world.goal))
-    assert s["inferences"] == len(res.trace.inferences.data)
+    assert s["inferences"] == res.trace.inferences.rows
     assert (s["rulebase"], s["mode"], s["seed"], s["world"]) == (
         "avoid-obstacles", "board", 7, "office")
     assert (s["summary_version"], s["ray_caster"]) == (3, "c")
@@ -254,7 +261,8 @@ def test_parquet_in_row_groups_is_the_frame(tmp_path: Path) -> None:
     res.trace.write_parquet(tmp_path / "t.parquet", chunk_rows=37)
     back = pd.read_parquet(tmp_path / "t.parquet")
     pd.testing.assert_frame_equal(back, res.trace.frame())
-    assert back["sonar_04_m"].dtype == np.float32 and back["rule"].dtype == np.int64
+    assert back["sonar_04_m"].dtype == np.float64 and back["rule_1"].dtype == np.int64
+    assert back["inference"].dtype == bool and back["clipped_front"].dtype == bool
     assert list(back.columns) == list(res.trace.columns)
 
 
