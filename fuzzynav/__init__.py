@@ -63,6 +63,11 @@ _LAZY: dict[str, str] = {
     **dict.fromkeys(("settable_keys", "SettableKey"), "fuzzynav.sim.keys"),
     **dict.fromkeys(("run_navigation", "NavigationResult"), "fuzzynav.sim.navigation"),
     "run_teleop": "fuzzynav.sim.teleop",
+    **dict.fromkeys(("replay", "ReplayResult"), "fuzzynav.sim.replay"),
+    **dict.fromkeys(("explain", "Explanation"), "fuzzynav.sim.explain"),
+    **dict.fromkeys(("load_run", "RunRecord"), "fuzzynav.sim.rundir"),
+    "plot_run": "fuzzynav.viz.runplot",
+    "plot_explanation": "fuzzynav.viz.explain",
     "shipped_rulebase": "fuzzynav.sim.shipped",
     **dict.fromkeys(("load_sweep", "run_sweep", "expand", "Sweep", "RunSpec", "SweepReport"),
                     "fuzzynav.batch"),
@@ -82,6 +87,7 @@ __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api
     "DriveParams",
     "Engine",
     "Estimate",
+    "Explanation",
     "Follower",
     "FollowerParams",
     "FuzzyNavError",
@@ -106,10 +112,12 @@ __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api
     "PlatformTrace",
     "Points",
     "Problem",
+    "ReplayResult",
     "Rule",
     "RuleBase",
     "RuleBaseError",
     "RunConfig",
+    "RunRecord",
     "RunSpec",
     "SensorParams",
     "SettableKey",
@@ -136,25 +144,30 @@ __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api
     "drive_platform",
     "error_series",
     "expand",
+    "explain",
     "framed_path",
     "inverse_kinematic_matrix",
     "kinematic_matrix",
     "lever_arms",
     "load_rulebase",
+    "load_run",
     "load_sweep",
     "load_via_points",
     "load_world",
     "parse_rule",
     "path_length",
     "plot_errors",
+    "plot_explanation",
     "plot_membership",
     "plot_navigation",
     "plot_paths",
     "plot_rulebase",
+    "plot_run",
     "polar_from_cartesian",
     "random_world_yaml",
     "read_joystick_csv",
     "realistic_platform",
+    "replay",
     "rulebase_from_dict",
     "run_navigation",
     "run_sweep",
@@ -231,17 +244,22 @@ if TYPE_CHECKING:  # what type checkers and editors see; mirrors _LAZY
     from fuzzynav.rulebase.loader import load_rulebase, rulebase_from_dict
     from fuzzynav.sensors.sonar import SonarRing
     from fuzzynav.sim.keys import SettableKey, settable_keys
+    from fuzzynav.sim.explain import Explanation, explain
     from fuzzynav.sim.loop import Outcome, Simulation
     from fuzzynav.sim.navigation import NavigationResult, run_navigation
     from fuzzynav.sim.observers import TimeLimit
+    from fuzzynav.sim.replay import ReplayResult, replay
     from fuzzynav.sim.runconfig import RunConfig
+    from fuzzynav.sim.rundir import RunRecord, load_run
     from fuzzynav.sim.shipped import shipped_rulebase
     from fuzzynav.sim.teleop import run_teleop
     from fuzzynav.sim.trace import TraceRecorder
     from fuzzynav.sim.track import TrackingResult, error_series, realistic_platform, run_tracking
+    from fuzzynav.viz.explain import plot_explanation
     from fuzzynav.viz.handwriting import text_path
     from fuzzynav.viz.navigation import plot_navigation
     from fuzzynav.viz.rulebase import plot_membership, plot_rulebase, surface_grid
+    from fuzzynav.viz.runplot import plot_run
     from fuzzynav.viz.track import plot_errors, plot_paths
     from fuzzynav.world import World, load_world
     from fuzzynav.world.generate import random_world_yaml

@@ -14,10 +14,12 @@ from fuzzynav.cli._app import main
 from fuzzynav.cli.analyze import analyze
 from fuzzynav.cli.check import check
 from fuzzynav.cli.convert import convert
+from fuzzynav.cli.explain import explain
 from fuzzynav.cli.fmt import fmt
 from fuzzynav.cli.infer import infer
 from fuzzynav.cli.keys import keys
 from fuzzynav.cli.plot import plot
+from fuzzynav.cli.replay import replay
 from fuzzynav.cli.run import run
 from fuzzynav.cli.scan import scan
 from fuzzynav.cli.schema import schema
@@ -29,10 +31,12 @@ from fuzzynav.cli.world import world
 main.add_command(analyze)
 main.add_command(check)
 main.add_command(convert)
+main.add_command(explain)
 main.add_command(fmt)
 main.add_command(infer)
 main.add_command(keys)
 main.add_command(plot)
+main.add_command(replay)
 main.add_command(run)
 main.add_command(scan)
 main.add_command(schema)

@@ -1,12 +1,15 @@
 """``fuzzynav plot FILE --out FILE.png``: draw a rule base (membership functions, surface).
 
 A world file draws the world instead (`fuzzynav.viz.world`); the kind of the file decides
-(`fuzzynav.filekind`); any other kind is named, with what draws it.
+(`fuzzynav.filekind`); any other kind is named, with what draws it. A run directory, or a
+trace.parquet, is re-plotted into ``--out DIR`` (default: the run's directory): path.png,
+errors.png, timeline.png (`fuzzynav.viz.runplot`).
 """
 
 from __future__ import annotations
 
 import sys
+from pathlib import Path
 from typing import TYPE_CHECKING
 
 import click
@@ -22,9 +25,10 @@ __all__ = ["plot"]
 
 
 @click.command()
-@click.argument("file", type=click.Path(dir_okay=False))
-@click.option("--out", "out", required=True, type=click.Path(dir_okay=False, allow_dash=True),
-              help="Image to write (.png, .svg, .pdf; - writes a PNG to stdout).")
+@click.argument("file", type=click.Path(allow_dash=False))
+@click.option("--out", "out", default=None, type=click.Path(allow_dash=True),
+              help="Image to write (.png, .svg, .pdf; - writes a PNG to stdout); for a run, "
+                   "the directory (default: the run's).")
 @click.option("--surface", default=None, metavar="IN1,IN2",
               help="Two inputs for the control surface (default: the first two).")
 @click.option("--output", "output", default=None, metavar="OUT",
@@ -33,10 +37,16 @@ __all__ = ["plot"]
               help="Arithmetic of the surface (default: the rule base's engine.mode).")
 @click.option("--pose", default=None, metavar="X,Y,PSI_DEG",
               help="World: where to draw the robot and its sonar cones (default: start).")
-def plot(file: str, out: str, surface: str | None, output: str | None,
+def plot(file: str, out: str | None, surface: str | None, output: str | None,
          mode: str | None, *, pose: str | None) -> None:
-    """Draw FILE to --out: a rule base (membership functions, a control surface) or a
-    world (walls, obstacles, start, goal, the robot and its sonar cones at --pose)."""
+    """Draw FILE to --out: a rule base (membership functions, a control surface), a
+    world (walls, obstacles, start, goal, the robot and its sonar cones at --pose), or a
+    finished run (its directory or trace.parquet: path, errors, timeline into --out DIR)."""
+    if Path(file).is_dir() or file.lower().endswith(".parquet"):
+        _plot_run(file, out)
+        return
+    if out is None:
+        raise click.UsageError("Missing option '--out' (the image to write).")
     pair = _surface_pair(surface)
     from fuzzynav.errors import RuleBaseError
     from fuzzynav.filekind import FileKind, identify
@@ -68,6 +78,23 @@ def _not_plotted(file: str, found: Identified | None, loaded: Document | None) -
              FileKind.JOYSTICK: "see fuzzynav teleop WORLD --script FILE --plot"}
     return found.problem(f"plot draws rule bases and worlds, but this is a {found.kind.value}"
                          f"{found.evidence}; {hints.get(found.kind, found.goes())}")
+
+
+def _plot_run(run: str, out: str | None) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from fuzzynav.viz.runplot import plot_run
+
+    if out == "-":
+        raise click.BadParameter("a run is re-plotted into a directory (three images), "
+                                 "not to stdout", param_hint="--out")
+    target = out if out is not None else (run if Path(run).is_dir() else str(Path(run).parent))
+    try:
+        written = plot_run(run, target)
+    except OSError as exc:
+        raise click.FileError(target, hint=exc.strerror or str(exc)) from None
+    click.echo(f"wrote {', '.join(str(p) for p in written)}")
 
 
 def _surface_pair(surface: str | None) -> tuple[str, str] | None:

@@ -290,7 +290,8 @@ def simulate(world: World, controller: SensingController, config: RunConfig, *, 
                                  footprint_radius_m=cfg.footprint_radius_m, engine=engine)
     # ray_caster: the compiled and numpy kernels agree to rounding, not bit for bit
     summary.update(seed=seed, world=world.name, assembly=cfg.platform.kind.value,
-                   duration_s=cfg.duration_s, ray_caster=RAY_CASTER)
+                   duration_s=cfg.duration_s, ray_caster=RAY_CASTER,
+                   footprint_radius_m=cfg.footprint_radius_m, goal_radius_m=cfg.goal_radius_m)
     assert sim.limits is not None  # NavigationSimulation always clips (for mypy)
     summary.update(sim.limits.summary(summary["steps"]))
     return NavigationResult(outcome, summary, trace, cfg)

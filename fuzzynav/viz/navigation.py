@@ -26,7 +26,7 @@ if TYPE_CHECKING:
     from fuzzynav.sim.navigation import NavigationResult
     from fuzzynav.world.model import World
 
-__all__ = ["animate_navigation", "plot_navigation", "sonar_hits"]
+__all__ = ["animate_navigation", "draw_world", "plot_navigation", "sonar_hits"]
 
 _COLOURS = {"goal_reached": "tab:green", "collision": "tab:red"}
 
@@ -56,7 +56,7 @@ def _figure(world: World) -> tuple[Figure, Axes]:
     return fig, fig.add_subplot()
 
 
-def _draw_world(ax: Axes, world: World) -> None:
+def draw_world(ax: Axes, world: World) -> None:
     xmin, ymin, xmax, ymax = world.bounds
     for poly in shapely.get_parts(world.obstacles):
         if poly.is_empty:
@@ -100,7 +100,7 @@ def plot_navigation(result: NavigationResult, world: World, file: str | Path,
                     title: str = "") -> None:
     """World, sonar hits, true and dead-reckoned paths, final footprint, to a PNG file."""
     fig, ax = _figure(world)
-    _draw_world(ax, world)
+    draw_world(ax, world)
     _draw_run(ax, result, world)
     s = result.summary
     ax.set_title(f"{title}\n{s['outcome']} after {s['time_s']:.1f} s, "
@@ -122,7 +122,7 @@ def animate_navigation(result: NavigationResult, world: World, file: str | Path,
     x, y, psi, t = col("x_m"), col("y_m"), col("psi_rad"), col("time_s")
     radius = result.config.footprint_radius_m
     fig, ax = _figure(world)
-    _draw_world(ax, world)
+    draw_world(ax, world)
     ax.plot(x, y, color="tab:blue", lw=0.8, alpha=0.5)
     body = Circle((x[0], y[0]), radius, fill=False, lw=1.5, color="k", animated=True)
     ax.add_patch(body)

@@ -162,8 +162,8 @@ def test_bad_logs_name_what_is_missing(tmp_path: Path) -> None:
     assert rep.rows == 1 and rep.columns["in_front"][0] == 1.0
     assert rep.columns[[c for c in rep.columns if c.startswith("in_")][1]][0] == 2.0
     (tmp_path / "empty").mkdir()
-    with pytest.raises(ParameterError, match="is not a run directory: it holds no "
-                                             "trace.parquet"):
+    with pytest.raises(ParameterError, match=r"is not a run directory: it holds no "
+                                             r"trace\.parquet"):
         replay(tmp_path / "empty")
     (tmp_path / "x.parquet").write_text("not parquet", encoding="utf-8")
     with pytest.raises(ParameterError, match="not a Parquet file"):
