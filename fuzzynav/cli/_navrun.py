@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -18,7 +18,7 @@ if TYPE_CHECKING:
     from fuzzynav.sim.navigation import NavigationResult
     from fuzzynav.world.model import World
 
-__all__ = ["finish", "parse_sets", "progress_observers"]
+__all__ = ["finish", "gif_options", "parse_sets", "progress_observers"]
 
 
 def parse_sets(items: Sequence[str]) -> dict[str, Any]:
@@ -76,8 +76,19 @@ def note_ray_caster(*, quiet: bool) -> None:
                    "was installed?): the sonar runs on numpy, about 5 times slower", err=True)
 
 
+def gif_options(command: Callable[..., Any]) -> Callable[..., Any]:
+    """The --fps and --every options of the commands that write a GIF."""
+    command = click.option("--every", "every_s", type=click.FloatRange(min=0, min_open=True),
+                           default=None, metavar="S",
+                           help="GIF: simulated seconds between frames (default 0.2, fewer "
+                                "frames for long runs).")(command)
+    return click.option("--fps", type=click.IntRange(min=1, max=50), default=15,
+                        show_default=True, help="GIF: frames per second.")(command)
+
+
 def finish(result: NavigationResult, world: World, out: Path, *, plot: bool, gif: bool,
-           wall_s: float, quiet: bool, brief: bool = False) -> None:
+           wall_s: float, quiet: bool, brief: bool = False, fps: int = 15,
+           every_s: float | None = None) -> None:
     """Write the files, print the report, and exit 130 if the run was interrupted.
 
     The report is a few lines, or with ``brief`` (``run --watch``) its first line only:
@@ -92,7 +103,7 @@ def finish(result: NavigationResult, world: World, out: Path, *, plot: bool, gif
         if plot:
             plot_navigation(result, world, out / "path.png", title)
         if gif:
-            animate_navigation(result, world, out / "run.gif")
+            animate_navigation(result, world, out / "run.gif", fps=fps, every_s=every_s)
 
     write_run(out, result.summary, result.trace, draw if plot or gif else None)
     if not quiet:

@@ -22,7 +22,13 @@ from typing import TYPE_CHECKING
 
 import click
 
-from fuzzynav.cli._navrun import finish, note_ray_caster, parse_sets, progress_observers
+from fuzzynav.cli._navrun import (
+    finish,
+    gif_options,
+    note_ray_caster,
+    parse_sets,
+    progress_observers,
+)
 from fuzzynav.cli._options import (
     RunCommand,
     directory_out,
@@ -55,9 +61,10 @@ __all__ = ["run"]
 @click.option("--watch", "watch_files", is_flag=True,
               help="Run again whenever WORLD or the rule base changes, into the same --out "
                    "(Ctrl-C stops); one line per run, no progress bar.")
+@gif_options
 def run(world_file: str, *, rulebase_file: str | None, mode: str | None, seed: int,
         duration_s: float, sets: tuple[str, ...], out_dir: str, plot: bool, gif: bool,
-        quiet: bool, watch_files: bool) -> None:
+        quiet: bool, watch_files: bool, fps: int, every_s: float | None) -> None:
     """Navigate WORLD from its start to its goal with the sonar ring and a rule base."""
     from fuzzynav.sim.runconfig import RunConfig
     from fuzzynav.sim.shipped import shipped_rulebase
@@ -69,7 +76,7 @@ def run(world_file: str, *, rulebase_file: str | None, mode: str | None, seed: i
 
     def once() -> None:
         _navigate(world_file, rulebase, config, seed=seed, out=Path(out_dir), plot=plot,
-                  gif=gif, quiet=quiet, watching=watch_files)
+                  gif=(fps, every_s) if gif else None, quiet=quiet, watching=watch_files)
 
     note_ray_caster(quiet=quiet)
     if watch_files:   # the flags are checked once, above; the files on every run
@@ -80,7 +87,8 @@ def run(world_file: str, *, rulebase_file: str | None, mode: str | None, seed: i
 
 
 def _navigate(world_file: str, rulebase_file: str, config: RunConfig, *, seed: int, out: Path,
-              plot: bool, gif: bool, quiet: bool, watching: bool) -> None:
+              plot: bool, gif: tuple[int, float | None] | None, quiet: bool,
+              watching: bool) -> None:
     """One run: load both files, navigate, write OUT and report."""
     from fuzzynav.rulebase import load_rulebase
     from fuzzynav.sim.navigation import run_navigation
@@ -93,4 +101,6 @@ def _navigate(world_file: str, rulebase_file: str, config: RunConfig, *, seed: i
     result = run_navigation(world, rulebase, config, seed=seed, observers=observers)
     wall_s = time.perf_counter() - started
     result.summary["world_file"] = world_file
-    finish(result, world, out, plot=plot, gif=gif, wall_s=wall_s, quiet=quiet, brief=watching)
+    fps, every_s = gif if gif is not None else (15, None)
+    finish(result, world, out, plot=plot, gif=gif is not None, wall_s=wall_s, quiet=quiet,
+           brief=watching, fps=fps, every_s=every_s)

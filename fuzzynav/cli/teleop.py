@@ -15,7 +15,13 @@ from pathlib import Path
 
 import click
 
-from fuzzynav.cli._navrun import finish, note_ray_caster, parse_sets, progress_observers
+from fuzzynav.cli._navrun import (
+    finish,
+    gif_options,
+    note_ray_caster,
+    parse_sets,
+    progress_observers,
+)
 from fuzzynav.cli._options import (
     RunCommand,
     directory_out,
@@ -41,8 +47,10 @@ __all__ = ["teleop"]
 @click.option("--plot", is_flag=True, help="Also write path.png.")
 @click.option("--gif", is_flag=True, help="Also write an animation, run.gif.")
 @quiet_option
+@gif_options
 def teleop(world_file: str, *, script_file: str, seed: int, duration_s: float | None,
-           sets: tuple[str, ...], out_dir: str, plot: bool, gif: bool, quiet: bool) -> None:
+           sets: tuple[str, ...], out_dir: str, plot: bool, gif: bool, quiet: bool,
+           fps: int, every_s: float | None) -> None:
     """Drive WORLD from its start with the joystick readings of a script."""
     from fuzzynav.control.joystick import read_joystick_csv
     from fuzzynav.sim.runconfig import RunConfig
@@ -64,4 +72,5 @@ def teleop(world_file: str, *, script_file: str, seed: int, duration_s: float | 
     result = run_teleop(world, script, config, seed=seed, observers=observers)
     wall_s = time.perf_counter() - started
     result.summary.update(world_file=world_file, script_file=script_file)
-    finish(result, world, Path(out_dir), plot=plot, gif=gif, wall_s=wall_s, quiet=quiet)
+    finish(result, world, Path(out_dir), plot=plot, gif=gif, wall_s=wall_s, quiet=quiet,
+           fps=fps, every_s=every_s)

@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, Any
 
 import click
 
-from fuzzynav.cli._navrun import parse_sets
+from fuzzynav.cli._navrun import gif_options, parse_sets
 from fuzzynav.cli._numbers import fixed
 from fuzzynav.cli._options import (
     RunCommand,
@@ -80,9 +80,11 @@ class _ViaPointBar:
 @click.option("--ideal", is_flag=True,
               help="Ideal platform: no sensor bias or noise, true = nominal geometry.")
 @quiet_option
+@gif_options
 def track(path: str | None, *, text: str | None, assembly: str | None, seed: int,
           duration_s: float | None, time_limit_s: float | None, sets: tuple[str, ...],
-          out_dir: str, plot: bool, gif: bool, ideal: bool, quiet: bool) -> None:
+          out_dir: str, plot: bool, gif: bool, ideal: bool, quiet: bool, fps: int,
+          every_s: float | None) -> None:
     """Follow the via points of PATH (YAML or CSV) or of --text on the simulated platform.
 
     Commands are clipped to the path's own limits (speed, turn_rate), or to
@@ -103,7 +105,8 @@ def track(path: str | None, *, text: str | None, assembly: str | None, seed: int
     result, wall_s = _simulate(via, params, seed, duration_s, limits, quiet=quiet)
     out = Path(out_dir)
     write_run(out, result.summary, result.trace,
-              _drawer(result, via, out, plot=plot, gif=gif) if plot or gif else None)
+              _drawer(result, via, out, plot=plot, gif=(fps, every_s) if gif else None)
+              if plot or gif else None)
     if not quiet:
         _report(result, out, wall_s)
     note_clipped(result.summary, quiet=quiet)
@@ -173,7 +176,7 @@ def _simulate(via: ViaPointPath, params: PlatformParams, seed: int, duration_s: 
 
 
 def _drawer(result: TrackingResult, via: ViaPointPath, out: Path, *, plot: bool,
-            gif: bool) -> Callable[[], None]:
+            gif: tuple[int, float | None] | None) -> Callable[[], None]:
     """What writes the plots into OUT (run by `write_run` after the data files)."""
 
     def draw() -> None:
@@ -183,8 +186,9 @@ def _drawer(result: TrackingResult, via: ViaPointPath, out: Path, *, plot: bool,
         if plot:
             plot_paths(result.trace, via.points, out / "path.png", title)
             plot_errors(result.trace, via.points, out / "errors.png", title)
-        if gif:
-            animate_tracking(result.trace, via.points, out / "track.gif")
+        if gif is not None:
+            animate_tracking(result.trace, via.points, out / "track.gif", fps=gif[0],
+                             every_s=gif[1])
 
     return draw
 

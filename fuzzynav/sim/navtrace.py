@@ -132,7 +132,11 @@ class NavigationTrace:
 
     def readings(self, start: int = 0, stop: int | None = None) -> FloatArray:
         """The readings the navigator holds at rows start..stop, (rows, n_transducers)."""
-        every_row = np.arange(start, self.rows if stop is None else min(stop, self.rows))
+        return self.readings_at(np.arange(start, self.rows if stop is None
+                                          else min(stop, self.rows)))
+
+    def readings_at(self, every_row: npt.NDArray[np.int64]) -> FloatArray:
+        """The readings the navigator holds at the (sorted) rows given."""
         out = np.empty((len(every_row), self.n_transducers))
         data = self.firings.data
         rows = data[:, 2].astype(np.int64)

@@ -7,9 +7,8 @@ the true firing pose, the hits trace the walls the robot actually saw.
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 import shapely
@@ -19,6 +18,7 @@ from matplotlib.patches import Circle, PathPatch
 from matplotlib.path import Path as MplPath
 
 from fuzzynav._types import FloatArray
+from fuzzynav.viz.animation import animate_navigation
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -26,7 +26,8 @@ if TYPE_CHECKING:
     from fuzzynav.sim.navigation import NavigationResult
     from fuzzynav.world.model import World
 
-__all__ = ["animate_navigation", "draw_world", "plot_navigation", "sonar_hits"]
+__all__ = ["animate_navigation", "draw_world", "navigation_figure", "plot_navigation",
+           "sonar_hits"]
 
 _COLOURS = {"goal_reached": "tab:green", "collision": "tab:red"}
 
@@ -48,7 +49,7 @@ def sonar_hits(result: NavigationResult) -> FloatArray:
     return np.column_stack([x[echo], y[echo]])
 
 
-def _figure(world: World) -> tuple[Figure, Axes]:
+def navigation_figure(world: World) -> tuple[Figure, Axes]:
     xmin, ymin, xmax, ymax = world.bounds
     aspect = (ymax - ymin) / (xmax - xmin)
     fig = Figure(figsize=(8.0, max(3.0, min(8.0, 8.0 * aspect)) + 0.8), layout="constrained")
@@ -99,7 +100,7 @@ def _draw_run(ax: Axes, result: NavigationResult, world: World) -> None:
 def plot_navigation(result: NavigationResult, world: World, file: str | Path,
                     title: str = "") -> None:
     """World, sonar hits, true and dead-reckoned paths, final footprint, to a PNG file."""
-    fig, ax = _figure(world)
+    fig, ax = navigation_figure(world)
     draw_world(ax, world)
     _draw_run(ax, result, world)
     s = result.summary
@@ -107,43 +108,3 @@ def plot_navigation(result: NavigationResult, world: World, file: str | Path,
                  f"{s['path_length_m']:.1f} m, min clearance {100 * s['min_clearance_m']:.0f} cm",
                  fontsize=9)
     fig.savefig(file, dpi=120)
-
-
-def animate_navigation(result: NavigationResult, world: World, file: str | Path, *,
-                       frames: int = 120, fps: int = 15) -> None:
-    """An animated GIF: the footprint with its heading over the world and the true path.
-
-    The static picture is drawn once; each frame restores it and draws the moving artists
-    (blitting), then pillow writes the GIF (first frame's palette for all).
-    """
-    from PIL import Image
-
-    col = result.trace.steps.column
-    x, y, psi, t = col("x_m"), col("y_m"), col("psi_rad"), col("time_s")
-    radius = result.config.footprint_radius_m
-    fig, ax = _figure(world)
-    draw_world(ax, world)
-    ax.plot(x, y, color="tab:blue", lw=0.8, alpha=0.5)
-    body = Circle((x[0], y[0]), radius, fill=False, lw=1.5, color="k", animated=True)
-    ax.add_patch(body)
-    (flag,) = ax.plot([], [], "-", color="tab:red", lw=2, animated=True)
-    label = ax.text(0.01, 0.99, "", transform=ax.transAxes, va="top", fontsize=8,
-                    animated=True)
-    canvas: Any = fig.canvas
-    canvas.draw()
-    background = canvas.copy_from_bbox(fig.bbox)
-    images: list[Any] = []
-    for i in np.unique(np.linspace(0, len(x) - 1, max(2, frames)).astype(int)):
-        canvas.restore_region(background)
-        body.center = (x[i], y[i])
-        flag.set_data([x[i], x[i] + radius * math.cos(psi[i])],
-                      [y[i], y[i] + radius * math.sin(psi[i])])
-        label.set_text(f"t = {t[i]:.1f} s")
-        for artist in (body, flag, label):
-            ax.draw_artist(artist)
-        rgb = Image.frombuffer("RGBA", canvas.get_width_height(), bytes(canvas.buffer_rgba()),
-                               "raw", "RGBA", 0, 1).convert("RGB")
-        images.append(rgb.quantize(colors=64) if not images else
-                      rgb.quantize(palette=images[0], dither=Image.Dither.NONE))
-    images[0].save(file, format="GIF", save_all=True, append_images=images[1:],
-                   duration=round(1000 / fps), loop=0)

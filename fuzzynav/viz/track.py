@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 from matplotlib.axes import Axes
@@ -80,55 +79,45 @@ def plot_errors(trace: TraceRecorder, via_points: FloatArray, file: str | Path,
     fig.savefig(file, dpi=150)
 
 
-def _grab(canvas: Any, palette: Any) -> Any:
-    """The canvas as a palette image; the first frame's palette serves the whole film
-    (mapping to a palette is cheap, building one per frame is not)."""
-    from PIL import Image
-
-    rgba = Image.frombuffer("RGBA", canvas.get_width_height(), bytes(canvas.buffer_rgba()),
-                            "raw", "RGBA", 0, 1)
-    rgb = rgba.convert("RGB")
-    if palette is None:
-        return rgb.quantize(colors=64)
-    return rgb.quantize(palette=palette, dither=Image.Dither.NONE)
-
-
 def animate_tracking(trace: TraceRecorder, via_points: FloatArray, file: str | Path,
-                     *, frames: int = 150, fps: int = 20) -> None:
-    """An animated GIF of the run: the platform with its heading flag, over the paths.
+                     *, fps: int = 15, every_s: float | None = None) -> None:
+    """An animated GIF of the run: via points, start, last via point, the path so far (never
+    the future), the platform with its heading flag, time and speed, a legend (frames as
+    `fuzzynav.viz.animation` takes them)."""
+    from fuzzynav.viz.animation import frame_rows, write_film
 
-    The static picture is rendered once; each frame restores it and draws only the moving
-    artists (blitting), then pillow writes the GIF: a full redraw per frame, as
-    matplotlib's animation writers do, costs ~0.1 s a frame.
-    """
     x, y, psi = trace.column("x_m"), trace.column("y_m"), trace.column("psi_rad")
     time_s = trace.column("time_s")
-    rows = np.unique(np.linspace(0, len(x) - 1, max(2, frames)).astype(int))
+    rows = frame_rows(time_s, every_s)
+    speed = np.r_[0.0, np.hypot(np.diff(x), np.diff(y)) / np.diff(time_s)] if len(x) > 1 \
+        else np.zeros(len(x))
     fig = _figure(5.0, 4.5, constrained=False)
+    fig.set_dpi(100)
     ax = fig.add_subplot()
-    _draw_paths(ax, trace, via_points)
+    ax.plot(via_points[:, 0], via_points[:, 1], ".-", color="0.6", lw=0.8, ms=2.5,
+            label="via points")
+    ax.plot(*via_points[0, :2], "o", color="C2", label="start")
+    ax.plot(*via_points[-1, :2], "x", color="C3", ms=8, label="last via point")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.grid(True, lw=0.3)
     fig.subplots_adjust(left=0.16, right=0.97, bottom=0.11, top=0.97)
     xy = np.vstack([via_points[:, :2], np.column_stack([x, y])])
     lo, hi = xy.min(axis=0), xy.max(axis=0)
     flag_m = _FLAG_SHARE * max(float(np.max(hi - lo)), 0.1)
     ax.set_xlim(lo[0] - 2 * flag_m, hi[0] + 2 * flag_m)
     ax.set_ylim(lo[1] - 2 * flag_m, hi[1] + 2 * flag_m)
-    (body,) = ax.plot([], [], "o", color="k", ms=6, animated=True)
+    (path,) = ax.plot([], [], color="C0", lw=1.2, animated=True, label="true path so far")
+    (body,) = ax.plot([], [], "o", color="k", ms=6, animated=True, label="platform, heading")
     (flag,) = ax.plot([], [], "-", color="C3", lw=2, animated=True)
     label = ax.text(0.02, 0.97, "", transform=ax.transAxes, va="top", fontsize="small",
                     animated=True)
-    canvas: Any = fig.canvas  # FigureCanvasAgg (see _figure); its blitting API is untyped
-    canvas.draw()
-    background = canvas.copy_from_bbox(fig.bbox)
-    images: list[Any] = []
-    for i in rows:
-        canvas.restore_region(background)
+    ax.legend(loc="lower right", fontsize="x-small")
+
+    def update(i: int) -> None:
+        path.set_data(x[:i + 1], y[:i + 1])
         body.set_data([x[i]], [y[i]])
         flag.set_data([x[i], x[i] + flag_m * math.cos(psi[i])],
                       [y[i], y[i] + flag_m * math.sin(psi[i])])
-        label.set_text(f"t = {time_s[i]:.1f} s")
-        for artist in (body, flag, label):
-            ax.draw_artist(artist)
-        images.append(_grab(canvas, images[0] if images else None))
-    images[0].save(file, format="GIF", save_all=True, append_images=images[1:],
-                   duration=round(1000 / fps), loop=0)
+        label.set_text(f"t = {time_s[i]:.1f} s   speed {speed[i]:.3f} m/s")
+
+    write_film(fig, [path, body, flag, label], rows, update, file, fps=fps)
