@@ -67,6 +67,7 @@ _LAZY: dict[str, str] = {
     **dict.fromkeys(("explain", "Explanation"), "fuzzynav.sim.explain"),
     **dict.fromkeys(("load_run", "RunRecord"), "fuzzynav.sim.rundir"),
     "plot_run": "fuzzynav.viz.runplot",
+    "file_schema": "fuzzynav.batch.schemas",
     "plot_explanation": "fuzzynav.viz.explain",
     "shipped_rulebase": "fuzzynav.sim.shipped",
     **dict.fromkeys(("load_sweep", "run_sweep", "expand", "Sweep", "RunSpec", "SweepReport"),
@@ -145,6 +146,7 @@ __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api
     "error_series",
     "expand",
     "explain",
+    "file_schema",
     "framed_path",
     "inverse_kinematic_matrix",
     "kinematic_matrix",
@@ -199,6 +201,7 @@ def __dir__() -> list[str]:
 
 if TYPE_CHECKING:  # what type checkers and editors see; mirrors _LAZY
     from fuzzynav.batch import RunSpec, Sweep, SweepReport, expand, load_sweep, run_sweep
+    from fuzzynav.batch.schemas import file_schema
     from fuzzynav.control.follower import Follower, FollowerParams
     from fuzzynav.control.joystick import JoystickScript, drive_platform, read_joystick_csv
     from fuzzynav.control.navigator import NAVIGATOR_OUTPUTS, Navigator

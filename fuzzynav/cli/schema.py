@@ -1,22 +1,26 @@
-"""``fuzzynav schema rulebase``: print the JSON Schema of a file format, for editors.
+"""``fuzzynav schema KIND``: print the JSON Schema of a file format, for editors.
 
-Save it, or point the YAML language server at the copy shipped in the package, with the
-modeline ``# yaml-language-server: $schema=<path or URL>`` on the first line of the file.
+KIND is one of `fuzzynav.batch.schemas.SCHEMAS` (rulebase, world, viapoints, sweep, ...).
+Save it, or point the YAML language server at the copy shipped in the package (rule bases:
+fuzzynav/data/rulebase.schema.json), with the modeline
+``# yaml-language-server: $schema=<path or URL>`` on the first line of the file.
 """
 
 from __future__ import annotations
 
+import json
+
 import click
+
+from fuzzynav.batch.schemas import SCHEMAS
 
 __all__ = ["schema"]
 
-_KINDS = ("rulebase",)
-
 
 @click.command()
-@click.argument("kind", type=click.Choice(_KINDS), metavar="KIND")
+@click.argument("kind", type=click.Choice(list(SCHEMAS)), metavar="KIND")
 def schema(kind: str) -> None:
-    """Print the JSON Schema of KIND files (rulebase) on stdout."""
-    from fuzzynav.rulebase.schema import rulebase_schema_json
+    """Print the JSON Schema of KIND files (rulebase, world, viapoints, sweep) on stdout."""
+    from fuzzynav.batch.schemas import file_schema
 
-    click.echo(rulebase_schema_json(), nl=False)
+    click.echo(json.dumps(file_schema(kind), indent=2))

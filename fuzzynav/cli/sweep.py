@@ -103,4 +103,26 @@ def _report(report: SweepReport) -> None:
     if report.failed:
         lines.append(f"  {report.failed} run(s) raised: see the 'error' column; "
                      "--retry-failed runs them again")
-    click.echo("\n".join(lines))
+    click.echo("\n".join(lines + _outcomes(report)))
+
+
+def _outcomes(report: SweepReport) -> list[str]:
+    """The outcome table (per world and rule base) of every run in the store."""
+    from fuzzynav.batch.tables import outcome_table
+
+    if not report.results_path.is_file():
+        return []
+    from pathlib import PurePath
+
+    rows = outcome_table(report.results_path)
+    stopped = any(r["interrupted"] for r in rows)
+    head = ["world", "rulebase", "runs", "goal", "collision", "time-out", "error",
+            *(["interrupted"] if stopped else []), "mean goal time [s]"]
+    cells = [[PurePath(r["world"]).name, PurePath(r["rulebase"]).name, str(r["runs"]),
+              str(r["goal_reached"]), str(r["collision"]), str(r["time_limit"]),
+              str(r["error"]), *([str(r["interrupted"])] if stopped else []),
+              "-" if r["mean_goal_time_s"] is None else f"{r['mean_goal_time_s']:.1f}"]
+             for r in rows]
+    widths = [max(len(c) for c in col) for col in zip(head, *cells, strict=True)]
+    return ["", *("  ".join(c.ljust(w) for c, w in zip(line, widths, strict=True)).rstrip()
+                  for line in [head, *cells])]

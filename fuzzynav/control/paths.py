@@ -36,6 +36,7 @@ from fuzzynav.yamlsource import Document, describe, load_document, schema_proble
 
 __all__ = [
     "ASSEMBLY_NAMES",
+    "VIA_POINTS_SCHEMA",
     "ViaPointPath",
     "framed_path",
     "load_via_points",
@@ -47,7 +48,7 @@ ASSEMBLY_NAMES = ("lateral", "longitudinal")
 
 _CSV_COLUMNS = ("x", "y", "psi_deg")
 _POSITIVE = {"type": "number", "exclusiveMinimum": 0}
-_SCHEMA: dict[str, Any] = {
+VIA_POINTS_SCHEMA: dict[str, Any] = {
     "type": "object",
     "additionalProperties": False,
     "required": ["via_points"],
@@ -149,7 +150,7 @@ def _from_document(doc: Document) -> ViaPointPath:
             doc.problem((), f"expected a mapping with 'via_points', but got "
                             f"{describe(doc.data)}")]
         raise PathFileError([*doc.build_problems, *shape])
-    problems = schema_problems(doc, _SCHEMA)
+    problems = schema_problems(doc, VIA_POINTS_SCHEMA)
     if problems:
         raise PathFileError(problems)
     data: dict[str, Any] = doc.data

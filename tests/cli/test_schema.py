@@ -26,7 +26,7 @@ def test_cli_prints_the_schema() -> None:
 def test_cli_unknown_kind_is_a_usage_error() -> None:
     result = CliRunner().invoke(main, ["schema", "rulebas"])
     assert result.exit_code == 2
-    assert "'rulebas' is not 'rulebase'" in result.stderr
+    assert "'rulebas' is not one of 'rulebase', 'world', 'viapoints', 'sweep'" in result.stderr
 
 
 def test_shipped_schema_file_is_in_sync() -> None:
@@ -71,3 +71,17 @@ def test_schema_rejects_what_editors_should_flag() -> None:
     bad_sonar["inputs"]["x"]["source"] = {"sonar": [24]}
     for bad in (bad_mf, no_default, bad_name, bad_sonar):
         assert not validator.is_valid(bad)
+
+
+@pytest.mark.parametrize(("kind", "example"), [
+    ("world", ROOT / "worlds" / "office.yaml"),
+    ("viapoints", ROOT / "worlds" / "trajectories" / "square.yaml"),
+    ("sweep", ROOT / "tests" / "data" / "sweeps" / "small.yaml"),
+    ("rulebase", ROOT / "rulebases" / "navigator.yaml"),
+])
+def test_every_kind_prints_a_schema_its_shipped_files_satisfy(kind: str, example: Path) -> None:
+    result = CliRunner().invoke(main, ["schema", kind])
+    assert result.exit_code == 0, result.output
+    schema = json.loads(result.stdout)
+    jsonschema.Draft7Validator.check_schema(schema)
+    jsonschema.validate(load_document(example).data, schema)

@@ -37,6 +37,17 @@ def test_sweep_writes_one_row_per_run_and_resumes(tmp_path: Path) -> None:
     assert again.exit_code == 0
     assert "16 runs: 0 run now (0 failed), 16 done before" in again.stdout
     assert not list((out / "traces").iterdir())
+    # the outcome table at the end: one line per world and rule base, counts from the table
+    table = again.stdout.splitlines()[-3:]
+    assert table[0].split()[:7] == ["world", "rulebase", "runs", "goal", "collision",
+                                    "time-out", "error"]
+    for line in table[1:]:
+        world, rulebase, runs, goal, collision, timeout, error = line.split()[:7]
+        part = df[df["world"].str.endswith(world) & df["rulebase"].str.endswith(rulebase)]
+        assert int(runs) == len(part) == 8
+        assert int(goal) == (part["outcome"] == "goal_reached").sum()
+        assert int(timeout) == (part["outcome"] == "time_limit").sum()
+        assert int(collision) + int(error) == (part["outcome"] == "collision").sum()
 
 
 def test_traces_flag(tmp_path: Path) -> None:
