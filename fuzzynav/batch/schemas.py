@@ -1,8 +1,9 @@
 """The JSON Schemas of the file formats, by kind: one registry for ``fuzzynav schema KIND``.
 
 Each kind maps to (module, attribute) of its schema (a dict, or a function returning one),
-imported when asked for, so adding a format (a suite, a calibration file) is one line here. A schema is a JSON-ready dict
-(JSON Schema draft 7); editors can use it through the YAML language server.
+imported when asked for, so adding a format (a suite, a calibration file) is one line
+here. A schema is a JSON-ready dict (JSON Schema draft 7), for editors through the YAML
+language server.
 """
 
 from __future__ import annotations
