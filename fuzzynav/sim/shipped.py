@@ -1,7 +1,8 @@
-"""Where the shipped rule bases are: the repository's rulebases/, or the packaged copy.
+"""Where the shipped files are: the repository's rulebases/ and worlds/, or packaged copies.
 
-One source of truth, no copy to keep in step: ``fuzzynav/data/rulebases`` is a symbolic
-link to the repository's ``rulebases/``. From a source tree (a clone, an editable install)
+One source of truth, no copy to keep in step: ``fuzzynav/data/rulebases`` and
+``fuzzynav/data/worlds`` are symbolic links to the repository's ``rulebases/`` and
+``worlds/`` (with worlds/trajectories/, the via-point files). From a source tree (a clone, an editable install)
 the repository folder is used directly; building a wheel or sdist follows the link, so an
 installed fuzzynav carries real copies as package data (``data/**/*`` in pyproject.toml),
 found here when no repository is around. A test builds the package data and checks it.
@@ -14,7 +15,7 @@ from pathlib import Path
 from fuzzynav.errors import ParameterError
 
 __all__ = ["DEFAULT_NAVIGATOR", "packaged_rulebase_dir", "repo_rulebase_dir",
-           "shipped_rulebase"]
+           "shipped_rulebase", "shipped_world"]
 
 #: The rule base `fuzzynav run` uses when none is given.
 DEFAULT_NAVIGATOR = "navigator.yaml"
@@ -44,3 +45,18 @@ def shipped_rulebase(name: str = DEFAULT_NAVIGATOR) -> Path:
             return path
     raise ParameterError(f"shipped rule base '{name}' not found in "
                          f"{' or '.join(map(str, folders))}; give one with --rulebase")
+
+
+def shipped_world(name: str) -> Path:
+    """The path of a shipped world (``"office"`` or ``"office.yaml"``) or trajectory
+    (``"trajectories/square.yaml"``): from the repository's worlds/, else the packaged copy."""
+    root = _PACKAGE.parent
+    folders = [root / "worlds"] if (root / "pyproject.toml").is_file() else []
+    folders.append(_PACKAGE / "data" / "worlds")
+    names = [name] if Path(name).suffix else [f"{name}.yaml", f"{name}.geojson"]
+    for folder in folders:
+        for candidate in names:
+            if (folder / candidate).is_file():
+                return folder / candidate
+    raise ParameterError(f"shipped world '{name}' not found in "
+                         f"{' or '.join(map(str, folders))}")

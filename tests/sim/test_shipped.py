@@ -53,3 +53,15 @@ def test_an_unknown_shipped_rule_base_is_a_clear_error() -> None:
     with pytest.raises(ParameterError, match=r"shipped rule base 'nope\.yaml' not found in "
                        r".*rulebases.*; give one with --rulebase"):
         shipped_rulebase("nope.yaml")
+
+
+def test_shipped_worlds_and_trajectories_are_found_by_name() -> None:
+    from fuzzynav.sim.shipped import shipped_world
+
+    assert shipped_world("office") == ROOT / "worlds" / "office.yaml"
+    assert shipped_world("doorway.geojson") == ROOT / "worlds" / "doorway.geojson"
+    assert shipped_world("trajectories/square.yaml") == ROOT / "worlds" / "trajectories" / \
+        "square.yaml"
+    assert (ROOT / "fuzzynav" / "data" / "worlds").resolve() == (ROOT / "worlds").resolve()
+    with pytest.raises(ParameterError, match=r"shipped world 'nope' not found in"):
+        shipped_world("nope")
