@@ -2,10 +2,11 @@
 
 One source of truth, no copy to keep in step: ``fuzzynav/data/rulebases`` and
 ``fuzzynav/data/worlds`` are symbolic links to the repository's ``rulebases/`` and
-``worlds/`` (with worlds/trajectories/, the via-point files). From a source tree (a clone, an editable install)
-the repository folder is used directly; building a wheel or sdist follows the link, so an
-installed fuzzynav carries real copies as package data (``data/**/*`` in pyproject.toml),
-found here when no repository is around. A test builds the package data and checks it.
+``worlds/`` (with worlds/trajectories/, the via-point files). From a source tree (a
+clone, an editable install) the repository folder is used directly; building a wheel or
+sdist follows the link, so an installed fuzzynav carries real copies as package data
+(``data/**/*`` in pyproject.toml), found here when no repository is around. A test
+builds the package data and checks it.
 """
 
 from __future__ import annotations
