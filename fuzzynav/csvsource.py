@@ -25,7 +25,7 @@ import numpy as np
 from fuzzynav._types import FloatArray
 from fuzzynav.errors import InputFileError, PathFileError, Problem, did_you_mean
 
-__all__ = ["NumericTable", "read_numeric_csv"]
+__all__ = ["NumericTable", "read_header", "read_numeric_csv"]
 
 # A number as data files write it: ASCII digits, optional sign, point and exponent; inf, nan.
 _NUMBER = re.compile(r"[+-]?(?:(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?|inf(?:inity)?|nan)\Z",
@@ -112,6 +112,20 @@ def read_numeric_csv(
     if problems:
         raise error_cls(problems)
     return table
+
+
+def read_header(path: str | Path) -> tuple[str, ...]:
+    """The column names of a CSV file's header; () when it cannot be read (reading the file
+    with `read_numeric_csv` then says why)."""
+    try:
+        text = _read_text(str(path), PathFileError)
+    except PathFileError:
+        return ()
+    for line in _LINE_BREAK.split(text):
+        if line.strip() and not line.lstrip().startswith("#"):
+            cells, problems = _split(str(path), 1, line)
+            return () if problems else tuple(c for _, c in cells)
+    return ()
 
 
 def _read_text(name: str, error_cls: type[InputFileError]) -> str:

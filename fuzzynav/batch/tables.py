@@ -25,8 +25,10 @@ def outcome_table(results: str | Path) -> list[dict[str, Any]]:
     rows = []
     for (world, rulebase), part in frame.groupby(["world", "rulebase"], sort=True):
         kinds = outcome[part.index]
-        goal = part.loc[kinds == "goal_reached", "time_s"] if "time_s" in part else []
+        goal = part.loc[kinds == "goal_reached", "time_s"] if "time_s" in part else \
+            pd.Series([], dtype=float)
         rows.append({"world": world, "rulebase": rulebase, "runs": len(part),
                      **{k: int((kinds == k).sum()) for k in OUTCOME_COLUMNS},
-                     "mean_goal_time_s": float(goal.mean()) if len(goal) else None})
+                     "mean_goal_time_s": float(goal.astype(float).mean()) if len(goal)
+                     else None})
     return rows

@@ -1,9 +1,12 @@
 """``fuzzynav infer``: run a rule base on one row (``--set``, JSON out) or a CSV file.
 
 CSV in: a header row, one column per rule-base input (named after it; other columns are
-ignored). CSV out: the inputs, one column per output, then ``no_rule_fired`` (outputs that
-took their default), ``clipped`` (inputs clipped to their range), both space-separated
-names, and ``strongest_rule`` (its index, -1 when none fired); rows in input order.
+ignored). An input with a sonar source may come instead as its transducers' readings,
+``sonar_NN_m`` columns [m], reduced as the navigator does (min or mean); the output CSV
+then holds the derived input. CSV out: the inputs, one column per output, then
+``no_rule_fired`` (outputs that took their default), ``clipped`` (inputs clipped to
+their range), both space-separated names, and ``strongest_rule`` (its index, -1 when none
+fired); rows in input order.
 Numbers are written in Python's shortest round-trip form: ``float(text) == value``.
 ``--output -`` writes the CSV to stdout.
 """
@@ -24,6 +27,7 @@ import click
 if TYPE_CHECKING:
     from fuzzynav._types import FloatArray
     from fuzzynav.fuzzy.engine import Engine
+    from fuzzynav.fuzzy.model import RuleBase
     from fuzzynav.fuzzy.result import BatchResult
 
 __all__ = ["infer"]
@@ -52,7 +56,7 @@ def infer(rulebase: str, mode: str | None, assignments: tuple[str, ...],
         summary = {"rulebase": engine.rulebase.name, **result.to_dict()}
         click.echo(json.dumps(summary, indent=2, allow_nan=False))
         return
-    columns = read_input_csv(files[0], engine.input_names)
+    columns = read_input_csv(files[0], engine.input_names, engine.rulebase)
     batch = engine.infer_batch(columns)
     try:
         write_output_csv(files[1], engine, columns, batch)
@@ -101,11 +105,31 @@ def _parse_assignments(assignments: Sequence[str]) -> dict[str, float]:
 # ---------------------------------------------------------------- CSV
 
 
-def read_input_csv(path: str, names: Sequence[str]) -> dict[str, FloatArray]:
-    """The columns ``names`` of a CSV file as float arrays; `PathFileError` on problems."""
-    from fuzzynav.csvsource import read_numeric_csv
+def read_input_csv(path: str, names: Sequence[str],
+                   rulebase: RuleBase | None = None) -> dict[str, FloatArray]:
+    """The columns ``names`` of a CSV file as float arrays (a sonar-sourced input of
+    ``rulebase`` from its ``sonar_NN_m`` columns when its own is absent); `PathFileError`
+    on problems."""
+    from fuzzynav.control.navigator import sonar_column, sonar_inputs
+    from fuzzynav.csvsource import read_header, read_numeric_csv
+    from fuzzynav.fuzzy.model import SourceKind
 
-    return read_numeric_csv(path, names, allow_extra=True).columns
+    header = set(read_header(path))
+    wanted: list[str] = []
+    from_sonar: set[int] = set()
+    for name in names:
+        source = rulebase.inputs[name].source if rulebase is not None else None
+        columns = [sonar_column(i) for i in source.sonar_indices] if source is not None \
+            and source.kind is SourceKind.SONAR else []
+        if name not in header and columns and all(c in header for c in columns):
+            from_sonar.update(source.sonar_indices if source is not None else ())
+            wanted += [c for c in columns if c not in wanted]
+        else:
+            wanted.append(name)
+    table = read_numeric_csv(path, wanted, allow_extra=True).columns
+    derived = sonar_inputs(rulebase, {i: table[sonar_column(i)] for i in from_sonar}) \
+        if rulebase is not None and from_sonar else {}
+    return {n: table[n] if n in table else derived[n] for n in names}
 
 
 def write_output_csv(path: str, engine: Engine, columns: dict[str, FloatArray],

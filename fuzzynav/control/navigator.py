@@ -40,11 +40,14 @@ import operator
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
+import numpy as np
+import numpy.typing as npt
+
 from fuzzynav.errors import ParameterError, did_you_mean
 from fuzzynav.fuzzy.engine import Engine, InferenceResult
-from fuzzynav.fuzzy.model import Reduce, SourceKind
+from fuzzynav.fuzzy.model import Reduce, RuleBase, SourceKind
 
-__all__ = ["NAVIGATOR_OUTPUTS", "InputPlan", "Navigator"]
+__all__ = ["NAVIGATOR_OUTPUTS", "InputPlan", "Navigator", "sonar_column", "sonar_inputs"]
 
 #: The outputs a navigation rule base must declare, and their units at the file edge.
 NAVIGATOR_OUTPUTS = {"speed": "m/s", "heading": "deg", "turn_rate": "deg/s"}
@@ -297,3 +300,24 @@ def _one(index: int) -> Callable[[list[float]], Sequence[float]]:
     def pick(readings: list[float]) -> Sequence[float]:
         return (readings[index],)
     return pick
+
+
+def sonar_column(index: int) -> str:
+    """The name of transducer ``index``'s reading column in logs and CSV files."""
+    return f"sonar_{index:02d}_m"
+
+
+def sonar_inputs(rulebase: RuleBase, readings: Mapping[int, npt.ArrayLike]
+                 ) -> dict[str, npt.NDArray[np.float64]]:
+    """The sonar-sourced inputs of ``rulebase`` from reading columns [m] by transducer
+    (min or mean of the indices, as the navigator reduces them); inputs whose transducers
+    are not all given are left out."""
+    out: dict[str, npt.NDArray[np.float64]] = {}
+    for name, var in rulebase.inputs.items():
+        src = var.source
+        if src.kind is not SourceKind.SONAR or not src.sonar_indices or \
+                any(i not in readings for i in src.sonar_indices):
+            continue
+        block = np.vstack([np.asarray(readings[i], dtype=np.float64) for i in src.sonar_indices])
+        out[name] = block.mean(axis=0) if src.reduce is Reduce.MEAN else block.min(axis=0)
+    return out

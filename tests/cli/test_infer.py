@@ -179,3 +179,34 @@ def test_csv_unwritable_output(tmp_path: Path) -> None:
     result = _run(TIPPING, "--input", src, "--output", tmp_path / "no" / "out.csv")
     assert result.exit_code == 1
     assert "Could not open file" in result.stderr
+
+
+def test_sonar_sourced_inputs_may_come_as_sonar_columns(tmp_path: Path) -> None:
+    # avoid.yaml: front = min of 22, 23, 0, 1, 2; the other inputs given as themselves
+    rb = load_rulebase(AVOID)
+    rng = np.random.default_rng(5)
+    readings = rng.uniform(0.2, 5.0, (6, 24))
+    others = [n for n in rb.inputs if n != "front"]
+    values = {n: rng.uniform(rb.inputs[n].lo, rb.inputs[n].hi, 6) for n in others}
+    header = [f"sonar_{i:02d}_m" for i in range(24)] + others
+    lines = [",".join(header)] + [
+        ",".join([*(repr(float(v)) for v in readings[r]),
+                  *(repr(float(values[n][r])) for n in others)]) for r in range(6)]
+    src = tmp_path / "in.csv"
+    src.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    out = tmp_path / "out.csv"
+    result = _run(AVOID, "--input", src, "--output", out)
+    assert result.exit_code == 0, result.output
+    with out.open(encoding="utf-8") as handle:
+        rows = list(csv.DictReader(handle))
+    front = readings[:, [22, 23, 0, 1, 2]].min(axis=1)
+    assert [float(r["front"]) for r in rows] == front.tolist()
+    engine = rb.engine()
+    expected = engine.infer_batch({"front": front, **values})
+    assert [float(r["speed"]) for r in rows] == expected["speed"].tolist()
+    # a sonar column missing: the input itself is asked for, by name
+    (tmp_path / "bad.csv").write_text("\n".join(
+        [",".join(header[1:]), *(line.split(",", 1)[1] for line in lines[1:])]) + "\n",
+        encoding="utf-8")
+    bad = _run(AVOID, "--input", tmp_path / "bad.csv", "--output", out)
+    assert bad.exit_code == 1 and "missing column 'front'" in bad.output + bad.stderr
