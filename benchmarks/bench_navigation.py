@@ -6,6 +6,8 @@ Rows (medians of repeats on one core, measured in this run):
 - ``run_navigation`` with the default navigator (board mode) on shipped worlds: the whole
   100 Hz loop, sonar groups on their schedule, inference at the sonar rate, trace recorded,
   collision and goal judged (requirement: >= 20,000 steps/s);
+- recording the fuzzy variables (issue 12: inputs, outputs, strongest rules, flags per
+  inference) on vs off, the same runs interleaved (requirement: costs <= 15 % of steps/s);
 - the parts of one step, each timed alone: platform cycle, one group scan, one inference,
   so the floor (platform + scan / 6.24 + inference / 6.24) can be compared;
 - anchor, measured: the naive loop, the textbook way: every 100 Hz step a full 24-beam
@@ -59,12 +61,13 @@ def _median(fn: Callable[[], float], repeats: int) -> float:
     return statistics.median(fn() for _ in range(repeats))
 
 
-def _run_rate(world: World, engine: Engine, config: RunConfig, seed: int) -> tuple[float, str]:
+def _run_rate(world: World, engine: Engine, config: RunConfig, seed: int,
+              record_fuzzy: bool = True) -> tuple[float, str]:
     # The world, the compiled engine and the config (its sonar ring tabulates its beams) are
     # inputs, built once outside the timing; setting up a run, the run, its summary and the
     # strongest rules of its trace are timed.
     t0 = time.perf_counter()
-    res = run_navigation(world, engine, config, seed=seed)
+    res = run_navigation(world, engine, config, seed=seed, record_fuzzy=record_fuzzy)
     return res.summary["steps"] / (time.perf_counter() - t0), res.outcome.value
 
 
@@ -193,6 +196,21 @@ def _print_anchors(ours: float, naive: float, irsim_steps: int, repeats: int) ->
     print(f"  {'requirement':44s} {20_000:10,d}   {ours / 20_000:8.2f}x")
 
 
+def _print_recording_cost(world: World, engine: Engine, config: RunConfig,
+                          repeats: int) -> None:
+    """Steps/s with the fuzzy variables recorded and without, runs interleaved (office)."""
+    on, off = [], []
+    for seed in range(repeats):
+        on.append(_run_rate(world, engine, config, seed)[0])
+        off.append(_run_rate(world, engine, config, seed, record_fuzzy=False)[0])
+    rate_on, rate_off = statistics.median(on), statistics.median(off)
+    print(f"\n{'fuzzy variables in the trace (office)':44s} {'steps/s':>10s}")
+    print(f"  {'recorded (the default)':44s} {rate_on:10,.0f}")
+    print(f"  {'not recorded':44s} {rate_off:10,.0f}")
+    print(f"  {'cost of recording (requirement <= 15 %)':44s} "
+          f"{100 * (1 - rate_on / rate_off):9.1f} %")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="fewer repeats, 5-minute memory run")
@@ -213,6 +231,7 @@ def main() -> None:
         outcomes = ",".join(sorted({o for _, o in runs}))
         print(f"  run_navigation, {name:27s} {rates[name]:10,.0f}  {outcomes}")
     world = load_world(ROOT / "worlds" / "office.yaml")
+    _print_recording_cost(world, engine, config, repeats)
     parts = _parts(world, engine, repeats)
     period_steps = 2 * 10.7 / 343.0 / 0.01
     floor = parts["platform"] + (parts["scan_group"] + parts["infer"]) / period_steps
