@@ -25,7 +25,7 @@ import numpy as np
 
 from fuzzynav._types import FloatArray
 from fuzzynav.errors import ParameterError
-from fuzzynav.sim.rundir import RunRecord, load_run, run_rulebase
+from fuzzynav.sim.rundir import RunRecord, load_run, require_navigation, run_rulebase
 
 if TYPE_CHECKING:
     from fuzzynav.fuzzy.model import Mode, RuleBase
@@ -93,10 +93,10 @@ class Explanation:
 def explain(run: str | Path, time_s: float, *, rulebase: str | Path | RuleBase | None = None,
             mode: Mode | str | None = None) -> Explanation:
     """The inference of ``run`` nearest ``time_s`` (module docstring)."""
-    record = load_run(run)
+    record = require_navigation(load_run(run))
+    row = _nearest_inference(record, time_s)
     rb = run_rulebase(record, rulebase)
     engine = rb.engine(mode if mode is not None else record.summary.get("mode"))
-    row = _nearest_inference(record, time_s)
     names = [f"in_{n}" for n in engine.input_names]
     outs = [f"out_{n}" for n in engine.output_names]
     missing = [n for n in (*names, *outs) if not record.has(n)]
@@ -125,9 +125,6 @@ def explain(run: str | Path, time_s: float, *, rulebase: str | Path | RuleBase |
 
 
 def _nearest_inference(record: RunRecord, time_s: float) -> int:
-    if not record.has("inference"):
-        raise ParameterError(f"{record.trace_file}: no 'inference' column: a trace written "
-                             f"before summary_version 3, or not a navigation run")
     cols = record.columns(["time_s", "inference"])
     t, rows = cols["time_s"], np.flatnonzero(cols["inference"])
     if not len(rows):

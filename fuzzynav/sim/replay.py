@@ -34,7 +34,14 @@ from fuzzynav.errors import ParameterError
 from fuzzynav.fuzzy.model import Mode, RuleBase, SourceKind
 from fuzzynav.sensors.sonar import SonarRing
 from fuzzynav.sim.inferlog import TOP_RULES
-from fuzzynav.sim.rundir import RunRecord, load_run, parquet_columns, parquet_names, run_rulebase
+from fuzzynav.sim.rundir import (
+    RunRecord,
+    load_run,
+    parquet_columns,
+    parquet_names,
+    require_navigation,
+    run_rulebase,
+)
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -96,13 +103,12 @@ def replay(log: str | Path, rulebase: str | Path | RuleBase | None = None, *,
 
 def _run_record(path: Path) -> RunRecord | None:
     """The run at ``path``, or None for a robot log (a CSV, or a Parquet file that is not
-    a trace: no ``inference`` and ``cmd_speed_mps`` columns)."""
+    a trace: no ``cmd_speed_mps`` column)."""
     if path.is_dir():
-        return load_run(path)
+        return require_navigation(load_run(path))
     if path.suffix.lower() == ".parquet":
-        names = parquet_names(path)
-        if "inference" in names and "cmd_speed_mps" in names:
-            return load_run(path)
+        if "cmd_speed_mps" in parquet_names(path):    # a trace fuzzynav wrote
+            return require_navigation(load_run(path))
         return None
     if not path.exists():
         raise ParameterError(f"{path}: no such file or directory")

@@ -23,7 +23,8 @@ from fuzzynav.errors import ParameterError
 if TYPE_CHECKING:
     from fuzzynav.fuzzy.model import RuleBase
 
-__all__ = ["RunRecord", "load_run", "parquet_columns", "parquet_names", "run_rulebase"]
+__all__ = ["RunRecord", "load_run", "parquet_columns", "parquet_names", "require_navigation",
+           "run_rulebase"]
 
 TRACE_FILE = "trace.parquet"
 SUMMARY_FILE = "summary.json"
@@ -99,6 +100,15 @@ def load_run(path: str | Path) -> RunRecord:
         raise ParameterError(f"{where}: no such file or directory")
     names = parquet_names(trace)
     return RunRecord(directory, trace, _summary(directory / SUMMARY_FILE), names)
+
+
+def require_navigation(record: RunRecord) -> RunRecord:
+    """``record`` if it is a navigation run with the fuzzy variables, else a ParameterError."""
+    if record.has("inference"):
+        return record
+    what = ("a tracking run (fuzzynav track --plot draws it)" if "path_name" in record.summary
+            else "not a navigation run, or one written before summary_version 3")
+    raise ParameterError(f"{record.trace_file}: no 'inference' column: {what}")
 
 
 def _summary(file: Path) -> dict[str, Any]:

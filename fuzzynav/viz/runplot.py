@@ -18,7 +18,7 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from fuzzynav.sim.rundir import RunRecord, load_run
+from fuzzynav.sim.rundir import RunRecord, load_run, require_navigation
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -44,7 +44,7 @@ def run_world(record: RunRecord) -> World | None:
 
 def plot_run(run: str | Path, out_dir: str | Path) -> list[Path]:
     """Write path.png, errors.png and timeline.png of ``run`` into ``out_dir``."""
-    record = load_run(run)
+    record = require_navigation(load_run(run))
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     world = run_world(record)

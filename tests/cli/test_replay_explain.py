@@ -94,3 +94,14 @@ def test_bad_input_names_what_is_missing_and_exits_1(run_dir: Path, tmp_path: Pa
     assert "est_psi_rad" in r.output and "Traceback" not in r.output
     r = _cli("replay", str(log), "--set", "goal=1", "--output", str(tmp_path / "o.csv"))
     assert r.exit_code == 2 and "expected goal=X,Y" in r.output
+
+
+def test_a_tracking_run_is_refused_with_a_pointer(tmp_path: Path) -> None:
+    out = tmp_path / "track"
+    r = _cli("track", "--text", "a", "--out", str(out))
+    assert r.exit_code == 0, r.output
+    for args in (["plot", str(out)], ["explain", str(out), "--time", "1"],
+                 ["replay", str(out / "trace.parquet"), "--output", str(tmp_path / "x.csv")]):
+        r = _cli(*args)
+        assert r.exit_code == 1 and "a tracking run (fuzzynav track --plot draws it)" in \
+            r.output, args
