@@ -6,8 +6,8 @@ estimate and shaft speeds: float64, via `TraceRecorder`). The readings change on
 group's echoes arrive and the rule base runs only then, so those are logged per event and
 forward-filled into the per-step table when it is asked for (`frame`, `write_parquet`,
 which writes row group by row group). An hour (360,000 steps) holds ~58 MB of per-step rows
-and ~6 MB of events, where a full per-step table would take ~140 MB; the benchmark
-measures the run at ~77 MB and writing its Parquet at ~115 MB (tracemalloc peaks).
+and ~6 MB of events, where a full per-step table would take well over 140 MB; the benchmark
+measures the run at ~83 MB and writing its Parquet at ~154 MB (tracemalloc peaks).
 
 Columns of the per-step table, after `TraceRecorder`'s (``time_s``, ``cmd_*``, the
 plant's): ``sonar_00_m`` .. ``sonar_23_m`` (float64, exactly what the navigator saw), the
