@@ -28,6 +28,7 @@ from fuzzynav._types import FloatArray, IntArray
 
 if TYPE_CHECKING:
     from matplotlib.artist import Artist
+    from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
     from fuzzynav.sim.navigation import NavigationResult
@@ -79,61 +80,79 @@ def animate_navigation(result: NavigationResult, world: World, file: str | Path,
     """A GIF of a navigation (or teleop) run (module docstring)."""
     from fuzzynav.viz.navigation import draw_world, navigation_figure
 
-    trace, cfg, s = result.trace, result.config, result.summary
-    col = trace.steps.column
-    x, y, psi, t = col("x_m"), col("y_m"), col("psi_rad"), col("time_s")
+    t = result.trace.steps.column("time_s")
     rows = frame_rows(t, every_s)
-    readings = trace.readings_at(rows)
-    speed = np.r_[0.0, np.hypot(np.diff(x), np.diff(y)) / np.diff(t)] if len(t) > 1 else t * 0
     fig, ax = navigation_figure(world)
     fig.set_dpi(_DPI)
     draw_world(ax, world)
-    ax.plot(s["start"]["x_m"], s["start"]["y_m"], "o", color="tab:blue", ms=6, label="start")
-    if s["goal"] is not None:
-        ax.add_patch(Circle((s["goal"]["x_m"], s["goal"]["y_m"]), cfg.goal_radius_m,
-                            color="tab:green", alpha=0.3, lw=0))
-        ax.plot(s["goal"]["x_m"], s["goal"]["y_m"], "*", color="tab:green", ms=14,
-                label="goal")
-    ring = cfg.sonar
-    cones = [Wedge((0.0, 0.0), 0.1, 0.0, 1.0, color="tab:orange", alpha=0.35, lw=0,
-                   animated=True) for _ in range(ring.n_transducers)]
-    for cone in cones:
-        ax.add_patch(cone)
-    (path,) = ax.plot([], [], color="tab:blue", lw=1.5, animated=True, label="path so far")
-    body = Circle((x[0], y[0]), cfg.footprint_radius_m, fill=False, lw=1.5, color="k",
-                  animated=True)
-    ax.add_patch(body)
-    (flag,) = ax.plot([], [], "-", color="tab:red", lw=2, animated=True)
-    label = ax.text(0.01, 0.99, "", transform=ax.transAxes, va="top", fontsize=8,
-                    animated=True, bbox={"facecolor": "white", "alpha": 0.8, "lw": 0})
+    _start_and_goal(ax, result)
+    film = _NavigationFrames(ax, result, rows)
     ax.legend(handles=[*ax.get_legend_handles_labels()[0],
                        Line2D([], [], color="k", lw=1.5, label="footprint, heading"),
                        Wedge((0, 0), 1, 0, 30, color="tab:orange", alpha=0.35,
                              label="sonar echo"),
                        Wedge((0, 0), 1, 0, 30, color="0.6", alpha=0.2, label="no echo")],
               loc="upper right", fontsize=7)
-    half = ring.beam_width_deg / 2.0
-    axes_deg = np.degrees(ring.angles_rad)
-    frame_of = {r: k for k, r in enumerate(rows.tolist())}
+    write_film(fig, film.artists, rows, film.update, file, fps=fps)
 
-    def update(row: int) -> None:
-        k = frame_of[row]
-        path.set_data(x[:row + 1], y[:row + 1])
-        body.center = (x[row], y[row])
-        flag.set_data([x[row], x[row] + cfg.footprint_radius_m * math.cos(psi[row])],
-                      [y[row], y[row] + cfg.footprint_radius_m * math.sin(psi[row])])
-        heading = math.degrees(psi[row])
-        for j, cone in enumerate(cones):
-            r = readings[k, j]
-            a = math.radians(heading + axes_deg[j])
-            cone.set_center((x[row] + ring.ring_radius_m * math.cos(a),
-                             y[row] + ring.ring_radius_m * math.sin(a)))
-            cone.set_radius(0.0 if not math.isfinite(r) else r)
-            cone.set_theta1(heading + axes_deg[j] - half)
-            cone.set_theta2(heading + axes_deg[j] + half)
+
+def _start_and_goal(ax: Axes, result: NavigationResult) -> None:
+    s = result.summary
+    ax.plot(s["start"]["x_m"], s["start"]["y_m"], "o", color="tab:blue", ms=6, label="start")
+    if s["goal"] is not None:
+        ax.add_patch(Circle((s["goal"]["x_m"], s["goal"]["y_m"]), result.config.goal_radius_m,
+                            color="tab:green", alpha=0.3, lw=0))
+        ax.plot(s["goal"]["x_m"], s["goal"]["y_m"], "*", color="tab:green", ms=14,
+                label="goal")
+
+
+class _NavigationFrames:
+    """The moving artists of a navigation film and how a frame sets them."""
+
+    def __init__(self, ax: Axes, result: NavigationResult, rows: IntArray) -> None:
+        col = result.trace.steps.column
+        self.x, self.y, self.psi, self.t = (col("x_m"), col("y_m"), col("psi_rad"),
+                                            col("time_s"))
+        x, y, t = self.x, self.y, self.t
+        self.speed = np.r_[0.0, np.hypot(np.diff(x), np.diff(y)) / np.diff(t)] \
+            if len(t) > 1 else np.zeros(len(t))
+        self.readings = result.trace.readings_at(rows)
+        self.frame_of = {r: k for k, r in enumerate(rows.tolist())}
+        self.ring, self.radius_m = result.config.sonar, result.config.footprint_radius_m
+        self.axes_deg = np.degrees(self.ring.angles_rad).tolist()
+        self.cones = [Wedge((0.0, 0.0), 0.1, 0.0, 1.0, lw=0, animated=True)
+                      for _ in range(self.ring.n_transducers)]
+        for cone in self.cones:
+            ax.add_patch(cone)
+        (self.path,) = ax.plot([], [], color="tab:blue", lw=1.5, animated=True,
+                               label="path so far")
+        self.body = Circle((x[0], y[0]), self.radius_m, fill=False, lw=1.5, color="k",
+                           animated=True)
+        ax.add_patch(self.body)
+        (self.flag,) = ax.plot([], [], "-", color="tab:red", lw=2, animated=True)
+        self.label = ax.text(0.01, 0.99, "", transform=ax.transAxes, va="top", fontsize=8,
+                             animated=True, bbox={"facecolor": "white", "alpha": 0.8, "lw": 0})
+        self.artists: list[Artist] = [*self.cones, self.path, self.body, self.flag, self.label]
+
+    def update(self, row: int) -> None:
+        x, y, psi = float(self.x[row]), float(self.y[row]), float(self.psi[row])
+        self.path.set_data(self.x[:row + 1], self.y[:row + 1])   # the past only
+        self.body.center = (x, y)
+        self.flag.set_data([x, x + self.radius_m * math.cos(psi)],
+                           [y, y + self.radius_m * math.sin(psi)])
+        self._cones(self.readings[self.frame_of[row]], x, y, math.degrees(psi))
+        self.label.set_text(f"t = {self.t[row]:.1f} s   speed {self.speed[row]:.2f} m/s")
+
+    def _cones(self, readings: FloatArray, x: float, y: float, heading_deg: float) -> None:
+        ring = self.ring
+        half = ring.beam_width_deg / 2.0
+        for cone, r, axis_deg in zip(self.cones, readings.tolist(), self.axes_deg, strict=True):
+            a = math.radians(heading_deg + axis_deg)
+            cone.set_center((x + ring.ring_radius_m * math.cos(a),
+                             y + ring.ring_radius_m * math.sin(a)))
+            cone.set_radius(r if math.isfinite(r) else 0.0)
+            cone.set_theta1(heading_deg + axis_deg - half)
+            cone.set_theta2(heading_deg + axis_deg + half)
             echo = r < ring.max_range_m
             cone.set_color("tab:orange" if echo else "0.6")
             cone.set_alpha(0.35 if echo else 0.1)
-        label.set_text(f"t = {t[row]:.1f} s   speed {speed[row]:.2f} m/s")
-
-    write_film(fig, [*cones, path, body, flag, label], rows, update, file, fps=fps)
