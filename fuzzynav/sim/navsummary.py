@@ -80,15 +80,23 @@ def navigation_summary(trace: NavigationTrace, world: World, outcome: Outcome, *
 def rule_blocks(rulebase: RuleBase) -> dict[str, tuple[int, ...]] | None:
     """Named rule blocks as {name: rule indices}, None for a rule base without blocks.
 
-    The hook for rule blocks (issue 13): a `RuleBase` exposing ``blocks`` as a mapping of
-    block name to rule indices, or a sequence of objects with ``name`` and ``rules``.
+    The hook for rule blocks (issue 13): ``rulebase.blocks``, a sequence of blocks with a
+    ``name`` and their ``rules`` (the rule base's rules in order, block after block, so a
+    block's rules are consecutive indices; or the indices themselves).
     """
     blocks = getattr(rulebase, "blocks", None)
     if not blocks:
         return None
-    if isinstance(blocks, dict):
-        return {str(k): tuple(int(r) for r in v) for k, v in blocks.items()}
-    return {str(b.name): tuple(int(r) for r in b.rules) for b in blocks}
+    out: dict[str, tuple[int, ...]] = {}
+    first = 0
+    for block in blocks:
+        rules = tuple(block.rules)
+        if all(isinstance(r, int) for r in rules):
+            out[str(block.name)] = tuple(int(r) for r in rules)
+        else:
+            out[str(block.name)] = tuple(range(first, first + len(rules)))
+        first += len(rules)
+    return out
 
 
 def _shares(trace: NavigationTrace, rulebase: RuleBase) -> dict[str, Any]:

@@ -168,3 +168,25 @@ def test_bad_logs_name_what_is_missing(tmp_path: Path) -> None:
     (tmp_path / "x.parquet").write_text("not parquet", encoding="utf-8")
     with pytest.raises(ParameterError, match="not a Parquet file"):
         replay(tmp_path / "x.parquet")
+
+
+def test_rule_blocks_are_read_as_consecutive_rules() -> None:
+    from dataclasses import dataclass
+
+    from fuzzynav.sim.navsummary import rule_blocks
+
+    @dataclass
+    class Block:
+        name: str
+        rules: tuple[object, ...]
+
+    @dataclass
+    class WithBlocks:
+        blocks: tuple[Block, ...]
+
+    rules = NAVIGATOR.rules
+    blocks = WithBlocks((Block("memory", rules[:3]), Block("avoid", rules[3:10]),
+                         Block("ids", (11, 12))))
+    assert rule_blocks(blocks) == {"memory": (0, 1, 2), "avoid": tuple(range(3, 10)),  # type: ignore[arg-type]
+                                   "ids": (11, 12)}
+    assert rule_blocks(NAVIGATOR) is None
