@@ -96,7 +96,7 @@ def explain(run: str | Path, time_s: float, *, rulebase: str | Path | RuleBase |
     record = require_navigation(load_run(run))
     row = _nearest_inference(record, time_s)
     rb = run_rulebase(record, rulebase)
-    engine = rb.engine(mode if mode is not None else record.summary.get("mode"))
+    engine = rb.engine(mode if mode is not None else record.get("mode"))
     names = [f"in_{n}" for n in engine.input_names]
     outs = [f"out_{n}" for n in engine.output_names]
     missing = [n for n in (*names, *outs) if not record.has(n)]

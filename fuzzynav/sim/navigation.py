@@ -252,6 +252,7 @@ def run_navigation(world: World, rulebase: RuleBase | Engine, config: RunConfig 
                       engine=engine, observers=observers, record_fuzzy=record_fuzzy)
     result.summary.update(rulebase=engine.rulebase.name, rulebase_file=engine.rulebase.file,
                           mode=engine.mode.value)
+    result.trace.metadata.update(rulebase_file=engine.rulebase.file, mode=engine.mode.value)
     return result
 
 
@@ -284,6 +285,8 @@ def simulate(world: World, controller: SensingController, config: RunConfig, *, 
                             output_names=engine.output_names if engine else (),
                             capacity=capacity)
     sim.trace = trace
+    trace.metadata.update(goal=None if goal is None else [goal[0], goal[1]],
+                          start=list(start))
     outcome = run(sim, [recorder, TimeLimit(cfg.duration_s), *observers])
     trace.finish(engine)
     summary = navigation_summary(trace, world, outcome, start=start, goal=goal,

@@ -21,6 +21,7 @@ before: the row flagged ``inference`` is the one whose ``cmd_*`` it gave.
 
 from __future__ import annotations
 
+import json
 from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -97,6 +98,9 @@ class NavigationTrace:
         self.inferences = InferenceLog(self.input_names, output_names, events)
         self.groups = groups
         self._finished = False
+        #: What a replay needs exactly (goal, rule base, mode), kept in the Parquet file's
+        #: metadata (key ``fuzzynav``, JSON: floats round-trip), whatever summary.json rounds.
+        self.metadata: dict[str, Any] = {}
 
     @property
     def rows(self) -> int:
@@ -178,7 +182,8 @@ class NavigationTrace:
 
         kinds = {np.dtype(np.float64): pa.float64(), np.dtype(np.int64): pa.int64(),
                  np.dtype(np.bool_): pa.bool_()}
-        schema = pa.schema([(n, kinds[v.dtype]) for n, v in self.arrays(0, 1).items()])
+        schema = pa.schema([(n, kinds[v.dtype]) for n, v in self.arrays(0, 1).items()],
+                           metadata={"fuzzynav": json.dumps(self.metadata)})
         with pq.ParquetWriter(str(path), schema) as writer:
             for start in range(0, max(self.rows, 1), chunk_rows):
                 columns = self.arrays(start, start + chunk_rows)

@@ -89,10 +89,10 @@ def replay(log: str | Path, rulebase: str | Path | RuleBase | None = None, *,
     path = Path(log)
     record = _run_record(path)
     rb = _rulebase(record, rulebase, path)
-    summary = record.summary if record is not None else {}
-    engine = rb.engine(mode if mode is not None else summary.get("mode"))
+    engine = rb.engine(mode if mode is not None else
+                       record.get("mode") if record is not None else None)
     uses_goal = any(v.source.kind in _GOAL_KINDS for v in rb.inputs.values())
-    where = _goal(goal, summary, uses_goal, path)
+    where = _goal(goal, record, uses_goal, path)
     data = (_trace_log(record) if record is not None
             else _robot_log(path, rb, uses_goal,
                             SonarRing().max_range_m if max_range_m is None else max_range_m))
@@ -125,12 +125,14 @@ def _rulebase(record: RunRecord | None, rulebase: str | Path | RuleBase | None,
     return run_rulebase(RunRecord(path.parent, path, {}, ()), rulebase)
 
 
-def _goal(goal: tuple[float, float] | None, summary: Mapping[str, Any], uses_goal: bool,
+def _goal(goal: tuple[float, float] | None, record: RunRecord | None, uses_goal: bool,
           path: Path) -> tuple[float, float]:
     if goal is not None:
         return float(goal[0]), float(goal[1])
-    recorded = summary.get("goal")
-    if isinstance(recorded, dict) and "x_m" in recorded:
+    recorded = record.get("goal") if record is not None else None
+    if isinstance(recorded, list) and len(recorded) == 2:     # the trace's, exact
+        return float(recorded[0]), float(recorded[1])
+    if isinstance(recorded, dict) and "x_m" in recorded:      # summary.json's, rounded
         return float(recorded["x_m"]), float(recorded["y_m"])
     if uses_goal:
         raise ParameterError(f"{path}: the rule base steers by the goal, but the log gives "

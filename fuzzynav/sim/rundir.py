@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import json
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -38,6 +38,11 @@ class RunRecord:
     trace_file: Path
     summary: dict[str, Any]
     names: tuple[str, ...]      # the trace's columns
+    metadata: dict[str, Any] = field(default_factory=dict)   # exact: goal, rule base, mode
+
+    def get(self, key: str) -> Any:
+        """A run parameter: from the trace's metadata (exact), else from summary.json."""
+        return self.metadata[key] if key in self.metadata else self.summary.get(key)
 
     def columns(self, names: Sequence[str]) -> dict[str, npt.NDArray[Any]]:
         """Trace columns by name, as numpy arrays (a missing one is a ParameterError)."""
@@ -99,7 +104,20 @@ def load_run(path: str | Path) -> RunRecord:
     else:
         raise ParameterError(f"{where}: no such file or directory")
     names = parquet_names(trace)
-    return RunRecord(directory, trace, _summary(directory / SUMMARY_FILE), names)
+    return RunRecord(directory, trace, _summary(directory / SUMMARY_FILE), names,
+                     _metadata(trace))
+
+
+def _metadata(trace: Path) -> dict[str, Any]:
+    """The ``fuzzynav`` entry of a trace's Parquet metadata (older traces: none)."""
+    import pyarrow.parquet as pq
+
+    raw = (pq.read_schema(trace).metadata or {}).get(b"fuzzynav")
+    try:
+        data = json.loads(raw) if raw else {}
+    except (UnicodeDecodeError, json.JSONDecodeError):
+        return {}
+    return data if isinstance(data, dict) else {}
 
 
 def require_navigation(record: RunRecord) -> RunRecord:
@@ -132,11 +150,10 @@ def run_rulebase(record: RunRecord, rulebase: str | Path | RuleBase | None) -> R
         return rulebase
     if rulebase is not None:
         return load_rulebase(rulebase)
-    named = record.summary.get("rulebase_file")
+    named = record.get("rulebase_file")
     if not named:
-        what = "no summary.json" if not record.summary else "a summary without rulebase_file"
-        raise ParameterError(f"{record.trace_file}: {what} names the run's rule base; give "
-                             f"one (--rulebase RB)")
+        raise ParameterError(f"{record.trace_file}: neither the trace nor a summary.json "
+                             f"beside it names the run's rule base; give one (--rulebase RB)")
     for candidate in (Path(named), record.directory / named):
         if candidate.is_file():
             return load_rulebase(candidate)

@@ -190,3 +190,27 @@ def test_rule_blocks_are_read_as_consecutive_rules() -> None:
     assert rule_blocks(blocks) == {"memory": (0, 1, 2), "avoid": tuple(range(3, 10)),  # type: ignore[arg-type]
                                    "ids": (11, 12)}
     assert rule_blocks(NAVIGATOR) is None
+
+
+def test_the_exact_goal_and_rule_base_travel_in_the_trace_not_the_rounded_summary(
+        tmp_path: Path) -> None:
+    # summary.json is rounded for reading; the trace's metadata keeps the goal exact, so
+    # the replay of a trace alone (or beside a rounded summary) is still bit for bit.
+    from tests.sim.navbases import room
+
+    goal = (5.0 + 1 / 3, 1.0 + 1 / 7)
+    res = run_navigation(room(), NAVIGATOR, RunConfig(duration_s=4.0, goal=goal), seed=1)
+    out = tmp_path / "run"
+    out.mkdir()
+    rounded = dict(res.summary, goal={"x_m": round(goal[0], 6), "y_m": round(goal[1], 6)})
+    (out / "summary.json").write_text(json.dumps(rounded), encoding="utf-8")
+    res.trace.write_parquet(out / "trace.parquet")
+    alone = tmp_path / "alone.parquet"
+    res.trace.write_parquet(alone)
+    flagged = res.trace.frame().query("inference")
+    for log in (out, alone):
+        rep = replay(log)
+        assert rep.columns["out_heading"].tobytes() == \
+            flagged["out_heading"].to_numpy().tobytes()
+        assert rep.columns["in_goal_bearing"].tobytes() == \
+            flagged["in_goal_bearing"].to_numpy().tobytes()
