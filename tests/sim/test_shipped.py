@@ -32,7 +32,7 @@ def test_a_built_package_carries_every_shipped_rule_base(tmp_path: Path) -> None
     # It runs on a copy of the sources (it writes egg-info next to pyproject.toml).
     src = tmp_path / "src"
     skip = shutil.ignore_patterns("__pycache__", "*.egg-info")
-    for name in ("fuzzynav", "rulebases"):
+    for name in ("fuzzynav", "rulebases", "worlds"):
         shutil.copytree(ROOT / name, src / name, symlinks=True, ignore=skip)
     for name in ("pyproject.toml", "README.md"):
         shutil.copy(ROOT / name, src / name)
@@ -47,6 +47,11 @@ def test_a_built_package_carries_every_shipped_rule_base(tmp_path: Path) -> None
     for name in names:
         assert (built / name).read_bytes() == (ROOT / "rulebases" / name).read_bytes()
     load_rulebase(built / DEFAULT_NAVIGATOR)
+    worlds = tmp_path / "build" / "fuzzynav" / "data" / "worlds"   # and the worlds
+    assert not worlds.is_symlink()
+    assert sorted(p.name for p in worlds.glob("*.yaml")) == sorted(
+        p.name for p in (ROOT / "worlds").glob("*.yaml"))
+    assert (worlds / "trajectories" / "square.yaml").is_file()
 
 
 def test_an_unknown_shipped_rule_base_is_a_clear_error() -> None:
