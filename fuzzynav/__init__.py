@@ -247,8 +247,8 @@ if TYPE_CHECKING:  # what type checkers and editors see; mirrors _LAZY
     from fuzzynav.rulebase.grammar import parse_rule
     from fuzzynav.rulebase.loader import load_rulebase, rulebase_from_dict
     from fuzzynav.sensors.sonar import SonarRing
-    from fuzzynav.sim.keys import SettableKey, settable_keys
     from fuzzynav.sim.explain import Explanation, explain
+    from fuzzynav.sim.keys import SettableKey, settable_keys
     from fuzzynav.sim.loop import Outcome, Simulation
     from fuzzynav.sim.navigation import NavigationResult, run_navigation
     from fuzzynav.sim.observers import TimeLimit

@@ -103,11 +103,11 @@ def replay(log: str | Path, rulebase: str | Path | RuleBase | None = None, *,
 
 def _run_record(path: Path) -> RunRecord | None:
     """The run at ``path``, or None for a robot log (a CSV, or a Parquet file that is not
-    a trace: no ``cmd_speed_mps`` column)."""
+    a trace: no ``cmd_speed_m_s`` column)."""
     if path.is_dir():
         return require_navigation(load_run(path))
     if path.suffix.lower() == ".parquet":
-        if "cmd_speed_mps" in parquet_names(path):    # a trace fuzzynav wrote
+        if "cmd_speed_m_s" in parquet_names(path):    # a trace fuzzynav wrote
             return require_navigation(load_run(path))
         return None
     if not path.exists():

@@ -3,6 +3,9 @@
 A bare angle is in degrees; a name with a suffix is in that unit. Here: every summary.json
 key and trace column of run, teleop and track that names an angle or a rate ends in a unit
 suffix, and speeds and rates are spelled one way (``_m_s``, ``_rad_s``, never mps/radps).
+The trace's fuzzy variables (``in_<input>``, ``out_<output>``, ``no_rule_*``, ``clipped_*``)
+are named after the rule base's own variables and hold their file units (a bare angle is
+degrees), as the rule base declares them.
 """
 
 from __future__ import annotations
@@ -20,6 +23,7 @@ from fuzzynav.cli import main
 ROOT = Path(__file__).resolve().parents[2]
 ANGLE = re.compile(r"psi|theta|heading|rotation|bearing|angle|psidot|turn")
 UNIT = re.compile(r"_(deg|rad|rad_s|deg_s|pct)$")
+FUZZY = re.compile(r"^(in|out|no_rule|clipped)_")     # the rule base's names (docstring)
 
 
 def _names(value: Any, prefix: str = "") -> list[str]:
@@ -53,7 +57,8 @@ def test_angles_and_rates_carry_units_in_summaries_and_traces(tmp_path: Path) ->
         for name in [*keys, *columns]:
             leaf = name.rsplit(".", 1)[-1]
             assert not re.search(r"mps|radps", leaf), (command, name)
-            if ANGLE.search(leaf) and leaf not in ("final_true_pose", "final_estimated_pose"):
+            if ANGLE.search(leaf) and leaf not in ("final_true_pose", "final_estimated_pose") \
+                    and not FUZZY.match(leaf):
                 assert UNIT.search(leaf), (command, name)
                 seen += 1
     assert seen > 20   # the test saw the angle names it is about

@@ -31,7 +31,7 @@ def test_track_writes_summary_and_trace(tmp_path: Path) -> None:
                 "max_tracking_error_m", "rotation_commanded_deg", "rotation_error_deg"):
         assert isinstance(summary[key], float), key
     assert summary["seed"] == 4 and summary["assembly"] == "lateral"   # the file's assembly
-    assert summary["summary_version"] == 3 and set(summary["final_true_pose"]) == {
+    assert summary["summary_version"] == 4 and set(summary["final_true_pose"]) == {
         "x_m", "y_m", "psi_deg"}
     trace = pd.read_parquet(out / "trace.parquet")
     assert len(trace) == summary["steps"] + 1

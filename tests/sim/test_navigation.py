@@ -211,7 +211,7 @@ def test_summary_fields_agree_with_independent_computations_on_the_trace() -> No
     assert s["inferences"] == res.trace.inferences.rows
     assert (s["rulebase"], s["mode"], s["seed"], s["world"]) == (
         "avoid-obstacles", "board", 7, "office")
-    assert (s["summary_version"], s["ray_caster"]) == (3, "c")
+    assert (s["summary_version"], s["ray_caster"]) == (4, "c")
 
 
 def test_an_interruption_keeps_what_was_simulated() -> None:
