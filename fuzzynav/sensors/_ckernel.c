@@ -28,7 +28,9 @@
 #include <stdint.h>
 #include <string.h>
 
-#define CROSS_TOL 1e-12 /* [m^2] a ray through a vertex hits it despite rounding */
+/* a segment end within SIDE_TOL * (1 m + |x| + |y| of the segment's ends in the platform
+ * frame) of a ray's line is on it: a ray through a vertex hits it despite rounding */
+#define SIDE_TOL 0x1p-46
 #define PARALLEL 1e-9   /* |sin| between ray and edge below which the edge runs along it */
 #define TILES 3         /* bins offset into [0.5, 2.5) * n_bins, as in _tables.py */
 #define MAX_ITEMS ((Py_ssize_t)1 << 28) /* table sizes: far above any world, no overflow */
@@ -275,6 +277,8 @@ static void cast_pose(const FanObject *f, const WallsObject *w, Scratch *m, doub
         const double ax0 = m->z[2 * k], ay0 = m->z[2 * k + 1];
         const double bx0 = m->z[2 * k + 2] - ax0, by0 = m->z[2 * k + 3] - ay0;
         const double graze = min_cos * w->length[k];
+        const double tol = ((fabs(ax0) + fabs(ay0)) +
+                            (fabs(m->z[2 * k + 2]) + fabs(m->z[2 * k + 3])) + 1.0) * SIDE_TOL;
         for (int64_t j = f->offsets[first]; j < f->offsets[stop]; j++) {
             const double *fr = f->frame + 4 * j; /* turn (Re, Im), origin (x, y) */
             const double px = ax0 - fr[2], py = ay0 - fr[3];
@@ -286,8 +290,15 @@ static void cast_pose(const FanObject *f, const WallsObject *w, Scratch *m, doub
             double t = ai * br;
             t /= bi;
             t = ar - t; /* where the segment crosses the ray's line */
-            const double crosses = (ai + bi) * ai; /* <= 0: ends on both sides */
-            if (!(t >= 0.0 && crosses <= CROSS_TOL)) continue;
+            /* clamped to the segment's extent along the ray (NaN stays NaN, as in numpy):
+             * an end within tol of the line reads as that end, not as the extended line */
+            const double ex = ar + br;
+            const double lo = ar < ex ? ar : ex, hi = ar < ex ? ex : ar;
+            t = t < lo ? lo : t;
+            t = t > hi ? hi : t;
+            const double ey = ai + bi; /* ends on both sides, or the nearer within tol */
+            const double near = ai < ey ? ai : ey, far = ai < ey ? ey : ai;
+            if (!(near <= tol && far >= -tol && t >= 0.0)) continue;
             const int64_t ray = f->rays[j];
             if (t < best[ray]) best[ray] = t;
             if (echo != NULL && !(fabs(bi) < graze) && t < echo[ray]) echo[ray] = t;

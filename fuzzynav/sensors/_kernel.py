@@ -27,7 +27,10 @@ from fuzzynav.sensors._tables import ComplexArray, FanTables, WallTables
 
 __all__ = ["cast_many", "cast_one"]
 
-CROSS_TOL = 1e-12  # [m^2] a ray through a vertex hits it despite rounding
+# A segment end within SIDE_TOL * (1 m + the pair's coordinates, |x| + |y| in the platform
+# frame) of a ray's line counts as on it: a ray through a vertex hits it despite rounding
+# (64 ulp of the coordinates, far above their rounding, far below any wall's offset).
+SIDE_TOL = 2.0**-46
 # |sin| between a ray and an edge below which the edge runs along the ray (to rounding):
 # its t would be a ratio of rounding errors, and its near end is its neighbour's vertex.
 PARALLEL = 1e-9
@@ -68,15 +71,30 @@ def cast_one(ft: FanTables, wt: WallTables, x: float, y: float, psi: float, *,
     z *= rot
     np.subtract(z[1:], z[:-1], out=buf[:-1, 1])  # the last (padding) edge stays 0
     w = (wt.edges * c.conjugate()).imag
+    tol = _side_tol(z)
     if ft.n_rays * wt.n_segments <= _DENSE_PAIRS:
-        return _dense(ft, wt, buf, w < wt.cull, min_cos)
+        return _dense(ft, wt, buf, tol[:-1, None], keep=w < wt.cull, min_cos=min_cos)
     u = np.arctan2(z.imag, z.real)
     u *= ft.scale
     counts, slot = _slots(ft, wt, u, w, (wt.arc_ccw, wt.arc_cw))
     pairs = buf.repeat(counts, axis=0)
     length = _graze(wt, min_cos).repeat(counts) if min_cos > 0.0 else None
     frame = ft.frame.take(slot, axis=0)
-    return _hits(pairs, frame, ft.rays.take(slot), ft.n_rays, length=length, min_cos=min_cos)
+    return _hits(pairs, frame, ft.rays.take(slot), ft.n_rays, tol.repeat(counts),
+                 length=length, min_cos=min_cos)
+
+
+def _side_tol(z: ComplexArray) -> FloatArray:
+    """SIDE_TOL [m] of each segment from its vertices ``z`` (..., N) in the platform frame
+    (the last, padding, entry of the last axis is unused)."""
+    size = np.abs(z.real)
+    size += np.abs(z.imag)
+    tol = np.empty(z.shape)
+    np.add(size[..., :-1], size[..., 1:], out=tol[..., :-1])
+    tol[..., -1] = 0.0
+    tol += 1.0
+    tol *= SIDE_TOL
+    return tol
 
 
 def cast_many(ft: FanTables, wt: WallTables, pose: FloatArray, *, min_cos: float,
@@ -124,7 +142,8 @@ def _cast_chunk(ft: FanTables, wt: WallTables, arcs: tuple[IntArray, IntArray],
     target = ft.rays.take(slot)
     per_pose = np.add.reduce(counts.reshape(n_poses, n), axis=1)
     target += (np.arange(n_poses, dtype=np.intp) * ft.n_rays).repeat(per_pose)
-    hits = _hits(pairs, ft.frame.take(slot, axis=0), target, n_poses * ft.n_rays,
+    tol = _side_tol(z).reshape(-1).repeat(counts)
+    hits = _hits(pairs, ft.frame.take(slot, axis=0), target, n_poses * ft.n_rays, tol,
                  length=length, min_cos=min_cos)
     return hits.reshape(n_poses, ft.n_rays)
 
@@ -155,64 +174,74 @@ def _slots(ft: FanTables, wt: WallTables, u: FloatArray, w: FloatArray,
 
 
 @_QUIET
-def _dense(ft: FanTables, wt: WallTables, buf: ComplexArray, keep: npt.NDArray[np.bool_],
-           min_cos: float) -> FloatArray:
+def _dense(ft: FanTables, wt: WallTables, buf: ComplexArray, tol: FloatArray, *,
+           keep: npt.NDArray[np.bool_], min_cos: float) -> FloatArray:
     """Every ray against every wall (a small scene or fan), the arithmetic of `_hits`;
     ``keep`` marks the segments that are not culled (back faces, junctions), as in `_slots`."""
     a = buf[:-1, :1] - ft.ray_origin
     a *= ft.ray_turn
     b = buf[:-1, 1:] * wt.wall  # junctions: a zero edge, by = 0, t = nan: no hit
     b = b * ft.ray_turn
-    ay = a.imag
-    by = b.imag
-    t = ay * b.real
-    t /= by
-    np.subtract(a.real, t, out=t)
-    crosses = ay + by
-    crosses *= ay
-    ok = t >= 0.0
-    ok &= crosses <= CROSS_TOL
-    ok &= np.abs(by) > PARALLEL * np.abs(b.real)
+    t, ok = _crossing(a, b, tol)
     ok &= keep[:-1, None]
     t = np.where(ok, t, np.inf)
     best: FloatArray = np.minimum.reduce(t, axis=0)
     if min_cos <= 0.0:
         return best
-    np.putmask(t, np.abs(by) < _graze(wt, min_cos)[:-1, None], np.inf)
+    np.putmask(t, np.abs(b.imag) < _graze(wt, min_cos)[:-1, None], np.inf)
     echo: FloatArray = np.minimum.reduce(t, axis=0)
     np.putmask(echo, echo != best, np.inf)
     return echo
 
 
+def _crossing(a: ComplexArray, b: ComplexArray, tol: FloatArray
+              ) -> tuple[FloatArray, npt.NDArray[np.bool_]]:
+    """Where segments (start ``a``, edge ``b``, in each ray's frame: the ray runs along +x
+    from 0) cross their rays' lines, and whether that is a hit.
+
+    A hit: the ends lie on both sides of the line, or the nearer within ``tol`` of it (a ray
+    through a vertex); the crossing at x >= 0; the edge not along the ray (|sin| >
+    PARALLEL: its t would be a ratio of rounding errors, and its near end is its
+    neighbour's vertex). The crossing is clamped to the segment's extent along the ray, so
+    an end that counts as on the line reads as that end, never as the extended line.
+    """
+    ax, ay = a.real, a.imag
+    bx, by = b.real, b.imag
+    t = ay * bx
+    t /= by
+    np.subtract(ax, t, out=t)  # x where the segment crosses the ray's line
+    ex = ax + bx  # the far end along the ray
+    np.maximum(t, np.minimum(ax, ex), out=t)
+    np.minimum(t, np.maximum(ax, ex), out=t)
+    ey = ay + by
+    ok = np.minimum(ay, ey) <= tol
+    ok &= np.maximum(ay, ey) >= -tol
+    ok &= t >= 0.0
+    ok &= np.abs(by) > PARALLEL * np.abs(bx)
+    return t, ok
+
+
 @_QUIET
-def _hits(pairs: ComplexArray, frame: ComplexArray, target: IntArray, n_out: int, *,
-          length: FloatArray | None, min_cos: float) -> FloatArray:
+def _hits(pairs: ComplexArray, frame: ComplexArray, target: IntArray, n_out: int,
+          tol: FloatArray, *, length: FloatArray | None, min_cos: float) -> FloatArray:
     """Nearest hit per output slot from (segment start, edge) ``pairs`` (M, 2) and the
     candidate rays' ``frame`` (M, 2): exp(-i heading), origin.
 
-    ``length`` is min_cos * segment length per pair (`_graze`), None without specular.
+    ``tol`` is each pair's `SIDE_TOL` [m], ``length`` min_cos * segment length per pair
+    (`_graze`), None without specular.
     """
     turn = frame[:, 0]
     a = pairs[:, 0] - frame[:, 1]  # segment start and edge in the ray's frame
     a *= turn
     b = pairs[:, 1] * turn
-    ay = a.imag
-    by = b.imag
-    t = ay * b.real
-    t /= by
-    np.subtract(a.real, t, out=t)  # x where the segment crosses the ray's line
-    crosses = ay + by
-    crosses *= ay  # <= 0 when the end points lie on both sides of the ray
-    ok = t >= 0.0
-    ok &= crosses <= CROSS_TOL
-    ok &= np.abs(by) > PARALLEL * np.abs(b.real)  # not an edge along the ray
+    t, ok = _crossing(a, b, tol)
     t = np.where(ok, t, np.inf)
     best = _no_hits(n_out)
     np.minimum.at(best, target, t)
     if length is None:
         return best
     # Specular: the ray echoes only if its nearest surface is not grazed.
-    np.putmask(t, np.abs(by) < length, np.inf)  # length: min_cos * length
+    np.putmask(t, np.abs(b.imag) < length, np.inf)  # length: min_cos * length
     echo = _no_hits(n_out)
     np.minimum.at(echo, target, t)
     np.putmask(echo, echo != best, np.inf)

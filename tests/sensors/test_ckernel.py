@@ -292,3 +292,29 @@ def test_the_kernels_agree_for_a_pose_closer_to_a_wall_than_the_ring() -> None:
     walls = wall_tables(world.scene(ring._reach_m, ring.ring_radius_m).chains_at(x, y))
     _agree(_cast.cast_one(ring.fan.tables, walls, x, y, 0.0, min_cos=0.0),
            _kernel.cast_one(ring.fan.tables, walls, x, y, 0.0, min_cos=0.0))
+
+
+def test_an_edge_within_a_micron_of_a_ray_is_no_hit_where_its_line_crosses() -> None:
+    # Issue 12 item 6: the sliver edge (4, 2 + 1e-6)-(5, 2 + 0.5e-6) lies above transducer
+    # 0's axis from (2.3, 2); its extended line crosses the axis at x = 6. The fixed
+    # tolerance ay * (ay + by) <= 1e-12 m^2 let it through (5e-13): both kernels read 3.70 m
+    # (the line's crossing seen from the transducer) where shapely sees the far wall, 9.70 m.
+    sliver = shapely.Polygon([(4.0, 2.0 + 1e-6), (5.0, 2.0 + 0.5e-6), (4.5, 3.0)])
+    world = World("sliver", (0, 0, 12, 6), sliver)
+    ring = SonarRing.ideal()
+    origin = shapely.Point(2.3, 2.0)
+    ray = shapely.LineString([(2.3, 2.0), (2.3 + ring.max_range_m, 2.0)])
+    walls = shapely.union_all([sliver.boundary, shapely.box(0, 0, 12, 6).boundary])
+    expected = origin.distance(ray.intersection(walls))
+    assert expected == pytest.approx(9.7, abs=1e-12)
+    walls_t = _walls(world, ring)
+    for kernel in (_cast, _kernel):
+        first = kernel.cast_one(ring.fan.tables, walls_t, 2.0, 2.0, 0.0, min_cos=0.0)[0]
+        assert first == pytest.approx(expected, abs=1e-12), kernel.__name__
+    # Mirrored below the axis, and tilted to cross it just past its start: then it is hit.
+    assert ring.scan(World("below", (0, 0, 12, 6), shapely.Polygon(
+        [(4.0, 2.0 - 1e-6), (4.5, 1.0), (5.0, 2.0 - 0.5e-6)])), (2.0, 2.0, 0.0))[0] == \
+        pytest.approx(9.7, abs=1e-12)
+    crossing = shapely.Polygon([(4.0, 2.0 + 1e-6), (5.0, 2.0 - 1e-6), (4.5, 3.0)])
+    assert ring.scan(World("crossing", (0, 0, 12, 6), crossing), (2.0, 2.0, 0.0))[0] == \
+        pytest.approx(4.5 - 2.3, abs=1e-9)

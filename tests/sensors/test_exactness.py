@@ -96,3 +96,48 @@ def test_five_ray_cones_equal_the_brute_force_cast(seed: int, n: int) -> None:
         rays = ring.ray_ranges(world, pose)
         assert np.abs(np.where(np.isinf(rays), -1, rays)
                       - np.where(brute > ring.max_range_m, -1, brute)).max() <= 1e-9
+
+
+@settings(deadline=None, max_examples=60)
+@given(seed=st.integers(0, 2**32 - 1), side=st.sampled_from(["same", "crossing"]),
+       offset_exp=st.tuples(st.floats(-9.0, -4.0), st.floats(-9.0, -4.0)))
+def test_near_collinear_slivers_read_as_shapely_says(seed: int, side: str,
+                                                     offset_exp: tuple[float, float]) -> None:
+    # A thin triangle whose edge runs within 1e-9 .. 1e-4 m of a transducer's axis: on one
+    # side it must not be hit where its extended line crosses the ray (a fixed 1e-12 m^2
+    # tolerance once read 3.70 m for 9.70 m), across the ray it must. Crossing slivers are
+    # kept at |sin| >= 1e-5 so the crossing itself is well conditioned (error ~1e-15 / sin).
+    rng = np.random.default_rng(seed)
+    # The sliver lies within 4.3 m of the centre: inside the 16 m x 14 m room.
+    pose = np.array([rng.uniform(5.5, 10.5), rng.uniform(5.0, 9.0), rng.uniform(-math.pi,
+                                                                                math.pi)])
+    ring = SonarRing.ideal()
+    i = int(rng.integers(0, ring.n_transducers))
+    heading = pose[2] + ring.angles_rad[i]
+    u = np.array([math.cos(heading), math.sin(heading)])
+    n = np.array([-u[1], u[0]])
+    origin = pose[:2] + 0.3 * u
+    s0 = rng.uniform(0.5, 2.0)
+    length = rng.uniform(0.2, 1.5)
+    d0, d1 = 10.0 ** offset_exp[0], 10.0 ** offset_exp[1]
+    sign = 1.0 if rng.random() < 0.5 else -1.0
+    if side == "crossing":
+        d1 = -max(d1, 1e-5 * length)
+    width = rng.uniform(0.05, 0.5) * (1.0 if d1 > 0 else -1.0)
+    pts = [origin + s0 * u + sign * d0 * n, origin + (s0 + length) * u + sign * d1 * n,
+           origin + (s0 + length) * u + sign * (d1 + width) * n]
+    sliver = shapely.Polygon(pts)
+    world = World("sliver", (0, 0, 16, 14), sliver)
+    walls = shapely.union_all([sliver.boundary, shapely.box(0, 0, 16, 14).boundary])
+    readings = ring.scan(world, pose)
+    batch = ring.scan_batch(world, np.array([pose, pose]))
+    for k, angle in enumerate(ring.angles_rad):
+        h = pose[2] + angle
+        o = pose[:2] + 0.3 * np.array([math.cos(h), math.sin(h)])
+        assert abs(readings[k] - _shapely_reading(walls, o, h)) <= 1e-9, k
+    assert np.abs(batch - readings).max() <= 1e-12
+    empty = ring.scan(World("room", (0, 0, 16, 14)), pose)[i]
+    if side == "same":  # the sliver is not seen along its own edge
+        assert readings[i] == empty
+    else:  # it is seen where it crosses the axis, within its extent
+        assert s0 - 1e-9 <= readings[i] <= s0 + length + 1e-9 < empty
