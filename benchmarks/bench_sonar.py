@@ -8,6 +8,8 @@ the size; the ring's reach (10.7 m + 0.3 m) sees about as much as in A.
 Anchors, on the same 24 x 5 rays: naive shapely (one LineString a ray intersected with the
 walls), shapely with an STRtree of the wall segments, and plain numpy over every edge.
 Targets (issue 4): A scan <= 60 us; B scan <= 3 x A; a batch >= 5,000,000 rays/s.
+Issue 12 item 7: a cold scan in B (a pose in a cell no scan visited before, in a world
+whose scene was just built) <= 3 x a warm one; the scene's build at load is timed too.
 Also timed: one firing group (`scan_group`, 4 transducers x 5 rays), the call the navigation
 loop makes every 62 ms of simulated time (issue 6 needs it well under 60 us), and the cast
 alone (no reading model) by the compiled kernel and by its numpy reference.
@@ -125,6 +127,28 @@ def _per_call_us(fn: Callable[[np.ndarray], object], poses: np.ndarray, repeats:
     return statistics.median(runs) * 1e6
 
 
+def _cold_scans(ring: SonarRing, quick: bool) -> tuple[float, float, float]:
+    """World B anew: the scene's build [s], then the mean first scan at poses in distinct,
+    never visited cells [us] and the mean scan at the same poses again [us]."""
+    world = _world(2060, 200.0, seed=2)
+    t0 = time.perf_counter()
+    scene = world.scene(ring.ring_radius_m + ring.max_range_m, ring.ring_radius_m)
+    load_s = time.perf_counter() - t0
+    poses, cells = [], set()
+    for pose in _poses(world, 600 if quick else 2000, seed=6):
+        cell = scene.cell_at(pose[0], pose[1])
+        if cell not in cells:
+            cells.add(cell)
+            poses.append(pose)
+    ring.scan(world, poses.pop())  # the world's own tables (built once per world)
+    t0 = time.perf_counter()
+    for pose in poses:
+        ring.scan(world, pose)
+    cold = (time.perf_counter() - t0) / len(poses)
+    warm = _per_call_us(lambda p: ring.scan(world, p), np.array(poses), 3)
+    return load_s, cold * 1e6, warm
+
+
 def main() -> None:
     quick = "--quick" in sys.argv
     if hasattr(os, "sched_setaffinity"):
@@ -154,6 +178,7 @@ def main() -> None:
                  _per_call_us(lambda p: rng_ring.scan(world_a, p, gen), poses_a, reps)))
     ours_b = _per_call_us(lambda p: plain.scan(world_b, p), poses_b, reps)
     rows.append(("fuzzynav scan, B 20k edges (no specular)", ours_b))
+    load_s, cold_b, warm_b = _cold_scans(plain, quick)
     rows.append(("fuzzynav scan_group, A (no specular)",
                  _per_call_us(lambda p: plain.scan_group(world_a, p, 2), poses_a, reps)))
     group = _per_call_us(lambda p: rng_ring.scan_group(world_a, p, 2, gen), poses_a, reps)
@@ -167,6 +192,9 @@ def main() -> None:
     for name, us in rows:
         print(f"{name:44s} {us:10.1f} {anchor / us:8.2f}x")
     print(f"\nB / A scan time: {ours_b / ours_a:.2f} (target <= 3)")
+    print(f"B cold scan (a cell never visited): {cold_b:.1f} us, warm {warm_b:.1f} us: "
+          f"{cold_b / warm_b:.2f}x (target <= 3); the scene's cells built at load in "
+          f"{load_s * 1e3:.0f} ms")
     print(f"A scan: {ours_a:.1f} us (target <= 60 us)")
     print(f"A group scan (default ring): {group:.1f} us (target: well under 60 us)")
     batch = _poses(world_a, 2000 if quick else 10_000, seed=5)

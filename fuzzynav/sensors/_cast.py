@@ -13,9 +13,10 @@ import numpy as np
 
 from fuzzynav._types import FloatArray
 from fuzzynav.sensors import _kernel
-from fuzzynav.sensors._tables import FanTables, WallTables, ckernel
+from fuzzynav.sensors._tables import FanTables, WallTables, cell_walls, ckernel, wall_tables
+from fuzzynav.world._scene import Scene
 
-__all__ = ["KERNEL", "cast_many", "cast_one"]
+__all__ = ["KERNEL", "cast_many", "cast_one", "cast_scene", "cast_scene_many"]
 
 KERNEL: Final = "numpy" if ckernel is None else "c"  # which kernel casts: for reports
 
@@ -45,3 +46,40 @@ def cast_many(ft: FanTables, wt: WallTables, pose: FloatArray, *, min_cos: float
     rays = np.empty(out.shape)  # the same bits whatever the layout asked for
     ckernel.cast_many(fan, walls, poses, min_cos, rays)
     out[...] = rays
+
+
+def cast_scene(ft: FanTables, scene: Scene, cell: int, pose: tuple[float, float, float], *,
+               min_cos: float) -> FloatArray:
+    """`cast_one` against the chains of ``scene`` in ``cell`` (`Scene.cell_at`).
+
+    The compiled kernel reads the cell's vertex list in the world's own tables (nothing
+    is built for a cell); numpy casts on the cell's gathered tables (`cell_walls`).
+    """
+    x, y, psi = pose
+    world = wall_tables(scene.chains)
+    if ft.native is None or world.native is None:
+        return _kernel.cast_one(ft, cell_walls(scene, cell), x, y, psi, min_cos=min_cos)
+    out = np.empty(ft.n_rays)
+    if cell < 0:
+        ckernel.cast(ft.native, world.native, x, y, psi, min_cos, out)
+    else:
+        ckernel.cast(ft.native, world.native, x, y, psi, min_cos, out,
+                     scene.cell_vertices(cell))
+    return out
+
+
+def cast_scene_many(ft: FanTables, scene: Scene, cell: int, pose: FloatArray, *,
+                    min_cos: float) -> FloatArray:
+    """`cast_scene` for poses (P, 3) in one cell: (P, n_rays)."""
+    world = wall_tables(scene.chains)
+    out = np.empty((pose.shape[0], ft.n_rays))
+    if ft.native is None or world.native is None:
+        _kernel.cast_many(ft, cell_walls(scene, cell), pose, min_cos=min_cos, out=out)
+        return out
+    poses = np.ascontiguousarray(pose, dtype=np.float64)
+    if cell < 0:
+        ckernel.cast_many(ft.native, world.native, poses, min_cos, out)
+    else:
+        ckernel.cast_many(ft.native, world.native, poses, min_cos, out,
+                          scene.cell_vertices(cell))
+    return out

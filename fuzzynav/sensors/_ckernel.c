@@ -231,12 +231,25 @@ static PyTypeObject WallsType = {
 
 /* ------------------------------------------------------------------ the cast */
 
+/* The vertices a cast sees: every vertex of the Walls (idx NULL), or a cell's list of
+ * indices into them (runs of consecutive indices; two entries that are not consecutive
+ * join two runs: a junction, never a wall). */
+typedef struct {
+    Py_ssize_t n;        /* vertices seen */
+    const int32_t *idx;  /* (n) or NULL */
+} View;
+
+static inline Py_ssize_t vertex_of(const View *v, Py_ssize_t k) {
+    return v->idx ? (Py_ssize_t)v->idx[k] : k;
+}
+
 /* Vertices into the platform frame and their padded bearing bins. */
-static void frame_vertices(const FanObject *f, const WallsObject *w, Scratch *m, double x,
-                           double y, double rc, double rs) {
+static void frame_vertices(const FanObject *f, const WallsObject *w, const View *v,
+                           Scratch *m, double x, double y, double rc, double rs) {
     const Py_ssize_t nb = f->n_bins;
-    for (Py_ssize_t k = 0; k < w->n; k++) {
-        const double dx = w->vertex[2 * k] - x, dy = w->vertex[2 * k + 1] - y;
+    for (Py_ssize_t k = 0; k < v->n; k++) {
+        const Py_ssize_t g = vertex_of(v, k);
+        const double dx = w->vertex[2 * g] - x, dy = w->vertex[2 * g + 1] - y;
         const double zx = dx * rc - dy * rs, zy = dx * rs + dy * rc;
         m->z[2 * k] = zx;
         m->z[2 * k + 1] = zy;
@@ -253,21 +266,23 @@ static void frame_vertices(const FanObject *f, const WallsObject *w, Scratch *m,
 }
 
 /* Nearest hits of one pose into best[n_rays] (echoes kept apart when min_cos > 0). */
-static void cast_pose(const FanObject *f, const WallsObject *w, Scratch *m, double x,
-                      double y, double psi, double min_cos, double *best) {
+static void cast_pose(const FanObject *f, const WallsObject *w, const View *v, Scratch *m,
+                      double x, double y, double psi, double min_cos, double *best) {
     const double rc = cos(psi), rs = -sin(psi); /* exp(-i psi) */
     double *echo = min_cos > 0.0 ? m->echo : NULL;
     for (Py_ssize_t r = 0; r < f->n_rays; r++) best[r] = INFINITY;
     if (echo != NULL)
         for (Py_ssize_t r = 0; r < f->n_rays; r++) echo[r] = INFINITY;
-    frame_vertices(f, w, m, x, y, rc, rs);
+    frame_vertices(f, w, v, m, x, y, rc, rs);
     const Py_ssize_t nb = f->n_bins, last_bin = TILES * nb;
-    for (Py_ssize_t k = 0; k + 1 < w->n; k++) {
+    for (Py_ssize_t k = 0; k + 1 < v->n; k++) {
+        const Py_ssize_t g = vertex_of(v, k); /* the segment in the Walls */
+        if (vertex_of(v, k + 1) != g + 1) continue; /* a junction between two runs */
         /* w = Im(e * conj(c)): culling and orientation from the centre alone */
-        const double ex = w->edge[2 * k], ey = w->edge[2 * k + 1];
+        const double ex = w->edge[2 * g], ey = w->edge[2 * g + 1];
         const double wk = ex * -y + ey * x;
-        if (!(wk < w->cull[k])) continue; /* back face or junction */
-        const int ccw = wk < w->cross0[k];
+        if (!(wk < w->cull[g])) continue; /* back face or junction */
+        const int ccw = wk < w->cross0[g];
         const int64_t first = ccw ? m->lo[k] : m->lo[k + 1];
         const int64_t upper = ccw ? m->hi[k + 1] : m->hi[k];
         const int64_t d = upper - first;
@@ -276,7 +291,7 @@ static void cast_pose(const FanObject *f, const WallsObject *w, Scratch *m, doub
         if (stop > last_bin) stop = last_bin;
         const double ax0 = m->z[2 * k], ay0 = m->z[2 * k + 1];
         const double bx0 = m->z[2 * k + 2] - ax0, by0 = m->z[2 * k + 3] - ay0;
-        const double graze = min_cos * w->length[k];
+        const double graze = min_cos * w->length[g];
         const double tol = ((fabs(ax0) + fabs(ay0)) +
                             (fabs(m->z[2 * k + 2]) + fabs(m->z[2 * k + 3])) + 1.0) * SIDE_TOL;
         for (int64_t j = f->offsets[first]; j < f->offsets[stop]; j++) {
@@ -292,12 +307,12 @@ static void cast_pose(const FanObject *f, const WallsObject *w, Scratch *m, doub
             t = ar - t; /* where the segment crosses the ray's line */
             /* clamped to the segment's extent along the ray (NaN stays NaN, as in numpy):
              * an end within tol of the line reads as that end, not as the extended line */
-            const double ex = ar + br;
-            const double lo = ar < ex ? ar : ex, hi = ar < ex ? ex : ar;
+            const double ex_ = ar + br;
+            const double lo = ar < ex_ ? ar : ex_, hi = ar < ex_ ? ex_ : ar;
             t = t < lo ? lo : t;
             t = t > hi ? hi : t;
-            const double ey = ai + bi; /* ends on both sides, or the nearer within tol */
-            const double near = ai < ey ? ai : ey, far = ai < ey ? ey : ai;
+            const double ey_ = ai + bi; /* ends on both sides, or the nearer within tol */
+            const double near = ai < ey_ ? ai : ey_, far = ai < ey_ ? ey_ : ai;
             if (!(near <= tol && far >= -tol && t >= 0.0)) continue;
             const int64_t ray = f->rays[j];
             if (t < best[ray]) best[ray] = t;
@@ -316,10 +331,10 @@ static void scratch_free(Scratch *m) {
     PyMem_Free(m->echo);
 }
 
-static int scratch_alloc(Scratch *m, const FanObject *f, const WallsObject *w) {
-    m->z = PyMem_Malloc((size_t)(2 * w->n) * sizeof(double));
-    m->lo = PyMem_Malloc((size_t)w->n * sizeof(int64_t));
-    m->hi = PyMem_Malloc((size_t)w->n * sizeof(int64_t));
+static int scratch_alloc(Scratch *m, const FanObject *f, Py_ssize_t n) {
+    m->z = PyMem_Malloc((size_t)(2 * n + 2) * sizeof(double));
+    m->lo = PyMem_Malloc((size_t)(n + 1) * sizeof(int64_t));
+    m->hi = PyMem_Malloc((size_t)(n + 1) * sizeof(int64_t));
     m->echo = PyMem_Malloc((size_t)f->n_rays * sizeof(double));
     if (m->z && m->lo && m->hi && m->echo) return 0;
     scratch_free(m);
@@ -338,8 +353,39 @@ static int get_out(PyObject *obj, Py_buffer *view, Py_ssize_t count) {
     return 0;
 }
 
+/* The optional vertex list (int32, every index in [0, n)) into v; buf holds it (release). */
+static int get_view(PyObject *obj, const WallsObject *w, View *v, Py_buffer *buf) {
+    buf->obj = NULL;
+    v->n = w->n;
+    v->idx = NULL;
+    if (obj == NULL || obj == Py_None) return 0;
+    if (PyObject_GetBuffer(obj, buf, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0) return -1;
+    const char *fmt = buf->format ? buf->format : "B";
+    if (*fmt == '=' || *fmt == '@' || *fmt == '<') fmt++;
+    if (buf->itemsize != 4 || strcmp(fmt, "i") != 0) {
+        PyErr_SetString(PyExc_ValueError, "vertices: expected int32 values");
+        goto bad;
+    }
+    v->n = buf->len / 4;
+    v->idx = buf->buf;
+    for (Py_ssize_t k = 0; k < v->n; k++)
+        if (v->idx[k] < 0 || v->idx[k] >= w->n) {
+            PyErr_Format(PyExc_ValueError, "vertices: expected indices in [0, %zd)", w->n);
+            goto bad;
+        }
+    return 0;
+bad:
+    PyBuffer_Release(buf);
+    buf->obj = NULL;
+    return -1;
+}
+
+static void release(Py_buffer *buf) {
+    if (buf->obj != NULL) PyBuffer_Release(buf);
+}
+
 static int check_args(PyObject *const *args, Py_ssize_t nargs, Py_ssize_t want) {
-    if (nargs != want) {
+    if (nargs != want && nargs != want + 1) {
         PyErr_Format(PyExc_TypeError, "expected %zd arguments, got %zd", want, nargs);
         return -1;
     }
@@ -350,7 +396,7 @@ static int check_args(PyObject *const *args, Py_ssize_t nargs, Py_ssize_t want) 
     return 0;
 }
 
-/* cast(fan, walls, x, y, psi, min_cos, out): first hits of one pose into out (n_rays) */
+/* cast(fan, walls, x, y, psi, min_cos, out[, vertices]): first hits of one pose into out */
 static PyObject *py_cast(PyObject *mod, PyObject *const *args, Py_ssize_t nargs) {
     (void)mod;
     if (check_args(args, nargs, 7) < 0) return NULL;
@@ -361,20 +407,27 @@ static PyObject *py_cast(PyObject *mod, PyObject *const *args, Py_ssize_t nargs)
         v[i] = PyFloat_AsDouble(args[2 + i]);
         if (v[i] == -1.0 && PyErr_Occurred()) return NULL;
     }
-    Py_buffer out;
-    if (get_out(args[6], &out, f->n_rays) < 0) return NULL;
-    Scratch m;
-    if (scratch_alloc(&m, f, w) < 0) {
-        PyBuffer_Release(&out);
+    View view;
+    Py_buffer out, idx;
+    if (get_view(nargs > 7 ? args[7] : NULL, w, &view, &idx) < 0) return NULL;
+    if (get_out(args[6], &out, f->n_rays) < 0) {
+        release(&idx);
         return NULL;
     }
-    cast_pose(f, w, &m, v[0], v[1], v[2], v[3], (double *)out.buf);
+    Scratch m;
+    if (scratch_alloc(&m, f, view.n) < 0) {
+        PyBuffer_Release(&out);
+        release(&idx);
+        return NULL;
+    }
+    cast_pose(f, w, &view, &m, v[0], v[1], v[2], v[3], (double *)out.buf);
     scratch_free(&m);
     PyBuffer_Release(&out);
+    release(&idx);
     Py_RETURN_NONE;
 }
 
-/* cast_many(fan, walls, poses (P, 3), min_cos, out (P, n_rays)) */
+/* cast_many(fan, walls, poses (P, 3), min_cos, out (P, n_rays)[, vertices]) */
 static PyObject *py_cast_many(PyObject *mod, PyObject *const *args, Py_ssize_t nargs) {
     (void)mod;
     if (check_args(args, nargs, 5) < 0) return NULL;
@@ -382,41 +435,52 @@ static PyObject *py_cast_many(PyObject *mod, PyObject *const *args, Py_ssize_t n
     const WallsObject *w = (WallsObject *)args[1];
     const double min_cos = PyFloat_AsDouble(args[3]);
     if (min_cos == -1.0 && PyErr_Occurred()) return NULL;
-    Py_buffer poses, out;
-    if (PyObject_GetBuffer(args[2], &poses, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0)
+    View view;
+    Py_buffer poses, out, idx;
+    if (get_view(nargs > 5 ? args[5] : NULL, w, &view, &idx) < 0) return NULL;
+    if (PyObject_GetBuffer(args[2], &poses, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0) {
+        release(&idx);
         return NULL;
+    }
     const Py_ssize_t n_poses = poses.len / (Py_ssize_t)(3 * sizeof(double));
     if (!format_is(&poses, 'd') || poses.len != n_poses * (Py_ssize_t)(3 * sizeof(double)) ||
         n_poses > PY_SSIZE_T_MAX / (Py_ssize_t)sizeof(double) / f->n_rays) {
         PyErr_SetString(PyExc_ValueError, "poses: expected (P, 3) float64 values");
         PyBuffer_Release(&poses);
+        release(&idx);
         return NULL;
     }
     if (get_out(args[4], &out, n_poses * f->n_rays) < 0) {
         PyBuffer_Release(&poses);
+        release(&idx);
         return NULL;
     }
     Scratch m;
-    if (scratch_alloc(&m, f, w) < 0) {
+    if (scratch_alloc(&m, f, view.n) < 0) {
         PyBuffer_Release(&poses);
         PyBuffer_Release(&out);
+        release(&idx);
         return NULL;
     }
     const double *p = poses.buf;
     double *o = out.buf;
     for (Py_ssize_t i = 0; i < n_poses; i++)
-        cast_pose(f, w, &m, p[3 * i], p[3 * i + 1], p[3 * i + 2], min_cos, o + i * f->n_rays);
+        cast_pose(f, w, &view, &m, p[3 * i], p[3 * i + 1], p[3 * i + 2], min_cos,
+                  o + i * f->n_rays);
     scratch_free(&m);
     PyBuffer_Release(&poses);
     PyBuffer_Release(&out);
+    release(&idx);
     Py_RETURN_NONE;
 }
 
 static PyMethodDef methods[] = {
     {"cast", (PyCFunction)(void (*)(void))py_cast, METH_FASTCALL,
-     PyDoc_STR("cast(fan, walls, x, y, psi, min_cos, out): first hits of one pose.")},
+     PyDoc_STR("cast(fan, walls, x, y, psi, min_cos, out[, vertices]): first hits of one "
+               "pose (vertices: int32 indices of the vertices seen, default all).")},
     {"cast_many", (PyCFunction)(void (*)(void))py_cast_many, METH_FASTCALL,
-     PyDoc_STR("cast_many(fan, walls, poses, min_cos, out): first hits of poses (P, 3).")},
+     PyDoc_STR("cast_many(fan, walls, poses, min_cos, out[, vertices]): first hits of "
+               "poses (P, 3).")},
     {NULL, NULL, 0, NULL},
 };
 

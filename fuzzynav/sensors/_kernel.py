@@ -8,8 +8,8 @@ One call handles P poses (P = 1 for a scan, a chunk for a batch):
    one cross product with the platform centre), hence one contiguous range of candidate
    entries in the fan's flat bin lists;
 3. every (segment, candidate ray) pair is intersected in closed form in the ray's frame
-   (the same arithmetic, operation for operation, as the reference it replaced: readings
-   are bit for bit those of earlier versions), and each ray keeps its nearest hit.
+   (`_crossing`: the compiled kernel does the same operations in the same order), and
+   each ray keeps its nearest hit.
 
 The per-call cost is dominated by numpy's call overhead, hence the layout: tables are
 precomputed (`_tables`), pairs are flat 1-D arrays, and the specular test is a second reduction.

@@ -9,7 +9,11 @@ cross-product thresholds that decide a segment's arc orientation and its back-fa
 from the platform centre alone.
 
 Wall tables are cached on the chains they describe (weak keys: an entry goes with its
-world), so a scan does no per-world or per-fan set-up. Each table also holds its copy for
+world), so a scan does no per-world or per-fan set-up. A large world's cells (`Scene`) get
+theirs by `cell_walls`: a gather of the world's tables along the cell's vertex list, a few
+array takes, kept per scene (the most recent `CELLS_KEPT` cells: a bounded cache however
+many cells a batch visits); only the numpy kernel needs them: the compiled one casts a cell
+on the world's tables through the cell's vertex list. Each table also holds its copy for
 the compiled kernel (`_ckernel`), None where that kernel was not built.
 """
 
@@ -25,19 +29,22 @@ import numpy as np
 import numpy.typing as npt
 
 from fuzzynav._types import FloatArray, IntArray
-from fuzzynav.world._chains import Chains
+from fuzzynav.world._chains import Chains, build_chains
+from fuzzynav.world._scene import Scene
 
 try:
     from fuzzynav.sensors import _ckernel as ckernel
 except ImportError:  # a source tree without its build step: the numpy kernel casts
     ckernel = None  # type: ignore[assignment]
 
-__all__ = ["ComplexArray", "FanTables", "WallTables", "ckernel", "fan_tables", "wall_tables"]
+__all__ = ["ComplexArray", "FanTables", "WallTables", "cell_walls", "ckernel", "fan_tables",
+           "wall_tables"]
 
 ComplexArray = npt.NDArray[np.complex128]
 
 PAD_BINS = 1e-7  # bearing padding [bins] against rounding at bin edges (~1e-8 rad)
 TILES = 3  # bins are offset into [0.5, 2.5) * n_bins: no modulo on the hot path
+CELLS_KEPT = 4096  # cell tables kept per scene (~40 kB each in a dense world)
 
 
 class _CompiledCopy:
@@ -121,6 +128,60 @@ def wall_tables(chains: Chains) -> WallTables:
         with _lock:
             found = _walls.setdefault(chains, found)
     return found
+
+
+_scenes: weakref.WeakKeyDictionary[Scene, dict[int, WallTables]] = \
+    weakref.WeakKeyDictionary()
+
+
+def cell_walls(scene: Scene, cell: int) -> WallTables:
+    """The tables of ``scene``'s chains in ``cell`` (`Scene.cell_at`; -1: all of them)."""
+    if cell < 0:
+        return wall_tables(scene.chains)
+    kept = _scenes.get(scene)
+    if kept is None:
+        with _lock:
+            kept = _scenes.setdefault(scene, {})
+    found = kept.get(cell)
+    if found is None:
+        found = _gather_walls(wall_tables(scene.chains), scene.cell_vertices(cell))
+        with _lock:
+            if len(kept) >= CELLS_KEPT:  # the oldest goes first (dicts keep insertion order)
+                del kept[next(iter(kept))]
+            found = kept.setdefault(cell, found)
+    return found
+
+
+def _gather_walls(world: WallTables, vertices: npt.NDArray[np.int32]) -> WallTables:
+    """The tables of the chains through ``vertices`` of ``world``'s (runs of consecutive
+    indices; a pair of entries that are not consecutive is a junction)."""
+    n = vertices.size
+    if n == 0:
+        return wall_tables(_EMPTY)
+    index = vertices.astype(np.intp)  # once, not in every take
+    cull = world.cull.take(index)
+    junction = index[1:] != index[:-1] + 1
+    cull[:-1][junction] = -np.inf  # junctions between runs: always culled
+    cull[-1] = -np.inf
+    edges = world.edges.take(index)
+    edges[-1] = 0.0
+    cross0 = world.cross0.take(index)
+    cross0[-1] = 0.0
+    # arcs: rows k, n + min(k + 1, n - 1), min(k + 1, n - 1), n + k (see _build_walls)
+    arcs = np.empty((4, n), dtype=np.intp)
+    arcs[0] = _ARANGE[:n] if n <= _ARANGE.size else np.arange(n)
+    np.add(arcs[0], 1, out=arcs[2])
+    arcs[2, -1] = n - 1
+    np.add(arcs[2], n, out=arcs[1])
+    np.add(arcs[0], n, out=arcs[3])
+    wall = np.isfinite(cull[:-1]).astype(np.float64)[:, None]
+    return WallTables(world.vertices.take(index), edges, cross0, cull,
+                      world.length.take(index), arcs[:2], arcs[2:], n - 1, wall)
+
+
+_ARANGE = np.arange(1 << 14, dtype=np.intp)
+_ARANGE.setflags(write=False)
+_EMPTY = build_chains(np.zeros((0, 4)), 0.0)
 
 
 def fan_tables(per_bin: list[list[int]], origins: ComplexArray,

@@ -37,9 +37,8 @@ import numpy as np
 from fuzzynav._types import ArrayLike, FloatArray, IntArray
 from fuzzynav.errors import ParameterError
 from fuzzynav.geometry import check_pose
-from fuzzynav.sensors._cast import cast_one
-from fuzzynav.sensors._tables import wall_tables
-from fuzzynav.sensors.raycast import RayFan, cast_fan
+from fuzzynav.sensors._cast import cast_scene, cast_scene_many
+from fuzzynav.sensors.raycast import RayFan
 from fuzzynav.world.model import World
 
 __all__ = ["Blanking", "Firing", "FiringSchedule", "SonarRing"]
@@ -186,8 +185,8 @@ class SonarRing:
                                  f"but got shape {p.shape}")
         out = np.empty((p.shape[0], self.n_transducers))
         scene = world.scene(self._reach_m, self.ring_radius_m)
-        for rows, chains in scene.groups(p):
-            rays = cast_fan(self.fan, chains, p[rows], self._min_cos)
+        for rows, cell in scene.cells(p):
+            rays = cast_scene_many(self.fan.tables, scene, cell, p[rows], min_cos=self._min_cos)
             out[rows] = self._readings(rays)
         if rng is not None:
             out = self._randomise(out, np.arange(self.n_transducers), rng)
@@ -217,8 +216,9 @@ class SonarRing:
         return self._cast_xy(world, fan, x, y, psi)
 
     def _cast_xy(self, world: World, fan: RayFan, x: float, y: float, psi: float) -> FloatArray:
-        chains = world.scene(self._reach_m, self.ring_radius_m).chains_at(x, y)
-        return cast_one(fan.tables, wall_tables(chains), x, y, psi, min_cos=self._min_cos)
+        scene = world.scene(self._reach_m, self.ring_radius_m)
+        return cast_scene(fan.tables, scene, scene.cell_at(x, y), (x, y, psi),
+                          min_cos=self._min_cos)
 
     def _scan_one(self, world: World, fan: RayFan, members: IntArray, pose: ArrayLike,
                   rng: np.random.Generator | None) -> FloatArray:
