@@ -8,6 +8,13 @@ compile of a 250-rule base. Medians of repeats on one core. Requirements (issue 
 board <= 20 us, float <= 40 us (also with inputs out of range: clipping costs nothing extra);
 batch board >= 3e6 rows/s, float >= 5e5 rows/s; compile of 250 rules <= 50 ms.
 ``--skfuzzy-compile`` also times scikit-fuzzy building the 250-rule base (tens of seconds).
+
+Like with like: every timed call, ours and scikit-fuzzy's, gets inputs never used before in
+the run (fresh random rows, no cycling through a list), and before every repetition of a
+timed loop our engine's memos are emptied (`_cold`: the alive-mask index lists of the rule
+plan, the float centroid rows made on first use), so no repetition finds them warm from
+the one before; scikit-fuzzy runs with cache=False. The board's centroid code tables are
+built once per engine before any timing (a one-time build, timed by bench_rulebase_load).
 """
 
 from __future__ import annotations
@@ -85,10 +92,14 @@ def obstacle_rulebase(n_rules: int, *, n_inputs: int = 5, n_outputs: int = 2, n_
     return RuleBase("bench", inputs, outputs, tuple(rules), resolution=64, board=BOARD)
 
 
-def _median_time(fn: Callable[[], object], repeats: int, number: int) -> float:
-    """Median over ``repeats`` of the mean time of ``number`` calls [s]."""
+def _median_time(fn: Callable[[], object], repeats: int, number: int,
+                 before: Callable[[], None] | None = None) -> float:
+    """Median over ``repeats`` of the mean time of ``number`` calls [s]; ``before`` runs
+    (untimed) before every repetition."""
     times = []
     for _ in range(repeats):
+        if before is not None:
+            before()
         t0 = time.perf_counter()
         for _ in range(number):
             fn()
@@ -127,9 +138,18 @@ def _skfuzzy_system(rb: RuleBase):  # type: ignore[no-untyped-def]
     return ctrl.ControlSystemSimulation(ctrl.ControlSystem(rules), cache=False)
 
 
+def _cold(eng: Engine) -> None:
+    """Empty the engine's memos (results never change; only their speed-ups go)."""
+    eng._plan._by_mask.clear()
+    for centroid in getattr(eng._arith, "centroids", ()):
+        rows = getattr(centroid, "_rows", None)  # float centroids; board ones keep none
+        if rows is not None:
+            rows.clear()
+
+
 def _skfuzzy_single(rb: RuleBase, rows: list[dict[str, float]]) -> float:
     sim = _skfuzzy_system(rb)
-    it = iter(rows * 100)
+    it = iter(rows)  # each row once: fresh inputs for every call
 
     def call() -> None:
         for name, x in next(it).items():
@@ -139,48 +159,63 @@ def _skfuzzy_single(rb: RuleBase, rows: list[dict[str, float]]) -> float:
     return _median_time(call, repeats=5, number=5)
 
 
-def _skfuzzy_batch_rate(rb: RuleBase, rows: dict[str, np.ndarray]) -> float:
+def _skfuzzy_batch_rate(rb: RuleBase, batches: list[dict[str, np.ndarray]]) -> float:
     sim = _skfuzzy_system(rb)
+    it = iter(batches)  # a fresh batch each repetition
 
     def call() -> None:
-        for name, x in rows.items():
+        for name, x in next(it).items():
             sim.input[name] = x
         sim.compute()
 
-    n = int(next(iter(rows.values())).shape[0])
-    return n / _median_time(call, repeats=3, number=1)
+    n = int(next(iter(batches[0].values())).shape[0])
+    return n / _median_time(call, repeats=len(batches), number=1)
 
 
 _Row = tuple[str, str, float, float, str]
 
 
 def _single_call_s(eng: Engine, rows: list[dict[str, float]], reps: int) -> float:
-    """Median time [s] of one ``eng.infer`` call, cycling through ``rows``."""
-    it = iter(rows * 10_000)
-    return _median_time(lambda: eng.infer(next(it)), 5 * reps, 400)
+    """Median time [s] of one ``eng.infer`` call, each of ``rows`` used once (at least
+    5 x reps x 400 of them), the engine's memos emptied before every repetition."""
+    it = iter(rows)
+    return _median_time(lambda: eng.infer(next(it)), 5 * reps, 400, before=lambda: _cold(eng))
+
+
+def _batch_s(eng: Engine, batches: list[dict[str, np.ndarray]]) -> float:
+    """Median time [s] of one ``eng.infer_batch``, a fresh batch and cold memos each time."""
+    it = iter(batches)
+    return _median_time(lambda: eng.infer_batch(next(it)), len(batches), 1,
+                        before=lambda: _cold(eng))
 
 
 def _measure_calls(rb: RuleBase, reps: int) -> list[_Row]:
     """Single calls and 100,000-row batches in both modes, against scikit-fuzzy."""
     rng = np.random.default_rng(SEED)
-    probe = _rows(rb, 200, rng)
-    singles = [{n: float(probe[n][i]) for n in rb.inputs} for i in range(200)]
-    # The same rows with every input outside its range half of the time (as sonar inputs
-    # are when nothing echoes within the universe): clipping must cost nothing extra.
-    wide = {name: rng.uniform(v.lo - (v.hi - v.lo), v.hi + (v.hi - v.lo), 200)
-            for name, v in rb.inputs.items()}
-    outside = [{n: float(wide[n][i]) for n in rb.inputs} for i in range(200)]
-    batch = _rows(rb, 100_000, rng)
-    sk_single = _skfuzzy_single(rb, singles)
-    sk_rows = _skfuzzy_batch_rate(rb, {n: v[:300] for n, v in batch.items()})
+    n_single = 5 * reps * 400
+
+    def singles(n: int) -> list[dict[str, float]]:
+        probe = _rows(rb, n, rng)
+        return [{k: float(probe[k][i]) for k in rb.inputs} for i in range(n)]
+
+    def outside(n: int) -> list[dict[str, float]]:
+        # Every input outside its range half of the time (as sonar inputs are when
+        # nothing echoes within the universe): clipping must cost nothing extra.
+        wide = {name: rng.uniform(v.lo - (v.hi - v.lo), v.hi + (v.hi - v.lo), n)
+                for name, v in rb.inputs.items()}
+        return [{k: float(wide[k][i]) for k in rb.inputs} for i in range(n)]
+
+    sk_single = _skfuzzy_single(rb, singles(25))
+    sk_rows = _skfuzzy_batch_rate(rb, [_rows(rb, 300, rng) for _ in range(3)])
     table: list[_Row] = []
     for mode, need_us, need_rows in (("board", 20.0, 3e6), ("float", 40.0, 5e5)):
         eng = Engine(rb, mode)
-        for label, rows in (("", singles), (", inputs out of range", outside)):
-            t = _single_call_s(eng, rows, reps)
+        eng.infer(singles(1)[0])  # the one-time build of the board's centroid code tables
+        for label, make in (("", singles), (", inputs out of range", outside)):
+            t = _single_call_s(eng, make(n_single), reps)
             table.append((f"infer ({mode}){label} [us]", f"<= {need_us:g}", t * 1e6,
                           sk_single * 1e6, f"{sk_single / t:,.0f}x faster"))
-        tb = _median_time(functools.partial(eng.infer_batch, batch), reps, 1)
+        tb = _batch_s(eng, [_rows(rb, 100_000, rng) for _ in range(reps)])
         table.append((f"infer_batch ({mode}) [rows/s]", f">= {need_rows:,.0f}", 1e5 / tb,
                       sk_rows, f"{1e5 / tb / sk_rows:,.0f}x faster"))
     return table

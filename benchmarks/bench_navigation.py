@@ -5,13 +5,16 @@
 Rows (medians of repeats on one core, measured in this run):
 - ``run_navigation`` with the default navigator (board mode) on shipped worlds: the whole
   100 Hz loop, sonar groups on their schedule, inference at the sonar rate, trace recorded,
-  collision and goal judged (requirement: >= 20,000 steps/s);
+  collision and goal judged (requirement: >= 20,000 steps/s); on the office also with all
+  24 beams fired every step and an inference every step (the work a lidar simulator does);
 - the parts of one step, each timed alone: platform cycle, one group scan, one inference,
   so the floor (platform + scan / 6.24 + inference / 6.24) can be compared;
-- anchor, measured: the naive loop, the textbook way: every 100 Hz step a full 24-beam
-  scan at the true pose (as a lidar simulator does), the rule base, numpy kinematics
-  (``np.linalg.solve`` of eq. 13) and dead reckoning, a shapely collision test, a list of
-  numpy rows as the record;
+- anchors, measured: the naive loop, the textbook way: plain-numpy scans (every ray
+  against every edge) at the true pose, the rule base, numpy kinematics (the inverse of
+  eq. 13 precomputed) and dead reckoning, a shapely collision test, a list of numpy rows as
+  the record; once with the real firing schedule (a group of 4 beams every 62.4 ms, the
+  rule base at the sonar rate: beside our real-schedule row) and once with all 24 beams
+  and the rule base every step (beside our every-step row);
 - IR-SIM 2.12 (``pip install -e '.[bench]'``), measured here, headless, on the office
   (benchmarks/_irsim.py: same polygons, one ``omni_angular`` robot at 100 Hz, ``env.step``
   and ``env.done`` timed, no rendering): with a 24-beam 10.7 m ``lidar2d`` and with no
@@ -44,7 +47,7 @@ from fuzzynav.robot.params import PlatformParams
 from fuzzynav.robot.platform import Platform
 from fuzzynav.rulebase import load_rulebase, rulebase_from_dict
 from fuzzynav.sensors.raycast import cast_segments
-from fuzzynav.sensors.sonar import SonarRing
+from fuzzynav.sensors.sonar import FiringSchedule, SonarRing
 from fuzzynav.sim.navigation import RunConfig, run_navigation
 from fuzzynav.sim.shipped import shipped_rulebase
 from fuzzynav.world import load_world
@@ -96,22 +99,28 @@ def _parts(world: World, engine: Engine, repeats: int) -> dict[str, float]:
 
 
 def _textbook_scan(world: World, ring: SonarRing, pose: np.ndarray,
-                   rng: np.random.Generator) -> np.ndarray:
-    """24 readings the plain-numpy way: every ray against every edge, nearest per cone."""
+                   rng: np.random.Generator, members: tuple[int, ...]) -> np.ndarray:
+    """Readings of transducers ``members`` the plain-numpy way: every ray against every
+    edge, nearest per cone."""
     origins, heading = ring_rays(ring, pose)
-    hits = cast_segments(origins, heading, world.edges).reshape(24, -1).min(axis=1)
-    noisy = hits * (1.0 + rng.uniform(-ring.noise, ring.noise, 24))
+    rays = np.add.outer(np.array(members) * ring.rays_per_beam,
+                        np.arange(ring.rays_per_beam)).reshape(-1)
+    hits = cast_segments(origins[rays], heading[rays], world.edges)
+    hits = hits.reshape(len(members), -1).min(axis=1)
+    noisy = hits * (1.0 + rng.uniform(-ring.noise, ring.noise, len(members)))
     return np.clip(np.where(hits <= ring.max_range_m, noisy, ring.max_range_m),
                    ring.min_range_m, ring.max_range_m)
 
 
-def _naive_rate(world: World, engine: Engine, steps: int) -> float:
-    """The textbook loop: full plain-numpy scan, inference and numpy kinematics every step."""
+def _naive_rate(world: World, engine: Engine, steps: int, *, every_step: bool) -> float:
+    """The textbook loop: plain-numpy scans (all 24 every step, or the ring's groups on
+    their schedule), inference, numpy kinematics with a precomputed inverse."""
     ring = SonarRing()
     rng = np.random.default_rng(0)
     p = PlatformParams()
     arms = np.full(3, p.nominal.centre_distance_m[0])
     A = kinematic_matrix(arms)
+    A_inv = np.linalg.inv(A)  # once, as the platform's own tables are
     radius = p.nominal.wheel_radius_m[0]
     nav = Navigator(engine, world.goal or (0.0, 0.0))
     assert world.start is not None
@@ -119,23 +128,38 @@ def _naive_rate(world: World, engine: Engine, steps: int) -> float:
     est = true.copy()
     w = np.zeros(3)
     h, decay = p.loop_period_s, math.exp(-p.loop_period_s / p.drives.tau_s)
+    schedule = ring.schedule
+    every = tuple(range(24))
+    next_firing = 0
     rows: list[np.ndarray] = []
     t0 = time.perf_counter()
-    for _ in range(steps):
-        readings = _textbook_scan(world, ring, true, rng)
-        nav.sense(range(24), readings.tolist())
-        speed, theta, psidot = nav.act(0.0, *est)
+    for step in range(steps):
+        if every_step:
+            nav.sense(every, _textbook_scan(world, ring, true, rng, every).tolist())
+        while schedule.time_of(next_firing) < (step + 1) * h:
+            members = schedule.groups[schedule.group_of(next_firing)]
+            nav.sense(members, _textbook_scan(world, ring, true, rng, members).tolist())
+            next_firing += 1
+        speed, theta, psidot = nav.act(step * h, *est)
         v = np.array([speed * math.cos(theta), speed * math.sin(theta), psidot])
         w_cmd = np.clip(A @ v / radius, -p.drives.w_max_rad_s, p.drives.w_max_rad_s)
         w = w_cmd + (w - w_cmd) * decay
-        body = np.linalg.solve(A, w * radius) * h
+        body = A_inv @ (w * radius) * h
         for pose in (true, est):
             c, s = math.cos(pose[2] + body[2] / 2), math.sin(pose[2] + body[2] / 2)
             pose[:] += np.array([body[0] * c - body[1] * s, body[0] * s + body[1] * c, body[2]])
         if world.collides(float(true[0]), float(true[1])):
             break
-        rows.append(np.concatenate([true, est, v, w, readings]))
+        rows.append(np.concatenate([true, est, v, w]))
     return len(rows) / (time.perf_counter() - t0)
+
+
+def _every_step_ring() -> SonarRing:
+    """The default ring fired whole every 10 ms step (one group of 24, echoes back in one
+    step): our loop doing a lidar simulator's work."""
+    ring = SonarRing(n_groups=1)
+    object.__setattr__(ring, "schedule", FiringSchedule(ring.schedule.groups, 0.01))
+    return ring
 
 
 def _circling() -> Engine:
@@ -178,19 +202,26 @@ def _anchor_row(label: str, rate: float | None, ours: float, note: str = "") -> 
     return f"  {label:44s} {rate:10,.0f}   {ours / rate:8.1f}x{note}"
 
 
-def _print_anchors(ours: float, naive: float, irsim_steps: int, repeats: int) -> None:
-    """The anchors table: the naive loop and IR-SIM measured here, issue 6's quotes."""
+def _print_anchors(rates: dict[str, float], naive: dict[str, float], irsim_steps: int,
+                   repeats: int) -> None:
+    """The anchors table: each of our office rows beside the anchors doing the same work."""
     lidar = irsim_steps_per_s(lidar=True, steps=irsim_steps, repeats=repeats)
     bare = irsim_steps_per_s(lidar=False, steps=irsim_steps, repeats=repeats)
-    print(f"\n{'anchors (office)':44s}    steps/s   ours / anchor")
-    print(_anchor_row("naive loop, measured here", naive, ours))
-    print(_anchor_row("IR-SIM, 24-beam lidar, measured here", lidar, ours,
-                      f"  (issue quotes ~{IRSIM_LIDAR_STEPS_S:,d})" if lidar is None else ""))
+    ours, every = rates["office"], rates["office, 24 beams every step"]
+    print(f"\n{'anchors (office), the same work as ours':44s}    steps/s   ours / anchor")
+    print("  -- real firing schedule (4 beams / 62.4 ms, rule base at the sonar rate); "
+          f"ours {ours:,.0f}")
+    print(_anchor_row("naive loop, real schedule, measured here", naive["schedule"], ours))
     print(_anchor_row("IR-SIM, no sensor, measured here", bare, ours,
                       f"  (issue quotes ~{IRSIM_BARE_STEPS_S:,d})" if bare is None else ""))
-    print(_anchor_row("IR-SIM, 24-beam lidar, quoted from issue 6", IRSIM_LIDAR_STEPS_S, ours))
     print(_anchor_row("IR-SIM, no sensor, quoted from issue 6", IRSIM_BARE_STEPS_S, ours))
-    print(f"  {'requirement':44s} {20_000:10,d}   {ours / 20_000:8.2f}x")
+    print(f"  -- all 24 beams and the rule base every step; ours {every:,.0f}")
+    print(_anchor_row("naive loop, 24 beams every step, measured", naive["every"], every))
+    print(_anchor_row("IR-SIM, 24-beam lidar, measured here", lidar, every,
+                      f"  (issue quotes ~{IRSIM_LIDAR_STEPS_S:,d})" if lidar is None else ""))
+    print(_anchor_row("IR-SIM, 24-beam lidar, quoted from issue 6", IRSIM_LIDAR_STEPS_S,
+                      every))
+    print(f"  {'requirement (real schedule)':44s} {20_000:10,d}   {ours / 20_000:8.2f}x")
 
 
 def main() -> None:
@@ -213,6 +244,12 @@ def main() -> None:
         outcomes = ",".join(sorted({o for _, o in runs}))
         print(f"  run_navigation, {name:27s} {rates[name]:10,.0f}  {outcomes}")
     world = load_world(ROOT / "worlds" / "office.yaml")
+    every = RunConfig(duration_s=60.0, sonar=_every_step_ring())
+    runs = [_run_rate(world, engine, every, seed) for seed in range(repeats)]
+    rates["office, 24 beams every step"] = statistics.median(r for r, _ in runs)
+    label = "office, 24 beams every step"
+    print(f"  run_navigation, {label:27s} {rates[label]:10,.0f}  "
+          f"{','.join(sorted({o for _, o in runs}))}")
     parts = _parts(world, engine, repeats)
     period_steps = 2 * 10.7 / 343.0 / 0.01
     floor = parts["platform"] + (parts["scan_group"] + parts["infer"]) / period_steps
@@ -221,9 +258,12 @@ def main() -> None:
         print(f"  {key:44s} {us:8.1f}")
     print(f"  floor: platform + (scan + infer) / {period_steps:.2f}   {floor:8.1f}"
           f"  -> {1e6 / floor:,.0f} steps/s")
-    naive = _median(lambda: _naive_rate(world, engine, 300 if args.quick else 1000), repeats)
-    ours = rates["office"]
-    _print_anchors(ours, naive, 1000 if args.quick else 2000, repeats)
+    steps = 300 if args.quick else 1000
+    naive = {"schedule": _median(lambda: _naive_rate(world, engine, steps, every_step=False),
+                                 repeats),
+             "every": _median(lambda: _naive_rate(world, engine, steps, every_step=True),
+                              repeats)}
+    _print_anchors(rates, naive, 1000 if args.quick else 2000, repeats)
     hours = 1 / 12 if args.quick else 1.0
     run_mb, write_mb, rate, outcome = _memory_mb(3600.0 * hours)
     print(f"\nmemory of a {60 * hours:.0f}-minute simulated run (tracemalloc peaks; "

@@ -14,7 +14,8 @@ cycles some 11 % of the longitudinal platforms switch in every cycle (timed over
 >= 2,000,000 platform-steps/s.
 
 Anchors, measured in the same run: for one cycle, the same cycle written the plain numpy way
-(arrays, ``np.linalg.solve``, no switching: the least a numpy version pays); for the batch,
+(arrays, the inverse kinematic matrix precomputed once as ours is, no switching: the least a
+numpy version pays); for the batch,
 `Platform` stepped one platform after another. Medians of repeats, on one core, in CPU time
 of this process (`time.process_time`): the machine is shared, and wall time would count the
 time other processes hold the core.
@@ -66,8 +67,8 @@ def bench_single(params: PlatformParams, cycles: int, repeats: int) -> float:
 
 def _numpy_cycle(params: PlatformParams) -> Callable[[], None]:
     """The same cycle (no switch splitting) in plain numpy: the single-cycle anchor."""
-    forward, _ = contact_tables(params.nominal, params.kind)
-    a = forward[0]
+    forward, inverse = contact_tables(params.nominal, params.kind)
+    a, a_inv = forward[0], inverse[0]  # precomputed, as the platform's own tables are
     rng = np.random.default_rng(SEED)
     h, tau, w_max = params.loop_period_s, params.drives.tau_s, params.drives.w_max_rad_s
     bias = np.asarray(params.sensors.tach_scale_bias)
@@ -88,9 +89,9 @@ def _numpy_cycle(params: PlatformParams) -> Callable[[], None]:
         decay = np.exp(-h / tau)
         dphi = target * h + (state["w"] - target) * tau * (1 - decay)
         state["w"] = target + (state["w"] - target) * decay
-        arc(state["pose"], np.linalg.solve(a, dphi))
+        arc(state["pose"], a_inv @ dphi)
         reading = state["w"] * (1 + bias) + sigma * rng.standard_normal(3)
-        arc(state["est"], np.linalg.solve(a, reading * h))
+        arc(state["est"], a_inv @ (reading * h))
 
     return cycle
 
