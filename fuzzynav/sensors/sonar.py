@@ -27,10 +27,9 @@ Firing: the ring fires in ``n_groups`` groups of transducers spread evenly round
 
 from __future__ import annotations
 
-import enum
 import math
-from collections.abc import Iterator
 from dataclasses import dataclass, field
+from typing import TypeVar
 
 import numpy as np
 
@@ -38,59 +37,16 @@ from fuzzynav._types import ArrayLike, FloatArray, IntArray
 from fuzzynav.errors import ParameterError
 from fuzzynav.geometry import check_pose
 from fuzzynav.sensors._cast import cast_scene, cast_scene_many
+from fuzzynav.sensors._schedule import Blanking, ConeModel, Firing, FiringSchedule
+from fuzzynav.sensors._wedge import WedgeParams, cast_wedges, scene_wedge_walls
 from fuzzynav.sensors.raycast import RayFan
+from fuzzynav.world._scene import Scene
 from fuzzynav.world.model import World
 
-__all__ = ["Blanking", "Firing", "FiringSchedule", "SonarRing"]
+__all__ = ["Blanking", "ConeModel", "Firing", "FiringSchedule", "SonarRing"]
 
 SPEED_OF_SOUND_M_S = 343.0  # in air at 20 C
 _FLOAT_PATH_MAX = 8  # up to this many transducers a scan, the reading model runs on floats
-
-
-class Blanking(enum.Enum):
-    """What an echo nearer than the minimum range reads."""
-
-    CLAMP = "clamp"  # the minimum range
-    LOST = "lost"    # nothing: that ray gives no echo
-
-
-@dataclass(frozen=True)
-class Firing:
-    """One ping of a group: its running number, time [s] and group index."""
-
-    index: int
-    time_s: float
-    group: int
-
-
-@dataclass(frozen=True)
-class FiringSchedule:
-    """Groups fire in turn, one every ``period_s``, the first at ``t0_s``."""
-
-    groups: tuple[tuple[int, ...], ...]
-    period_s: float
-    t0_s: float = 0.0
-
-    @property
-    def cycle_s(self) -> float:
-        """Time for the whole ring to fire once [s]."""
-        return self.period_s * len(self.groups)
-
-    def group_of(self, index: int) -> int:
-        """The group that fires at running number ``index``."""
-        return index % len(self.groups)
-
-    def time_of(self, index: int) -> float:
-        """The firing time [s] of running number ``index``."""
-        return self.t0_s + index * self.period_s
-
-    def firings(self, t_from_s: float, t_to_s: float) -> Iterator[Firing]:
-        """Every firing with t_from_s <= time < t_to_s, in time order."""
-        first = max(0, math.ceil((t_from_s - self.t0_s) / self.period_s - 1e-9))
-        index = first
-        while (t := self.time_of(index)) < t_to_s:
-            yield Firing(index, t, self.group_of(index))
-            index += 1
 
 
 @dataclass(frozen=True, eq=False)
@@ -113,6 +69,9 @@ class SonarRing:
     dropout: float = 0.0
     crosstalk: float = 0.0
     n_groups: int = 6
+    cone_model: ConeModel | str = ConeModel.RAYS
+    edge_range_m: float = 10.7        # wedge: convex vertices echo up to this range
+    corner_min_turn_deg: float = 2.0  # wedge: a vertex turning less is part of a plane
     fan: RayFan = field(init=False, repr=False)
     schedule: FiringSchedule = field(init=False, repr=False)
     _group_fans: tuple[RayFan, ...] = field(init=False, repr=False)
@@ -120,10 +79,20 @@ class SonarRing:
     _group_members: tuple[IntArray, ...] = field(init=False, repr=False)
     _reach_m: float = field(init=False, repr=False)  # ring radius + max range
     _min_cos: float = field(init=False, repr=False)  # cos(critical angle); 0: no specular
+    _per_beam: int = field(init=False, repr=False)  # values a beam casts: rays, or 1 (wedge)
+    _wedge: WedgeParams | None = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         self._check()
-        object.__setattr__(self, "blanking", _blanking(self.blanking))
+        object.__setattr__(self, "blanking", _choice(Blanking, self.blanking, "blanking"))
+        model = _choice(ConeModel, self.cone_model, "cone_model")
+        object.__setattr__(self, "cone_model", model)
+        object.__setattr__(self, "_per_beam", 1 if model is ConeModel.WEDGE
+                           else self.rays_per_beam)
+        object.__setattr__(self, "_wedge", None if model is not ConeModel.WEDGE else WedgeParams(
+            math.radians(self.beam_width_deg) / 2.0, self.edge_range_m,
+            math.radians(self.corner_min_turn_deg), not self.specular,
+            self.min_range_m if self.blanking is Blanking.LOST else 0.0))
         n = self.n_transducers
         groups = tuple(tuple(range(g, n, self.n_groups)) for g in range(self.n_groups))
         period = 2.0 * self.max_range_m / SPEED_OF_SOUND_M_S
@@ -186,7 +155,12 @@ class SonarRing:
         out = np.empty((p.shape[0], self.n_transducers))
         scene = world.scene(self._reach_m, self.ring_radius_m)
         for rows, cell in scene.cells(p):
-            rays = cast_scene_many(self.fan.tables, scene, cell, p[rows], min_cos=self._min_cos)
+            if self._wedge is None:
+                rays = cast_scene_many(self.fan.tables, scene, cell, p[rows],
+                                       min_cos=self._min_cos)
+            else:
+                rays = np.array([self._wedges(scene, cell, self._members, (x, y, psi))
+                                 for x, y, psi in p[rows].tolist()]).reshape(rows.size, -1)
             out[rows] = self._readings(rays)
         if rng is not None:
             out = self._randomise(out, np.arange(self.n_transducers), rng)
@@ -205,20 +179,31 @@ class SonarRing:
                               rng)
 
     def ray_ranges(self, world: World, pose: ArrayLike) -> FloatArray:
-        """Echo distance of every ray (n_transducers, rays_per_beam) [m]; inf: no echo."""
-        p = check_pose(pose)
-        rays = self._cast_one(world, self.fan, p)
-        return self._echoes(rays).reshape(self.n_transducers, self.rays_per_beam)
+        """Echo distance of every ray (n_transducers, rays_per_beam) [m]; inf: no echo.
 
-    def _cast_one(self, world: World, fan: RayFan, pose: FloatArray) -> FloatArray:
-        """First hits (n_rays,) of ``fan`` from one pose; +inf where nothing is hit."""
-        x, y, psi = pose.tolist()
-        return self._cast_xy(world, fan, x, y, psi)
+        With the wedge model, one value a transducer: (n_transducers, 1)."""
+        x, y, psi = check_pose(pose).tolist()
+        rays = self._cast_xy(world, self.fan, self._members, (x, y, psi))
+        return self._echoes(rays).reshape(self.n_transducers, self._per_beam)
 
-    def _cast_xy(self, world: World, fan: RayFan, x: float, y: float, psi: float) -> FloatArray:
+    def _cast_xy(self, world: World, fan: RayFan, members: IntArray,
+                 pose: tuple[float, float, float]) -> FloatArray:
+        """First hits (n_rays,) of ``fan`` from one pose, or with the wedge model the
+        nearest echo of each of ``members``; +inf where nothing echoes."""
         scene = world.scene(self._reach_m, self.ring_radius_m)
-        return cast_scene(fan.tables, scene, scene.cell_at(x, y), (x, y, psi),
-                          min_cos=self._min_cos)
+        cell = scene.cell_at(pose[0], pose[1])
+        if self._wedge is not None:
+            return self._wedges(scene, cell, members, pose)
+        return cast_scene(fan.tables, scene, cell, pose, min_cos=self._min_cos)
+
+    def _wedges(self, scene: Scene, cell: int, members: IntArray,
+                pose: tuple[float, float, float]) -> FloatArray:
+        """The wedge model's nearest echo of each of ``members`` (`_wedge`)."""
+        assert self._wedge is not None
+        x, y, psi = pose
+        axes = np.exp(1j * (psi + self.angles_rad[members]))
+        origins = complex(x, y) + self.ring_radius_m * axes
+        return cast_wedges(scene_wedge_walls(scene, cell), origins, axes, self._wedge)
 
     def _scan_one(self, world: World, fan: RayFan, members: IntArray, pose: ArrayLike,
                   rng: np.random.Generator | None) -> FloatArray:
@@ -228,8 +213,7 @@ class SonarRing:
         the same IEEE operations as the numpy path (bit for bit) without numpy's per-call
         overhead. A whole ring is faster in numpy.
         """
-        x, y, psi = _pose_xy(pose)
-        rays = self._cast_xy(world, fan, x, y, psi)
+        rays = self._cast_xy(world, fan, members, _pose_xy(pose))
         if members.size > _FLOAT_PATH_MAX or (rng is not None and self.crosstalk > 0.0):
             readings = self._readings(rays[None, :])
             if rng is not None:
@@ -253,17 +237,17 @@ class SonarRing:
     def _readings(self, rays: FloatArray) -> FloatArray:
         if self.blanking is Blanking.CLAMP:
             # min over rays of max(echo, min range), clipped: the same, in two steps
-            nearest = rays if self.rays_per_beam == 1 else np.minimum.reduce(
-                rays.reshape(rays.shape[0], -1, self.rays_per_beam), axis=2)
+            nearest = rays if self._per_beam == 1 else np.minimum.reduce(
+                rays.reshape(rays.shape[0], -1, self._per_beam), axis=2)
             np.maximum(nearest, self.min_range_m, out=nearest)
             return np.minimum(nearest, self.max_range_m, out=nearest)
         echo = self._echoes(rays)
-        nearest = echo.reshape(rays.shape[0], -1, self.rays_per_beam).min(axis=2)
+        nearest = echo.reshape(rays.shape[0], -1, self._per_beam).min(axis=2)
         return np.asarray(np.minimum(nearest, self.max_range_m), dtype=np.float64)
 
     def _nearest(self, rays: list[float]) -> list[float]:
         """`_readings` of one pose, on floats."""
-        k, lo, hi = self.rays_per_beam, self.min_range_m, self.max_range_m
+        k, lo, hi = self._per_beam, self.min_range_m, self.max_range_m
         if self.blanking is Blanking.CLAMP:
             return [min(max(min(rays[i:i + k]), lo), hi) for i in range(0, len(rays), k)]
         # LOST: echoes outside [lo, hi] are dropped; those kept are <= hi already
@@ -351,8 +335,18 @@ class SonarRing:
                 self.n_transducers % max(self.n_groups, 1)):
             problems.append(f"n_groups: expected a divisor of n_transducers "
                             f"({self.n_transducers}), but got {self.n_groups}")
+        problems += self._wedge_problems()
         if problems:
             raise ParameterError("SonarRing: " + "; ".join(problems))
+
+    def _wedge_problems(self) -> list[str]:
+        problems = []
+        if not self.edge_range_m > 0.0:
+            problems.append(f"edge_range_m: expected > 0, but got {self.edge_range_m}")
+        if not 0.0 <= self.corner_min_turn_deg < 180.0:
+            problems.append(f"corner_min_turn_deg: expected 0 <= angle < 180, but got "
+                            f"{self.corner_min_turn_deg}")
+        return problems
 
 
 def _pose_xy(pose: ArrayLike) -> tuple[float, float, float]:
@@ -370,12 +364,15 @@ def _pose_xy(pose: ArrayLike) -> tuple[float, float, float]:
     return x, y, psi
 
 
-def _blanking(value: Blanking | str) -> Blanking:
-    if isinstance(value, Blanking):
+_E = TypeVar("_E", Blanking, ConeModel)
+
+
+def _choice(kind: type[_E], value: _E | str, name: str) -> _E:
+    if isinstance(value, kind):
         return value
     try:
-        return Blanking(value)
+        return kind(value)
     except ValueError:
-        choices = ", ".join(b.value for b in Blanking)
-        raise ParameterError(f"blanking: expected one of: {choices}, but got "
+        choices = ", ".join(str(b.value) for b in kind)
+        raise ParameterError(f"{name}: expected one of: {choices}, but got "
                              f"{value!r}") from None
