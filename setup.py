@@ -20,6 +20,8 @@ class BuildExt(build_ext):
 
 setup(
     ext_modules=[Extension("fuzzynav.sensors._ckernel", ["fuzzynav/sensors/_ckernel.c"],
+                           optional=True),
+                 Extension("fuzzynav.sensors._cwedge", ["fuzzynav/sensors/_cwedge.c"],
                            optional=True)],
     cmdclass={"build_ext": BuildExt},
 )

@@ -8,8 +8,10 @@ the size; the ring's reach (10.7 m + 0.3 m) sees about as much as in A.
 Anchors, on the same 24 x 5 rays: naive shapely (one LineString a ray intersected with the
 walls), shapely with an STRtree of the wall segments, and plain numpy over every edge.
 Targets (issue 4): A scan <= 60 us; B scan <= 3 x A; a batch >= 5,000,000 rays/s.
-Issue 12 item 7: a cold scan in B (a pose in a cell no scan visited before, in a world
-whose scene was just built) <= 3 x a warm one; the scene's build at load is timed too.
+Issue 14 item 1: the wedge cone model (`cone_model="wedge"`), a full scan <= 60 us in A,
+a batch >= 1,000,000 beam readings/s. Issue 12 item 7: a cold scan in B (a pose in a cell
+no scan visited before, in a world whose scene was just built) <= 3 x a warm one; the
+scene's build at load is timed too.
 Also timed: one firing group (`scan_group`, 4 transducers x 5 rays), the call the navigation
 loop makes every 62 ms of simulated time (issue 6 needs it well under 60 us), and the cast
 alone (no reading model) by the compiled kernel and by its numpy reference.
@@ -178,6 +180,14 @@ def main() -> None:
                  _per_call_us(lambda p: rng_ring.scan(world_a, p, gen), poses_a, reps)))
     ours_b = _per_call_us(lambda p: plain.scan(world_b, p), poses_b, reps)
     rows.append(("fuzzynav scan, B 20k edges (no specular)", ours_b))
+    wedge = SonarRing(noise=0.0, cone_model="wedge")
+    wedge_a = _per_call_us(lambda p: wedge.scan(world_a, p), poses_a, reps)
+    rows.append(("fuzzynav scan, A, wedge (echo physics)", wedge_a))
+    diffuse = SonarRing(noise=0.0, cone_model="wedge", specular=False)
+    rows.append(("fuzzynav scan, A, wedge (nearest in cone)",
+                 _per_call_us(lambda p: diffuse.scan(world_a, p), poses_a, reps)))
+    rows.append(("fuzzynav scan, B, wedge (echo physics)",
+                 _per_call_us(lambda p: wedge.scan(world_b, p), poses_b, reps)))
     load_s, cold_b, warm_b = _cold_scans(plain, quick)
     rows.append(("fuzzynav scan_group, A (no specular)",
                  _per_call_us(lambda p: plain.scan_group(world_a, p, 2), poses_a, reps)))
@@ -195,7 +205,8 @@ def main() -> None:
     print(f"B cold scan (a cell never visited): {cold_b:.1f} us, warm {warm_b:.1f} us: "
           f"{cold_b / warm_b:.2f}x (target <= 3); the scene's cells built at load in "
           f"{load_s * 1e3:.0f} ms")
-    print(f"A scan: {ours_a:.1f} us (target <= 60 us)")
+    print(f"A scan: {ours_a:.1f} us (target <= 60 us); wedge model {wedge_a:.1f} us "
+          "(target <= 60 us)")
     print(f"A group scan (default ring): {group:.1f} us (target: well under 60 us)")
     batch = _poses(world_a, 2000 if quick else 10_000, seed=5)
     times = []
@@ -209,6 +220,14 @@ def main() -> None:
     print(f"batch of {batch.shape[0]} poses: {rate:,.0f} rays/s (target >= 5,000,000; "
           f"numpy over all edges, one pose at a time: {numpy_rate:,.0f} rays/s, "
           f"{rate / numpy_rate:.1f}x)")
+    times = []
+    for _ in range(1 if quick else 3):
+        t0 = time.perf_counter()
+        wedge.scan_batch(world_a, batch)
+        times.append(time.perf_counter() - t0)
+    beams = batch.shape[0] * wedge.n_transducers / statistics.median(times)
+    print(f"wedge model, batch of {batch.shape[0]} poses: {beams:,.0f} beam readings/s "
+          "(target >= 1,000,000)")
 
 
 if __name__ == "__main__":

@@ -23,7 +23,8 @@ from __future__ import annotations
 import math
 import threading
 import weakref
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -32,7 +33,13 @@ from fuzzynav._types import FloatArray, IntArray
 from fuzzynav.world._chains import Chains
 from fuzzynav.world._scene import Scene
 
-__all__ = ["WedgeParams", "WedgeWalls", "cast_wedges", "scene_wedge_walls", "wedge_walls"]
+try:
+    from fuzzynav.sensors import _cwedge as cwedge
+except ImportError:  # a source tree without its build step: numpy casts
+    cwedge = None  # type: ignore[assignment]
+
+__all__ = ["WedgeParams", "WedgeWalls", "cast_ring", "cast_wedges", "scene_wedge_walls",
+           "wedge_walls"]
 
 ComplexArray = npt.NDArray[np.complex128]
 BoolArray = npt.NDArray[np.bool_]
@@ -49,6 +56,7 @@ class WedgeParams:
     min_turn_rad: float
     diffuse: bool
     near_m: float
+    reach_m: float = math.inf  # the compiled model skips walls beyond this from the centre
 
 
 @dataclass(frozen=True, eq=False)
@@ -67,6 +75,18 @@ class WedgeWalls:
     turn: FloatArray        # (V,) [rad]
     wall_of: IntArray       # (S,) each segment's index in the chains
     corner_of: IntArray     # (V,) the chains' index of each corner's outgoing wall
+    native: Any = field(init=False, repr=False)  # the compiled copy, None without it
+
+    def __post_init__(self) -> None:
+        # The corner at each wall's start (the compiled model takes both in one loop).
+        corner_at = np.full(self.start.size, -1, dtype=np.int64)
+        slot = np.searchsorted(self.wall_of, self.corner_of)  # wall_of is ascending
+        corner_at[slot] = np.arange(self.corner_of.size)
+        c = np.ascontiguousarray
+        native = None if cwedge is None else cwedge.WedgeWalls(
+            self.start.size, self.vertex.size, c(self.start), c(self.edge), c(self.vertex),
+            c(self.incoming), c(self.outgoing), c(self.turn), corner_at)
+        object.__setattr__(self, "native", native)
 
     def subset(self, walls: BoolArray) -> WedgeWalls:
         """Only the segments whose chains index is marked in ``walls`` and the corners of
@@ -105,6 +125,24 @@ def _cross(a: ComplexArray, b: ComplexArray) -> FloatArray:
     return np.asarray((a.conj() * b).imag, dtype=np.float64)
 
 
+def cast_ring(walls: WedgeWalls, poses: FloatArray, p: WedgeParams, *,
+              ring_radius_m: float, members: IntArray, n_ring: int) -> FloatArray:
+    """Nearest echo [m] of the transducers ``members`` of a radial ring of ``n_ring`` (index
+    0 along the platform's +x) from each of ``poses`` (P, 3): (P, members), compiled where
+    built. The compiled model reads +inf for sources beyond ``p.reach_m`` of the centre."""
+    pose = np.ascontiguousarray(poses, dtype=np.float64).reshape(-1, 3)
+    out = np.empty((pose.shape[0], members.size))
+    if walls.native is None:
+        for row, (x, y, psi) in zip(out, pose.tolist(), strict=True):
+            axes = np.exp(1j * (psi + members * (2.0 * math.pi / n_ring)))
+            row[:] = cast_wedges(walls, complex(x, y) + ring_radius_m * axes, axes, p)
+        return out
+    cwedge.cast(walls.native, pose, ring_radius_m, n_ring, members.astype(np.int64),
+                p.half_angle_rad, p.edge_range_m, p.min_turn_rad, p.diffuse, p.near_m,
+                p.reach_m, out)
+    return out
+
+
 def cast_wedges(walls: WedgeWalls, origins: ComplexArray, axes: ComplexArray,
                 p: WedgeParams) -> FloatArray:
     """Nearest echo distance [m] of each transducer (origins, unit axes, world frame)."""
@@ -112,8 +150,8 @@ def cast_wedges(walls: WedgeWalls, origins: ComplexArray, axes: ComplexArray,
     tan_h = math.tan(p.half_angle_rad)
     a = (walls.start[:, None] - o) * u.conj()  # (S, T) segment start, transducer frame
     b = walls.edge[:, None] * u.conj()
-    if p.diffuse:
-        near = _nearest_in_wedge(a, b, tan_h)
+    if p.diffuse:  # walls facing away are never nearer than those in front of them
+        near = np.where(_cross(a, b) > 0.0, _nearest_in_wedge(a, b, tan_h), np.inf)
         near[near < p.near_m] = np.inf
         return np.asarray(near.min(axis=0, initial=np.inf), dtype=np.float64)
     # Planes: the foot of the perpendicular, on the segment, in the wedge, seen from the
@@ -128,8 +166,9 @@ def cast_wedges(walls: WedgeWalls, origins: ComplexArray, axes: ComplexArray,
     to_o = o - walls.vertex[:, None]
     left_in = _cross(walls.incoming[:, None], to_o) > 0.0
     left_out = _cross(walls.outgoing[:, None], to_o) > 0.0
-    concave = (walls.turn[:, None] >= p.min_turn_rad) & left_in & left_out
-    convex = (walls.turn[:, None] <= -p.min_turn_rad) & (left_in | left_out) \
+    turn = walls.turn[:, None]
+    concave = (turn > 0.0) & (turn >= p.min_turn_rad) & left_in & left_out
+    convex = (turn < 0.0) & (turn <= -p.min_turn_rad) & (left_in | left_out) \
         & (np.abs(q) <= p.edge_range_m)
     points.append(np.where((concave | convex) & _in_wedge(q, tan_h), q, np.nan))
     cand = np.concatenate(points, axis=0)  # (C, T) in the transducer frames

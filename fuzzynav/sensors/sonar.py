@@ -38,7 +38,7 @@ from fuzzynav.errors import ParameterError
 from fuzzynav.geometry import check_pose
 from fuzzynav.sensors._cast import cast_scene, cast_scene_many
 from fuzzynav.sensors._schedule import Blanking, ConeModel, Firing, FiringSchedule
-from fuzzynav.sensors._wedge import WedgeParams, cast_wedges, scene_wedge_walls
+from fuzzynav.sensors._wedge import WedgeParams, cast_ring, scene_wedge_walls
 from fuzzynav.sensors.raycast import RayFan
 from fuzzynav.world._scene import Scene
 from fuzzynav.world.model import World
@@ -92,7 +92,8 @@ class SonarRing:
         object.__setattr__(self, "_wedge", None if model is not ConeModel.WEDGE else WedgeParams(
             math.radians(self.beam_width_deg) / 2.0, self.edge_range_m,
             math.radians(self.corner_min_turn_deg), not self.specular,
-            self.min_range_m if self.blanking is Blanking.LOST else 0.0))
+            self.min_range_m if self.blanking is Blanking.LOST else 0.0,
+            self.ring_radius_m + self.max_range_m + 1e-6))
         n = self.n_transducers
         groups = tuple(tuple(range(g, n, self.n_groups)) for g in range(self.n_groups))
         period = 2.0 * self.max_range_m / SPEED_OF_SOUND_M_S
@@ -159,8 +160,10 @@ class SonarRing:
                 rays = cast_scene_many(self.fan.tables, scene, cell, p[rows],
                                        min_cos=self._min_cos)
             else:
-                rays = np.array([self._wedges(scene, cell, self._members, (x, y, psi))
-                                 for x, y, psi in p[rows].tolist()]).reshape(rows.size, -1)
+                assert self._wedge is not None
+                rays = cast_ring(scene_wedge_walls(scene, cell), p[rows], self._wedge,
+                                 ring_radius_m=self.ring_radius_m, members=self._members,
+                                 n_ring=self.n_transducers)
             out[rows] = self._readings(rays)
         if rng is not None:
             out = self._randomise(out, np.arange(self.n_transducers), rng)
@@ -200,10 +203,10 @@ class SonarRing:
                 pose: tuple[float, float, float]) -> FloatArray:
         """The wedge model's nearest echo of each of ``members`` (`_wedge`)."""
         assert self._wedge is not None
-        x, y, psi = pose
-        axes = np.exp(1j * (psi + self.angles_rad[members]))
-        origins = complex(x, y) + self.ring_radius_m * axes
-        return cast_wedges(scene_wedge_walls(scene, cell), origins, axes, self._wedge)
+        out: FloatArray = cast_ring(scene_wedge_walls(scene, cell), np.array(pose),
+                                    self._wedge, ring_radius_m=self.ring_radius_m,
+                                    members=members, n_ring=self.n_transducers)[0]
+        return out
 
     def _scan_one(self, world: World, fan: RayFan, members: IntArray, pose: ArrayLike,
                   rng: np.random.Generator | None) -> FloatArray:

@@ -201,3 +201,67 @@ def test_noise_dropouts_crosstalk_and_blanking_work_with_the_wedge() -> None:
     lost = SonarRing(cone_model="wedge", noise=0.0, blanking="lost").scan(box, near)[0]
     assert lost == 10.7
     assert SonarRing(cone_model="wedge").ray_ranges(box, near).shape == (24, 1)
+
+
+@settings(deadline=None, max_examples=30)
+@given(seed=st.integers(0, 2**32 - 1), n=st.integers(0, 14), specular=st.booleans(),
+       lost=st.booleans(), edge_range=st.sampled_from([10.7, 2.0]))
+def test_the_compiled_wedges_agree_with_the_numpy_reference(seed: int, n: int, specular: bool,
+                                                            lost: bool, edge_range: float
+                                                            ) -> None:
+    from fuzzynav.sensors import _wedge
+
+    assert _wedge.cwedge is not None, "the compiled wedge model was not built"
+    world = _world(seed, n)
+    ring = SonarRing(cone_model="wedge", noise=0.0, specular=specular,
+                     blanking="lost" if lost else "clamp", edge_range_m=edge_range)
+    assert ring._wedge is not None
+    scene = world.scene(ring._reach_m, ring.ring_radius_m)
+    walls = _wedge.scene_wedge_walls(scene, scene.cell_at(0.0, 0.0))
+    for pose in _poses(world, np.random.default_rng(seed), 4):
+        for members in (ring._members, ring._group_members[seed % ring.n_groups]):
+            got = _wedge.cast_ring(walls, np.array(pose), ring._wedge, ring_radius_m=0.3,
+                                   members=members, n_ring=24)[0]
+            axes = np.exp(1j * (pose[2] + ring.angles_rad[members]))
+            want = _wedge.cast_wedges(walls, complex(pose[0], pose[1]) + 0.3 * axes, axes,
+                                      ring._wedge)
+            # The compiled model skips sources beyond reach of the centre: no echo either way.
+            want[want > ring.max_range_m] = np.inf
+            got[got > ring.max_range_m] = np.inf
+            assert np.array_equal(np.isinf(got), np.isinf(want))
+            finite = np.isfinite(want)
+            assert np.abs(got[finite] - want[finite]).max(initial=0.0) <= 1e-12
+
+
+def test_wedges_in_a_large_worlds_cells_are_those_of_all_its_walls() -> None:
+    from fuzzynav.sensors import _wedge
+
+    rng = np.random.default_rng(4)
+    pillars = [shapely.Point(x, y).buffer(rng.uniform(0.05, 0.4), quad_segs=3)
+               for x, y in rng.uniform(1, 59, size=(150, 2))]
+    hall = World("hall", (0, 0, 60, 50), shapely.union_all(pillars))
+    ring = SonarRing(cone_model="wedge", noise=0.0)
+    assert ring._wedge is not None
+    scene = hall.scene(ring._reach_m, ring.ring_radius_m)
+    assert scene.gridded
+    whole = _wedge.wedge_walls(scene.chains)
+    for pose in _poses_in(hall, rng, 15):
+        cell = _wedge.scene_wedge_walls(scene, scene.cell_at(pose[0], pose[1]))
+        a = _wedge.cast_ring(cell, np.array(pose), ring._wedge, ring_radius_m=0.3,
+                             members=ring._members, n_ring=24)[0]
+        b = _wedge.cast_ring(whole, np.array(pose), ring._wedge, ring_radius_m=0.3,
+                             members=ring._members, n_ring=24)[0]
+        inside = b <= ring.max_range_m
+        assert np.array_equal(a <= ring.max_range_m, inside)
+        assert np.abs(a[inside] - b[inside]).max(initial=0.0) <= 1e-12
+
+
+def _poses_in(world: World, rng: np.random.Generator, n: int) -> list[tuple[float, float,
+                                                                             float]]:
+    xmin, ymin, xmax, ymax = world.bounds
+    out: list[tuple[float, float, float]] = []
+    while len(out) < n:
+        x, y = rng.uniform(xmin + 0.5, xmax - 0.5), rng.uniform(ymin + 0.5, ymax - 0.5)
+        if world.clearance(x, y) > 0.32:
+            out.append((x, y, rng.uniform(-math.pi, math.pi)))
+    return out
