@@ -265,3 +265,26 @@ def _poses_in(world: World, rng: np.random.Generator, n: int) -> list[tuple[floa
         if world.clearance(x, y) > 0.32:
             out.append((x, y, rng.uniform(-math.pi, math.pi)))
     return out
+
+
+def test_a_run_configured_with_wedge_cones_navigates_on_them() -> None:
+    # Every SonarRing field is a run parameter (sonar.cone_model=wedge on the command line).
+    from pathlib import Path
+
+    from fuzzynav.rulebase import load_rulebase
+    from fuzzynav.sim.navigation import RunConfig, run_navigation
+    from fuzzynav.sim.shipped import shipped_rulebase
+    from fuzzynav.world import load_world
+
+    cfg = RunConfig(duration_s=3.0).with_overrides({"sonar.cone_model": "wedge",
+                                                    "sonar.edge_range_m": 4,
+                                                    "sonar.corner_min_turn_deg": 5})
+    assert cfg.sonar.cone_model is ConeModel.WEDGE and cfg.sonar.edge_range_m == 4.0
+    assert cfg.to_dict()["sonar.cone_model"] == "wedge"
+    world = load_world(Path(__file__).parents[2] / "worlds" / "empty.yaml")
+    engine = load_rulebase(shipped_rulebase()).engine()
+    result = run_navigation(world, engine, cfg, seed=1)
+    again = run_navigation(world, engine, cfg, seed=1)
+    assert result.summary["steps"] == 300 and result.summary == again.summary
+    firings = result.trace.firings.rows
+    assert firings > 40
