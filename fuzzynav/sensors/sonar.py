@@ -19,6 +19,11 @@ Reading of one transducer (in this order):
    clipped to the range; ``dropout``: the echo is missed, reads max range; ``crosstalk``:
    the transducer hears a co-fired neighbour's echo, reading the shorter of the two.
 
+With ``cone_model="wedge"`` steps 1 and 2 are the exact wedge instead of rays: the nearest
+echo source inside the cone (planes at the foot of the perpendicular, concave corners,
+convex vertices up to ``edge_range_m``; with ``specular`` off, the nearest wall point in
+the cone; fuzzynav/sensors/_wedge.py); steps 3 to 5 are the same.
+
 Firing: the ring fires in ``n_groups`` groups of transducers spread evenly round the ring
 (6 groups of 4, 90 deg apart, by default); a group's ping lasts 2 * max_range / 343 s
 (62.4 ms at 10.7 m), the time for the farthest echo to return, so a full ring takes
