@@ -123,6 +123,12 @@ FIELD_SPECS: dict[tuple[str, str], FieldSpec] = {
                                           _FRACTION),
     ("SonarRing", "n_groups"): FieldSpec("", "firing groups", Bound(1, 360),
                                          note="a divisor of n_transducers"),
+    ("SonarRing", "cone_model"): FieldSpec("", "rays across each cone, or the exact wedge"),
+    ("SonarRing", "edge_range_m"): FieldSpec("m", "wedge: farthest echo of a convex vertex",
+                                             Bound(0.0, 100.0, lo_open=True)),
+    ("SonarRing", "corner_min_turn_deg"): FieldSpec(
+        "deg", "wedge: a vertex turning less is part of a plane", Bound(0.0, 180.0,
+                                                                       hi_open=True)),
     ("PlatformParams", "kind"): FieldSpec("", "orthogonal-wheel assembly"),
     ("PlatformParams", "loop_period_s"): FieldSpec("s", "control loop period",
                                                    Bound(0.0, 1.0, lo_open=True)),
