@@ -37,8 +37,8 @@ from fuzzynav.fuzzy.model import (
 )
 
 SEED = 20260101
-BOARD = BoardConfig(elements=64, grade_bits=4, rules_per_chip=102, inputs_per_rule=4,
-                    outputs_per_rule=2, chips=3)
+BOARD = BoardConfig(elements=64, grade_bits=4, rules_per_chip=102, inputs_per_chip=4,
+                    outputs_per_chip=2, chips=3)
 
 
 def _partition(lo: float, hi: float, names: list[str]) -> dict[str, Trapezoid | Triangle]:

@@ -33,6 +33,8 @@ _LAZY: dict[str, str] = {
     **dict.fromkeys(("Engine", "InferenceResult", "BatchResult"), "fuzzynav.fuzzy.engine"),
     **dict.fromkeys(("load_rulebase", "rulebase_from_dict"), "fuzzynav.rulebase.loader"),
     "parse_rule": "fuzzynav.rulebase.grammar",
+    **dict.fromkeys(("place_rules", "Placement"), "fuzzynav.fuzzy.placement"),
+    "upgrade_text": "fuzzynav.rulebase.upgrade",
     **dict.fromkeys(("analyze", "Analysis"), "fuzzynav.rulebase.analysis"),
     **dict.fromkeys(("shaft_speeds", "body_velocity", "shaft_speeds_polar",
                     "cartesian_from_polar", "polar_from_cartesian", "saturate",
@@ -99,6 +101,7 @@ __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api
     "OutputVariable",
     "ParameterError",
     "PathFileError",
+    "Placement",
     "Platform",
     "PlatformBatch",
     "PlatformGeometry",
@@ -146,6 +149,7 @@ __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api
     "load_world",
     "parse_rule",
     "path_length",
+    "place_rules",
     "plot_errors",
     "plot_membership",
     "plot_navigation",
@@ -168,6 +172,7 @@ __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api
     "shipped_rulebase",
     "surface_grid",
     "text_path",
+    "upgrade_text",
 ]
 
 
@@ -202,6 +207,7 @@ if TYPE_CHECKING:  # what type checkers and editors see; mirrors _LAZY
         Source,
         SourceKind,
     )
+    from fuzzynav.fuzzy.placement import Placement, place_rules
     from fuzzynav.robot.contacts import contact_sector, lever_arms
     from fuzzynav.robot.kinematics import (
         body_velocity,
@@ -229,6 +235,7 @@ if TYPE_CHECKING:  # what type checkers and editors see; mirrors _LAZY
     from fuzzynav.rulebase.analysis import Analysis, analyze
     from fuzzynav.rulebase.grammar import parse_rule
     from fuzzynav.rulebase.loader import load_rulebase, rulebase_from_dict
+    from fuzzynav.rulebase.upgrade import upgrade_text
     from fuzzynav.sensors.sonar import SonarRing
     from fuzzynav.sim.keys import SettableKey, settable_keys
     from fuzzynav.sim.loop import Outcome, Simulation

@@ -5,12 +5,12 @@
 # platform's +x (forward), indices count counter-clockwise at 15 deg: left is around 6,
 # back around 12, right around 18. Each sector takes the nearest of five readings.
 # Outputs are the command of SPEC section 9: |V| [m/s], theta (the direction of travel,
-# relative to the goal bearing) [deg] and psi-dot [deg/s]. Every rule fits the default
-# board: at most 4 inputs and 2 outputs a rule, at most 102 rules.
+# relative to the goal bearing) [deg] and psi-dot [deg/s]. On 1990 chips (4 input, 2 output
+# ports) the rules take 3 chips: `fuzzynav analyze` prints which rules sit on which chip.
 name: avoid-obstacles
 description: Keep clear of obstacles while heading for the goal.
 engine: {mode: board, resolution: 101}
-board: {elements: 64, grade_bits: 4, rules_per_chip: 102, inputs_per_rule: 4, outputs_per_rule: 2, chips: 1}
+board: {elements: 64, grade_bits: 4, rules_per_chip: 102, inputs_per_chip: 4, outputs_per_chip: 2, chips: 3}
 inputs:
   front:
     range: [0.0, 4.0]                  # [m]
@@ -93,8 +93,8 @@ rules:
   - if goal_bearing is left and front is near then turn_rate is left
   - if goal_bearing is right and front is near then turn_rate is right
   - if goal_bearing is ahead then turn_rate is none
-  # Boxed in on three sides: stop and turn round. Three outputs do not fit one rule of
-  # the board (2 outputs a rule), so the rule is written twice.
+  # Boxed in on three sides: stop and turn round (written as two rules, one per chip:
+  # a chip has two output ports).
   - if front is near and left is near and right is near and back is far then speed is stop and turn_rate is left_fast
   - if front is near and left is near and right is near and back is far then heading is straight
   - if front is near and left is near and right is near and back is near then speed is stop and heading is straight

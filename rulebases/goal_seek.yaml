@@ -11,11 +11,11 @@
 # Sonar index 0 faces the platform's +x (forward), counting counter-clockwise at 15 deg.
 # Outputs follow the navigator convention: speed |V| [m/s], heading theta [deg] (direction
 # of travel; here relative to the goal bearing), turn_rate psi-dot [deg/s].
-# It fits the default board: at most 3 inputs and 1 output a rule, 11 rules.
+# On the board its 11 rules take 2 chips (three outputs, two output ports a chip).
 name: goal-seek
 description: Travel straight at the goal, turning to face it; slow near it.
 engine: {mode: board, resolution: 101}
-board: {elements: 64, grade_bits: 4, rules_per_chip: 102, inputs_per_rule: 4, outputs_per_rule: 2, chips: 1}
+board: {elements: 64, grade_bits: 4, rules_per_chip: 102, inputs_per_chip: 4, outputs_per_chip: 2, chips: 2}
 inputs:
   goal_bearing:
     range: [-180, 180]                 # goal direction in the platform frame [deg]

@@ -29,12 +29,13 @@
 # Outputs: speed |V| [m/s]; heading theta [deg], the direction of travel in the platform
 # frame: 0 (face where you go) plus a sidestep away from a close side, which the holonomic
 # platform makes without turning; turn_rate psi-dot [deg/s] steers; follow (0 seek, 1
-# follow) only feeds the memory. It fits the default board (the 1990 chip, one of it):
-# at most 4 inputs and 2 outputs a rule; 33 rules, 34 on the chip (one "or" splits) of 102.
+# follow) only feeds the memory. On the board of 1990 chips (102 rules, 4 input and 2 output
+# ports each) its 33 rules (34 after one "or" splits, more where a rule's outputs are split
+# between chips) take 9 chips; `fuzzynav analyze` prints which rules sit on which chip.
 name: navigator
 description: Seek the goal, avoid obstacles, follow the wall on the right while the goal is hidden.
 engine: {mode: board, resolution: 101}
-board: {elements: 64, grade_bits: 4, rules_per_chip: 102, inputs_per_rule: 4, outputs_per_rule: 2, chips: 1}
+board: {elements: 64, grade_bits: 4, rules_per_chip: 102, inputs_per_chip: 4, outputs_per_chip: 2, chips: 9}
 inputs:
   front:                               # straight ahead [m]
     range: [0.0, 4.0]

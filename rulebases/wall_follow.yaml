@@ -10,11 +10,11 @@
 # right is around 18. Outputs follow the navigator convention: speed |V| [m/s], heading
 # theta [deg] (direction of travel in the platform frame: a small sidestep away from a wall
 # that is too close, which a holonomic platform makes without turning) and turn_rate
-# psi-dot [deg/s]. It fits the default board: at most 3 inputs and 2 outputs a rule.
+# psi-dot [deg/s]. On the board it takes 2 chips (three outputs, two output ports a chip).
 name: wall-follow
 description: Follow the wall on the right; turn left at inside corners, right round ends.
 engine: {mode: board, resolution: 101}
-board: {elements: 64, grade_bits: 4, rules_per_chip: 102, inputs_per_rule: 4, outputs_per_rule: 2, chips: 1}
+board: {elements: 64, grade_bits: 4, rules_per_chip: 102, inputs_per_chip: 4, outputs_per_chip: 2, chips: 2}
 inputs:
   front:
     range: [0.0, 4.0]                  # straight ahead [m]

@@ -132,11 +132,19 @@ def _board_lines(a: Analysis) -> list[str]:
     b = a.board
     lines = [f"board: {'fits' if b.fits else 'does NOT fit'}; {b.chip_rules} chip rules, "
              f"{b.chips_needed} chip{'s' if b.chips_needed != 1 else ''} needed of "
-             f"{b.chips} ({b.rules_per_chip} rules a chip); per chip: "
+             f"{b.chips} ({b.rules_per_chip} rules, {b.inputs_per_chip} input and "
+             f"{b.outputs_per_chip} output ports a chip); rule slots per chip: "
              f"{', '.join(map(str, b.per_chip))}"]
     lines += [f"  {p}" for p in b.problems]
     if b.overflow_rules:
         lines.append(f"  rules beyond the board: {', '.join(map(str, b.overflow_rules))}")
+    lines.append("placement (chip: input ports; output ports: rules):")
+    for chip in b.placement_dict():
+        rules = ", ".join(str(s["rule"]) + ("" if len(s["outputs"]) == len(chip["outputs"])
+                                            else f"[{'+'.join(s['outputs'])}]")
+                          for s in chip["rules"])
+        lines.append(f"  chip {chip['chip']}: {', '.join(chip['inputs']) or '-'}; "
+                     f"{', '.join(chip['outputs'])}: rules {rules}")
     return [*lines, ""]
 
 

@@ -27,16 +27,25 @@ __all__ = ["fmt"]
               help="Change nothing; exit 1 if any file would be reformatted.")
 @click.option("--diff", "show_diff", is_flag=True,
               help="Change nothing; print a diff of what would change.")
-def fmt(files: tuple[str, ...], check_only: bool, show_diff: bool) -> None:
+@click.option("--upgrade", is_flag=True,
+              help="Also rewrite keys of earlier file versions (board.inputs_per_rule -> "
+                   "inputs_per_chip, ...), raising board.chips to what the rules take.")
+def fmt(files: tuple[str, ...], check_only: bool, show_diff: bool, upgrade: bool) -> None:
     """Rewrite rule-base FILES in canonical form (key order, rule spacing, flow terms)."""
     from fuzzynav.errors import RuleBaseError
     from fuzzynav.rulebase.fmt import format_file
+    from fuzzynav.rulebase.upgrade import upgrade_file
 
     changed = 0
     problems: list[Problem] = []
     for file in files:
         try:
-            original, canonical = format_file(file)
+            if upgrade:
+                original, canonical, notes = upgrade_file(file)
+                for note in notes:
+                    click.echo(f"{file}: {note}", err=show_diff)
+            else:
+                original, canonical = format_file(file)
         except OSError as exc:
             raise click.FileError(file, hint=exc.strerror or str(exc)) from None
         except RuleBaseError as exc:

@@ -223,8 +223,8 @@ class BoardArithmetic:
 def _check_board(board: BoardConfig) -> None:
     checks = [("elements", board.elements, 2), ("grade_bits", board.grade_bits, 1),
               ("rules_per_chip", board.rules_per_chip, 1),
-              ("inputs_per_rule", board.inputs_per_rule, 1),
-              ("outputs_per_rule", board.outputs_per_rule, 1), ("chips", board.chips, 1)]
+              ("inputs_per_chip", board.inputs_per_chip, 1),
+              ("outputs_per_chip", board.outputs_per_chip, 1), ("chips", board.chips, 1)]
     for name, value, least in checks:
         if value < least:
             raise ParameterError(f"board.{name}: expected at least {least}, but got {value}")

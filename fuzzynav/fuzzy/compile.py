@@ -15,11 +15,10 @@ import itertools
 import math
 from dataclasses import dataclass
 
-from fuzzynav.errors import BoardCapacityError, ParameterError, did_you_mean
-from fuzzynav.fuzzy.model import And, BoardConfig, Expr, Is, Or, RuleBase
+from fuzzynav.errors import ParameterError, did_you_mean
+from fuzzynav.fuzzy.model import And, Expr, Is, Or, RuleBase
 
-__all__ = ["CompiledRuleBase", "board_capacity_problems", "check_board_capacity",
-           "compile_rulebase"]
+__all__ = ["CompiledRuleBase", "compile_rulebase"]
 
 #: Refuse a single rule whose DNF would exceed this many conjunctions (nested or-of-ands).
 MAX_DNF_TERMS = 4096
@@ -167,43 +166,3 @@ def compile_rulebase(rb: RuleBase) -> CompiledRuleBase:
                           else _resolve(comp.inputs, f"input (relative_to of '{o.name}')",
                                         o.relative_to)
                           for o in outputs))
-
-
-def _rule_label(compiled: CompiledRuleBase, chip: int) -> str:
-    r = compiled.chip_rule_owner[chip]
-    chips = compiled.rule_chips[r]
-    if len(chips) == 1:
-        return f"rule {r}"
-    return f"rule {r} (or-term {chips.index(chip) + 1} of {len(chips)})"
-
-
-def board_capacity_problems(compiled: CompiledRuleBase, board: BoardConfig) -> list[str]:
-    """What of ``compiled`` does not fit ``board``, each with by how much ([] when it fits)."""
-    problems: list[str] = []
-    for c, conj in enumerate(compiled.chip_rules):
-        n = len({compiled.literal_input[lit] for lit in conj})
-        if n > board.inputs_per_rule:
-            problems.append(f"{_rule_label(compiled, c)} tests {n} inputs, the board allows "
-                            f"{board.inputs_per_rule} ({n - board.inputs_per_rule} too many)")
-    for r, cons in enumerate(compiled.rule_consequents):
-        n = len(cons)
-        if n > board.outputs_per_rule:
-            problems.append(f"rule {r} sets {n} outputs, the board allows "
-                            f"{board.outputs_per_rule} ({n - board.outputs_per_rule} too many)")
-    total = len(compiled.chip_rules)
-    capacity = board.rules_per_chip * board.chips
-    if total > capacity:
-        expanded = " after expanding OR" if total != len(compiled.rule_chips) else ""
-        problems.append(
-            f"{total} rules{expanded}, the board holds {capacity} ({board.chips} chip"
-            f"{'s' if board.chips != 1 else ''} x {board.rules_per_chip}): "
-            f"{total - capacity} too many")
-    return problems
-
-
-def check_board_capacity(compiled: CompiledRuleBase, board: BoardConfig) -> None:
-    """Raise `BoardCapacityError` listing every violation when ``compiled`` does not fit."""
-    problems = board_capacity_problems(compiled, board)
-    if problems:
-        raise BoardCapacityError(problems)
-

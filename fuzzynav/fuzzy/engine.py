@@ -26,9 +26,10 @@ from fuzzynav._types import BoolArray, FloatArray
 from fuzzynav.errors import InferenceInputError, ParameterError, did_you_mean
 from fuzzynav.fuzzy.arithmetic import FloatArithmetic
 from fuzzynav.fuzzy.board import BoardArithmetic
-from fuzzynav.fuzzy.compile import CompiledRuleBase, check_board_capacity, compile_rulebase
+from fuzzynav.fuzzy.compile import CompiledRuleBase, compile_rulebase
 from fuzzynav.fuzzy.defuzzify import Centroid
 from fuzzynav.fuzzy.model import Mode, RuleBase
+from fuzzynav.fuzzy.placement import Placement, check_board_capacity, place_rules
 from fuzzynav.fuzzy.result import BatchResult, InferenceResult
 from fuzzynav.fuzzy.rules import RulePlan
 
@@ -93,8 +94,9 @@ class Engine:
         self._compiled = compile_rulebase(rulebase)
         self._plan = RulePlan(self._compiled)
         arith: Arithmetic
+        self._placement: Placement | None = None
         if self._mode is Mode.BOARD:
-            check_board_capacity(self._compiled, rulebase.board)
+            self._placement = check_board_capacity(self._compiled, rulebase.board)
             arith = BoardArithmetic(rulebase, self._compiled, self._plan)
         else:
             arith = FloatArithmetic(rulebase, self._compiled, self._plan)
@@ -135,16 +137,23 @@ class Engine:
         return self._compiled
 
     @property
+    def placement(self) -> Placement:
+        """The rules placed onto chips (`fuzzynav.fuzzy.placement`; float mode: where they
+        would go, even when that takes more chips than the board has)."""
+        if self._placement is None:
+            self._placement = place_rules(self._compiled, self._rulebase.board)
+        return self._placement
+
+    @property
     def chip_layout(self) -> tuple[tuple[int, ...], ...]:
-        """Board mode: the rule index of each chip rule, chip by chip (chips in cascade)."""
-        per_chip = self._rulebase.board.rules_per_chip
-        owners = self._compiled.chip_rule_owner
-        return tuple(tuple(owners[c:c + per_chip]) for c in range(0, len(owners), per_chip))
+        """The rule index of each rule slot, chip by chip."""
+        p = self.placement
+        return tuple(p.rules_of_chip(c) for c in range(len(p.chips)))
 
     @property
     def chips_used(self) -> int:
         """Chips the rule base occupies on the board (at least one)."""
-        return max(1, len(self.chip_layout))
+        return self.placement.chips_needed
 
     def __repr__(self) -> str:
         rb = self._rulebase

@@ -76,10 +76,10 @@ class BoardConfig:
 
     elements: int = 64            # points per universe
     grade_bits: int = 4           # membership grades 0 .. 2**grade_bits - 1
-    rules_per_chip: int = 102
-    inputs_per_rule: int = 4      # distinct input variables a rule may test
-    outputs_per_rule: int = 2     # consequents a rule may set
-    chips: int = 1                # cascaded chips, outputs combined by max
+    rules_per_chip: int = 102     # rule slots of one chip
+    inputs_per_chip: int = 4      # input ports of one chip: its rules test only these
+    outputs_per_chip: int = 2     # output ports of one chip: its rules set only these
+    chips: int = 1                # chips on the board, output sets combined by max
 
     @property
     def max_grade(self) -> int:

@@ -21,13 +21,15 @@ from __future__ import annotations
 import math
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from fuzzynav._types import FloatArray
-from fuzzynav.fuzzy.compile import CompiledRuleBase, board_capacity_problems
+from fuzzynav.fuzzy.compile import CompiledRuleBase
 from fuzzynav.fuzzy.membership import Gaussian, MembershipFunction, Points, Trapezoid, Triangle
 from fuzzynav.fuzzy.model import Expr, Is, RuleBase
+from fuzzynav.fuzzy.placement import Placement, board_capacity_problems, place_rules
 
 __all__ = ["BoardFit", "Conflict", "DeadRule", "Redundancy", "Unused", "board_fit",
            "conflicts", "dead_rules", "redundancies", "unused"]
@@ -79,11 +81,24 @@ class BoardFit:
     fits: bool
     chips: int                         # chips the board has
     rules_per_chip: int
+    inputs_per_chip: int
+    outputs_per_chip: int
     chip_rules: int
     chips_needed: int
-    per_chip: tuple[int, ...]          # chip rules on each chip needed, in order
-    overflow_rules: tuple[int, ...]    # rules with a chip rule beyond the board's capacity
+    per_chip: tuple[int, ...]          # rule slots on each chip needed, in order
+    overflow_rules: tuple[int, ...]    # rules with a slot on a chip beyond the board's
     problems: tuple[str, ...]          # what does not fit, and by how much
+    placement: Placement               # which rules on which chip, with its ports
+    port_names: tuple[tuple[str, ...], tuple[str, ...]]    # input and output names
+
+    def placement_dict(self) -> list[dict[str, Any]]:
+        """JSON-ready placement: per chip its ports (names) and rule slots."""
+        names_in, names_out = self.port_names
+        return [{"chip": k, "inputs": [names_in[i] for i in chip.inputs],
+                 "outputs": [names_out[o] for o in chip.outputs],
+                 "rules": [{"rule": s.rule, "outputs": [names_out[o] for o in s.outputs]}
+                           for s in chip.rules]}
+                for k, chip in enumerate(self.placement.chips)]
 
 
 def _antecedent(compiled: CompiledRuleBase, r: int) -> frozenset[_Conj]:
@@ -234,15 +249,16 @@ def dead_rules(rb: RuleBase, compiled: CompiledRuleBase) -> list[DeadRule]:
 
 
 def board_fit(rb: RuleBase, compiled: CompiledRuleBase) -> BoardFit:
-    """Chips needed, chip rules per chip, and what does not fit the configured board."""
+    """Chips needed, rule slots per chip, and what does not fit the configured board."""
     board = rb.board
-    total = len(compiled.chip_rules)
-    per = board.rules_per_chip
-    needed = max(1, math.ceil(total / per))
-    capacity = per * board.chips
-    overflow = sorted({compiled.chip_rule_owner[c] for c in range(capacity, total)})
-    problems = board_capacity_problems(compiled, board)
-    return BoardFit(fits=not problems, chips=board.chips, rules_per_chip=per, chip_rules=total,
-                    chips_needed=needed,
-                    per_chip=tuple(min(per, total - k * per) for k in range(needed)),
-                    overflow_rules=tuple(overflow), problems=tuple(problems))
+    placement = place_rules(compiled, board)
+    overflow = sorted({slot.rule for chip in placement.chips[board.chips:] for slot in chip.rules})
+    problems = board_capacity_problems(compiled, board, placement)
+    return BoardFit(fits=not problems, chips=board.chips, rules_per_chip=board.rules_per_chip,
+                    inputs_per_chip=board.inputs_per_chip,
+                    outputs_per_chip=board.outputs_per_chip,
+                    chip_rules=len(compiled.chip_rules), chips_needed=placement.chips_needed,
+                    per_chip=tuple(len(c.rules) for c in placement.chips),
+                    overflow_rules=tuple(overflow), problems=tuple(problems),
+                    placement=placement,
+                    port_names=(compiled.input_names, compiled.output_names))

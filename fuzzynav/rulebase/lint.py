@@ -33,7 +33,7 @@ def board_problems(rb: RuleBase, doc: Document | None = None) -> list[Problem]:
         found = []
         for violation in exc.violations:
             rule = _RULE_NUMBER.match(violation)
-            path: KeyPath = ("rules", int(rule.group(1))) if rule else ("engine", "mode")
+            path: KeyPath = ("rules", int(rule.group(1))) if rule else ("board", "chips")
             found.append(_problem(rb, doc, path, f"{prefix}does not fit the fuzzy board: "
                                                  f"{violation}{suffix}"))
         return found

@@ -81,7 +81,7 @@ def rulebase_from_dict(data: Mapping[str, Any], file: str = "<dict>") -> RuleBas
 
 def rulebase_from_document(doc: Document, *, lines: list[str] | None = None) -> RuleBase:
     """Validate a parsed document and build the rule base; ``lines`` locate rule tokens."""
-    problems = schema_problems(doc, _SCHEMA)
+    problems = [_old_key_hint(doc, p) for p in schema_problems(doc, _SCHEMA)]
     if not isinstance(doc.data, dict):
         raise RuleBaseError(problems or [doc.problem((), "expected a mapping")])
     builder = _Builder(doc, problems, lines or [])
@@ -89,6 +89,21 @@ def rulebase_from_document(doc: Document, *, lines: list[str] | None = None) -> 
     if rulebase is None:  # only ever with problems: build() returns None on any
         raise RuleBaseError(builder.problems)
     return rulebase
+
+
+#: Keys of earlier file versions, and what replaced them (``fuzzynav fmt --upgrade``).
+OLD_BOARD_KEYS = {"inputs_per_rule": "inputs_per_chip", "outputs_per_rule": "outputs_per_chip"}
+
+
+def _old_key_hint(doc: Document, problem: Problem) -> Problem:
+    """The schema's "unknown key" for a key of an earlier version, said as such."""
+    old = problem.key_path.removeprefix("board.")
+    if problem.key_path.startswith("board.") and old in OLD_BOARD_KEYS:
+        message = (f"'{old}' was a limit per rule; the board now has ports per chip "
+                   f"('{OLD_BOARD_KEYS[old]}', rules placed onto chips): run "
+                   f"`fuzzynav fmt --upgrade {doc.file}` to rewrite the file")
+        return Problem(problem.file, problem.line, problem.col, problem.key_path, message)
+    return problem
 
 
 def _plain_copy(data: Any) -> Any:

@@ -171,10 +171,13 @@ _BOARD: dict[str, Any] = {
                      "description": "points per universe (default 64)"},
         "grade_bits": {"type": "integer", "minimum": 1, "maximum": 16,
                        "description": "bits per membership grade (default 4)"},
-        "rules_per_chip": _positive("rules one chip holds (default 102)"),
-        "inputs_per_rule": _positive("input variables a rule may test (default 4)"),
-        "outputs_per_rule": _positive("consequents a rule may set (default 2)"),
-        "chips": _positive("cascaded chips, outputs combined by max (default 1)"),
+        "rules_per_chip": _positive("rule slots of one chip (default 102)"),
+        "inputs_per_chip": _positive("input ports of one chip; its rules test only these "
+                                     "(default 4)"),
+        "outputs_per_chip": _positive("output ports of one chip; its rules set only these "
+                                      "(default 2)"),
+        "chips": _positive("chips on the board, their output sets combined by max on the host "
+                           "(default 1)"),
     },
     "additionalProperties": False,
 }

@@ -55,10 +55,12 @@ def test_a_rulebase_that_does_not_fit_the_board() -> None:
     result = _run(DATA / "over_board.yaml")
     assert result.exit_code == 1
     assert result.stderr.splitlines()[:2] == [
+        f"{DATA / 'over_board.yaml'}:2:1: board.chips: does not fit the fuzzy board: 2 rule "
+        "slots on chips of 102 rules, 4 input and 2 output ports take 2 chips, the board has "
+        "1: set board.chips to 2",
         f"{DATA / 'over_board.yaml'}:15:5: rules[0]: does not fit the fuzzy board: rule 0 "
-        "tests 5 inputs, the board allows 4 (1 too many)",
-        f"{DATA / 'over_board.yaml'}:16:5: rules[1]: does not fit the fuzzy board: rule 1 "
-        "sets 3 outputs, the board allows 2 (1 too many)"]
+        "tests 5 inputs, a chip has 4 input ports (1 too many; split the rule or use a chip "
+        "with more ports)"]
 
 
 def test_float_mode_misfit_is_a_warning(tmp_path: Path) -> None:

@@ -133,6 +133,6 @@ def random_rulebase(rng: np.random.Generator, *, n_inputs: int = 4, n_outputs: i
         cons = tuple((f"y{o}", f"u{rng.integers(n_terms + o)}") for o in outs)
         weight = 1.0 if rng.random() < 0.6 else float(rng.uniform(0.05, 1.0))
         rules.append(rule(expr(2), *cons, weight=weight))
-    big = BoardConfig(rules_per_chip=10_000, inputs_per_rule=n_inputs, outputs_per_rule=n_outputs)
+    big = BoardConfig(rules_per_chip=10_000, inputs_per_chip=n_inputs, outputs_per_chip=n_outputs)
     return RuleBase("random", inputs, outputs, tuple(rules), resolution=resolution,
                     board=board or big)

@@ -71,7 +71,7 @@ def test_board_mode_matches_an_integer_computation(seed: int) -> None:
     rng = np.random.default_rng(seed)
     n_inputs = int(rng.integers(1, 5))
     board = BoardConfig(elements=int(rng.integers(2, 80)), grade_bits=int(rng.integers(1, 7)),
-                        rules_per_chip=1000, inputs_per_rule=n_inputs, outputs_per_rule=2)
+                        rules_per_chip=1000, inputs_per_chip=n_inputs, outputs_per_chip=2)
     rb = random_rulebase(rng, n_inputs=n_inputs, n_outputs=int(rng.integers(1, 3)),
                          n_terms=int(rng.integers(2, 5)), n_rules=int(rng.integers(1, 14)),
                          board=board)

@@ -59,7 +59,7 @@ def test_board_and_float_agree_within_the_quantization_bound(seed: int) -> None:
     rng = np.random.default_rng(seed)
     elements = int(rng.integers(16, 200))
     board = BoardConfig(elements=elements, grade_bits=int(rng.integers(3, 9)),
-                        rules_per_chip=1000, inputs_per_rule=3, outputs_per_rule=2)
+                        rules_per_chip=1000, inputs_per_chip=3, outputs_per_chip=2)
     rb = random_rulebase(rng, n_inputs=3, n_rules=10, resolution=elements, board=board)
     delta = _delta(rb)
     rows = _rows(rb, rng, 15)

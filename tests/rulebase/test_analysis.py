@@ -164,7 +164,7 @@ def test_chunking_does_not_change_the_analysis() -> None:
 
 
 def test_board_fit_and_what_does_not_fit() -> None:
-    board = {"rules_per_chip": 2, "chips": 2, "inputs_per_rule": 4, "outputs_per_rule": 2,
+    board = {"rules_per_chip": 2, "chips": 2, "inputs_per_chip": 4, "outputs_per_chip": 2,
              "elements": 64, "grade_bits": 4}
     rules = ["if x is low then a is lo", "if x is high then a is hi",
              "if x is mid or y is any then a is lo", "if x is mid then b is on"]
@@ -172,9 +172,13 @@ def test_board_fit_and_what_does_not_fit() -> None:
     fit = result.board
     assert (fit.chip_rules, fit.chips_needed, fit.per_chip) == (5, 3, (2, 2, 1))
     assert not fit.fits
-    assert fit.overflow_rules == (3,)
-    assert fit.problems == ("5 rules after expanding OR, the board holds 4 (2 chips x 2): "
-                            "1 too many",)
+    assert fit.problems == ("5 rule slots after expanding OR on chips of 2 rules, 4 input and 2 "
+                            "output ports take 3 chips, the board has 2: set board.chips to 3",)
+    assert len(fit.overflow_rules) == 1
+    data = result.to_dict()["placement"]
+    assert [len(c["rules"]) for c in data] == [2, 2, 1]
+    assert sorted(s["rule"] for c in data for s in c["rules"]) == [0, 1, 2, 2, 3]
+    assert all(set(c["inputs"]) <= {"x", "y"} for c in data)
     assert result.quantization is None
     assert result.mode is Mode.FLOAT
     assert "coverage is computed in float mode" in result.notes

@@ -58,12 +58,23 @@ def test_wraparound_needs_terms_at_both_ends_and_no_relative_to() -> None:
 
 
 def test_board_misfit_in_float_mode_is_a_warning_at_the_rule() -> None:
-    rb = rulebase_from_dict(_base(rules=["if x is lo then y is lo and w is lo"],
-                                  board={"outputs_per_rule": 1}))
+    rb = rulebase_from_dict(_base(rules=["if x is lo and z is lo then y is lo"],
+                                  board={"inputs_per_chip": 1}))
     problems = board_problems(rb)
     assert [p.key_path for p in problems] == ["rules[0]"]
-    assert problems[0].message == ("warning: does not fit the fuzzy board: rule 0 sets 2 "
-                                   "outputs, the board allows 1 (1 too many) (float mode only)")
-    board = rulebase_from_dict(_base(rules=["if x is lo then y is lo and w is lo"],
-                                     board={"outputs_per_rule": 1}, engine={"mode": "board"}))
+    assert problems[0].message == ("warning: does not fit the fuzzy board: rule 0 tests 2 "
+                                   "inputs, a chip has 1 input ports (1 too many; split the "
+                                   "rule or use a chip with more ports) (float mode only)")
+    board = rulebase_from_dict(_base(rules=["if x is lo and z is lo then y is lo"],
+                                     board={"inputs_per_chip": 1}, engine={"mode": "board"}))
     assert board_problems(board)[0].message.startswith("does not fit the fuzzy board: rule 0")
+
+
+def test_a_rule_base_that_takes_more_chips_says_how_many_at_board_chips() -> None:
+    rb = rulebase_from_dict(_base(rules=["if x is lo then y is lo and w is lo"],
+                                  board={"outputs_per_chip": 1}, engine={"mode": "board"}))
+    (problem,) = board_problems(rb)
+    assert problem.key_path == "board.chips"
+    assert problem.message == ("does not fit the fuzzy board: 2 rule slots on chips of 102 "
+                               "rules, 4 input and 1 output ports take 2 chips, the board has "
+                               "1: set board.chips to 2")

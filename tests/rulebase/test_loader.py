@@ -141,7 +141,7 @@ def test_avoid_is_laid_out_as_documented() -> None:
     assert (rb.outputs["speed"].lo, rb.outputs["speed"].hi) == (0.0, 0.5)
     assert rb.outputs["heading"].relative_to == "goal_bearing"
     assert set(rb.outputs) == {"speed", "heading", "turn_rate"}
-    assert len(rb.rules) <= rb.board.rules_per_chip
+    assert rb.engine("board").chips_used == rb.board.chips == 3
     assert all(len(r.consequents) <= 2 for r in rb.rules)
 
 
@@ -254,6 +254,13 @@ def test_syntax_error_in_yaml(tmp_path: Path) -> None:
     ("resolution: 51", "resolution: 1",
      r"engine\.resolution: expected a number >= 2, but got 1"),
     ("chips: 2", "chip: 2", r"board\.chip: unknown key 'chip'.*did you mean 'chips'\?"),
+    ("chips: 2", "inputs_per_rule: 4", r"rb\.yaml:3:\d+: board\.inputs_per_rule: "
+                                       r"'inputs_per_rule' was a limit per rule; the board now "
+                                       r"has ports per chip \('inputs_per_chip', rules placed "
+                                       r"onto chips\): run `fuzzynav fmt --upgrade .*rb\.yaml` "
+                                       r"to rewrite the file"),
+    ("chips: 2", "outputs_per_rule: 2", r"board\.outputs_per_rule: 'outputs_per_rule' was a "
+                                        r"limit per rule.*'outputs_per_chip'"),
     ("with 0.5", "with 0", r"rb\.yaml:33:65: rules\[1\]: expected a weight in \(0, 1\], "
                            r"but got 0\.0"),
     ("  speed:\n", "  front:\n", r"outputs\.front: 'front' names both an input and an output"),

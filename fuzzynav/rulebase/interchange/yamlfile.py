@@ -72,8 +72,8 @@ def write_yaml(rb: RuleBase, header: str = "") -> str:
     if rb.board != BoardConfig():
         b = rb.board
         data["board"] = _map(elements=b.elements, grade_bits=b.grade_bits,
-                             rules_per_chip=b.rules_per_chip, inputs_per_rule=b.inputs_per_rule,
-                             outputs_per_rule=b.outputs_per_rule, chips=b.chips)
+                             rules_per_chip=b.rules_per_chip, inputs_per_chip=b.inputs_per_chip,
+                             outputs_per_chip=b.outputs_per_chip, chips=b.chips)
     data["inputs"] = CommentedMap(
         (n, _variable(v, {} if v.source.kind is SourceKind.NAMED else {"source": _source(v)}))
         for n, v in rb.inputs.items())

@@ -1,4 +1,4 @@
-# Loads, but does not fit the default board: 5 inputs in one rule, 3 outputs in another.
+# Loads, but does not fit one default chip: a rule of 5 inputs (4 ports), 3 outputs (2 ports).
 name: over-board
 engine: {mode: board}
 inputs:
