@@ -19,6 +19,7 @@ flags it). Written: inputs with ``lock-range: true``, which makes fuzzylite clip
 
 from __future__ import annotations
 
+import math
 import re
 from typing import Any
 
@@ -36,7 +37,10 @@ from fuzzynav.rulebase.interchange._common import (
     points_or_shape,
 )
 
-__all__ = ["read_fll", "write_fll"]
+__all__ = ["FUZZYLITE_RESOLUTION", "read_fll", "write_fll"]
+
+#: fuzzylite's centroid resolution where a file gives none (pyfuzzylite 8's default).
+FUZZYLITE_RESOLUTION = 1000
 
 _SECTIONS = ("Engine", "InputVariable", "OutputVariable", "RuleBlock")
 _ALLOWED = {"conjunction": ("Minimum", "none", ""), "disjunction": ("Maximum", "none", ""),
@@ -145,6 +149,8 @@ class _Reader:
             if not parts or parts[0] != "Centroid":
                 self.d.error(no, col, f"defuzzifier {value or 'none'} is not supported "
                                       "(expected Centroid)")
+            elif len(parts) == 1:
+                self.resolution(no, FUZZYLITE_RESOLUTION)
             elif len(parts) > 1:
                 resolution = number(parts[1])
                 if resolution is None or resolution < 2:
@@ -202,7 +208,9 @@ def _term_spec(kind: str, p: list[float]) -> dict[str, Any] | str:
         if len(p) < 2 or len(p) % 2:
             return f"Discrete: expected x y pairs, but got {len(p)} numbers"
         xs, ys = p[0::2], p[1::2]
-        return points_or_shape(xs, ys, min(xs), max(xs))
+        # fuzzylite keeps the end grades beyond the ends, as our points do: a shape is used
+        # only where it is the same function everywhere (no shoulders made from end grades)
+        return points_or_shape(xs, ys, -math.inf, math.inf)
     if kind not in _ARITY:
         return (f"{kind} terms are not supported (expected one of: Discrete, "
                 f"{', '.join(_ARITY)})")

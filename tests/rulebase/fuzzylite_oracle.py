@@ -1,0 +1,94 @@
+"""fuzzylite as a differential oracle: its example engines, converted by fuzzynav, against the
+expected outputs (FLD tables) that fuzzylite computed for them.
+
+pyfuzzylite (GPL) is a test extra: the examples are read at test time from the installed
+package, never copied into this repository. Each FLL file is converted with fuzzynav's own
+reader and run in float mode over the FLD table's inputs; an output agrees when it is within
+``TOLERANCE`` of its range of fuzzylite's value, and where fuzzylite says no rule fired (nan)
+fuzzynav must say so too.
+"""
+
+from __future__ import annotations
+
+import importlib.resources
+import importlib.util
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from fuzzynav.errors import FuzzyNavError, RuleBaseError
+from fuzzynav.rulebase.interchange import ConversionError, read_fll
+
+__all__ = ["TOLERANCE", "Outcome", "available", "example_files", "run_example"]
+
+TOLERANCE = 1e-3        # of the output's range
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """What became of one example: passed, refused (with why) or mismatched (by how much)."""
+
+    name: str                 # path inside fuzzylite/examples, e.g. mamdani/simple_dimmer
+    status: str               # "pass", "refused", "mismatch"
+    detail: str = ""          # every refusal reason ('; '), or the worst mismatch
+    rows: int = 0
+    worst: float = 0.0        # worst |ours - fuzzylite| / range over the table
+
+
+def available() -> bool:
+    return importlib.util.find_spec("fuzzylite") is not None
+
+
+def example_files() -> list[tuple[str, Path]]:
+    """(name, FLL path) of every example engine that ships an FLD table, sorted by name."""
+    root = Path(str(importlib.resources.files("fuzzylite") / "examples"))
+    return [(str(p.relative_to(root).with_suffix("")), p)
+            for p in sorted(root.rglob("*.fll")) if p.with_suffix(".fld").is_file()]
+
+
+def _table(path: Path) -> tuple[list[str], np.ndarray]:
+    lines = path.read_text(encoding="utf-8").splitlines()
+    header = lines[0].split()
+    data = np.array([[float(v) for v in line.split()] for line in lines[1:] if line.strip()])
+    return header, data.reshape(-1, len(header))
+
+
+def _reasons(exc: Exception) -> str:
+    """Every reason of a refusal, joined by '; ' (the first is the report's)."""
+    if isinstance(exc, RuleBaseError):
+        return "; ".join(p.message for p in exc.problems)
+    if isinstance(exc, ConversionError):
+        return "; ".join(exc.reasons)
+    return str(exc)
+
+
+def run_example(name: str, fll: Path) -> Outcome:
+    """Convert one example with fuzzynav and compare it with fuzzylite's table."""
+    try:
+        rb, _ = read_fll(fll.read_text(encoding="utf-8"), f"{name}.fll")
+        engine = rb.engine("float")
+    except (FuzzyNavError, ConversionError) as exc:
+        return Outcome(name, "refused", _reasons(exc))
+    header, table = _table(fll.with_suffix(".fld"))
+    inputs = {n: table[:, k] for k, n in enumerate(header) if n in rb.inputs}
+    outputs = {n: k for k, n in enumerate(header) if n in rb.outputs}
+    if set(inputs) != set(rb.inputs):
+        return Outcome(name, "refused", "the FLD table does not give every input")
+    result = engine.infer_batch(inputs)
+    worst, where = 0.0, ""
+    for out, k in outputs.items():
+        expect = table[:, k]
+        got = np.asarray(result.outputs[out])
+        fired = ~np.asarray(result.no_rule_fired[out])
+        var = rb.outputs[out]
+        err = np.where(np.isnan(expect), np.where(fired, math.inf, 0.0),
+                       np.where(fired, np.abs(got - expect), math.inf)) / (var.hi - var.lo)
+        j = int(np.argmax(err))
+        if err[j] > worst:
+            worst = float(err[j])
+            where = (f"{out} at row {j}: fuzzynav {got[j]:.6g}"
+                     f"{'' if fired[j] else ' (no rule fired)'}, fuzzylite {expect[j]:.6g}")
+    status = "pass" if worst <= TOLERANCE else "mismatch"
+    return Outcome(name, status, "" if status == "pass" else where, len(table), worst)
