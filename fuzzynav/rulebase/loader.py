@@ -149,7 +149,8 @@ class _Builder:
             description=self.data.get("description", ""),
             mode=Mode(engine.get("mode", Mode.BOARD.value)),
             resolution=engine.get("resolution", RuleBase.resolution),
-            board=BoardConfig(**self.data.get("board", {})), file=self.doc.file)
+            board=BoardConfig(**{k: int(v) for k, v in self.data.get("board", {}).items()}),
+            file=self.doc.file)
 
     # ------------------------------------------------------------ variables
 

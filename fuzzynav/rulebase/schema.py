@@ -160,7 +160,8 @@ _ENGINE: dict[str, Any] = {
 
 
 def _positive(what: str) -> dict[str, Any]:
-    return {"type": "integer", "minimum": 1, "description": what}
+    # bounded: a board of more is no chip, and placement works in these counts
+    return {"type": "integer", "minimum": 1, "maximum": 1_000_000, "description": what}
 
 
 _BOARD: dict[str, Any] = {

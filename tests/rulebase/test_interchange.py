@@ -153,8 +153,8 @@ RuleBlock: r
     ("  rule: if x is loo then y is a\n", "10:17", "rules[0]: unknown term 'loo' for input "
                                                    "'x'; did you mean 'lo'?"),
     ("  rule: if x is very lo then y is a\n", "10:17", "hedge 'very' is not supported"),
-    ("  conjunction: AlgebraicProduct\n", "10:16", "conjunction AlgebraicProduct is not "
-                                                   "supported"),
+    ("  conjunction: AlgebraicProduct\n  rule: if x is lo then y is a\n", "10:16",
+     "conjunction AlgebraicProduct is not supported"),
     ("  rule if x is lo then y is a\n", "10:3", "expected 'key: value', but got"),
 ])
 def test_fll_problems_point_into_the_file(body: str, where: str, message: str) -> None:

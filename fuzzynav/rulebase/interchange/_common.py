@@ -19,7 +19,7 @@ from fuzzynav.errors import FuzzyNavError, Problem, RuleBaseError
 from fuzzynav.fuzzy.membership import Gaussian, MembershipFunction, Points, Trapezoid, Triangle
 from fuzzynav.fuzzy.model import And, BoardConfig, Expr, Is, Mode, Or, RuleBase, SourceKind
 from fuzzynav.rulebase.loader import rulebase_from_document
-from fuzzynav.yamlsource import Document, KeyPath
+from fuzzynav.yamlsource import Document, KeyPath, dotted
 
 __all__ = ["ConversionError", "Draft", "as_points", "build", "common_limits", "feed", "leaves",
            "num",
@@ -45,12 +45,39 @@ class Draft:
     positions: dict[KeyPath, tuple[int, int]] = field(default_factory=dict)
     problems: list[Problem] = field(default_factory=list)
     warnings: list[str] = field(default_factory=list)
+    # terms that could not be read (their problem is noted): a stand-in takes their place
+    # so that the rest of the file is still checked, and rules using them raise no second
+    # problem; ``incomplete``: a syntax error stopped the reading, so only its problems count
+    unread_terms: list[tuple[str, str, str]] = field(default_factory=list)
+    unread_paths: list[KeyPath] = field(default_factory=list)
+    incomplete: bool = False
 
     def at(self, path: KeyPath, line: int, col: int) -> None:
         self.positions[path] = (line, col)
 
     def error(self, line: int | None, col: int | None, message: str) -> None:
         self.problems.append(Problem(self.file, line, col, "", message))
+
+    def unread_term(self, group: str, variable: str, term: str) -> None:
+        """Term ``term`` of ``variable`` could not be read (its problem is noted already)."""
+        self.unread_terms.append((group, variable, term))
+
+    def unread(self, path: KeyPath) -> None:
+        """The value at ``path`` could not be read (its problem is noted already): the
+        loader's complaints about it, or about it missing, are not repeated."""
+        self.unread_paths.append(path)
+
+    def repeats(self, problem: Problem) -> bool:
+        """Is this loader problem about something the reader already reported?"""
+        for path in self.unread_paths:
+            if problem.key_path == dotted(path):
+                return True
+            parent, last = dotted(path[:-1]), path[-1]
+            if problem.key_path == parent and (
+                    f"missing required key '{last}'" in problem.message
+                    or (isinstance(last, int) and "expected at least" in problem.message)):
+                return True
+        return False
 
     def warn(self, line: int | None, message: str) -> None:
         where = f"{self.file}:{line}: " if line is not None else f"{self.file}: "
@@ -67,12 +94,35 @@ def feed(text: str, line: Callable[[int, str], None]) -> list[str]:
 
 
 def build(draft: Draft, lines: list[str]) -> RuleBase:
-    """Validate a draft with our loader; `RuleBaseError` lists every problem."""
-    if draft.problems:
+    """Validate a draft with our loader; `RuleBaseError` lists every problem, the reader's
+    and the loader's together (one pass), in file order."""
+    if draft.problems and draft.incomplete:
         raise RuleBaseError(draft.problems)
+    for group, variable, term in draft.unread_terms:
+        spec = draft.data.get(group, {}).get(variable)
+        if isinstance(spec, dict):
+            lo, hi = _stand_in_range(spec.get("range"))
+            spec.setdefault("terms", {})[term] = {"triangle": [lo, 0.5 * (lo + hi), hi]}
     positions = {(): (1, 1), **draft.positions}  # a file with no variable still has a start
     doc = Document(draft.file, draft.data, positions, dict(positions))
-    return rulebase_from_document(doc, lines=lines)
+    try:
+        rb = rulebase_from_document(doc, lines=lines)
+    except RuleBaseError as exc:
+        fresh = [p for p in exc.problems if not draft.repeats(p)]
+        raise RuleBaseError(_in_file_order([*draft.problems, *fresh])) from None
+    if draft.problems:
+        raise RuleBaseError(draft.problems)
+    return rb
+
+
+def _stand_in_range(rng: Any) -> tuple[float, float]:
+    ok = (isinstance(rng, list) and len(rng) == 2
+          and all(isinstance(v, int | float) and math.isfinite(v) for v in rng) and rng[0] < rng[1])
+    return (float(rng[0]), float(rng[1])) if ok else (0.0, 1.0)
+
+
+def _in_file_order(problems: list[Problem]) -> list[Problem]:
+    return sorted(problems, key=lambda p: (p.line is None, p.line or 0, p.col or 0))
 
 
 def num(value: float) -> str:

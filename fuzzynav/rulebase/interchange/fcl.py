@@ -7,10 +7,13 @@ input and a ``DEFUZZIFY`` block per output (``TERM t := (x, mu) (x, mu) ...;``, 
 Keywords are case-insensitive; comments are ``(* ... *)`` (and ``//`` as jFuzzyLogic has it).
 
 Read: point-list terms (piecewise linear, constant beyond the end points: the standard's
-meaning and ours) and jFuzzyLogic's ``trian``, ``trape``, ``gauss``; ``NOT (...)`` is pushed
-to the literals (De Morgan, exact for min/max). Refused: other methods than COG, other
-operators than MIN/MAX, singletons. An input without RANGE takes its terms' extent (the
-memberships are constant beyond it). Written: IEC point lists only (a gaussian, or a vertical
+meaning and ours), jFuzzyLogic's ``trian``, ``trape``, ``gauss``, and fuzzylite's dialect
+(``TERM low := Triangle 0.0 0.25 0.5;``: its FLL term kinds, read as `read_fll` reads them;
+``ENABLED : TRUE;``, ``LOCK : RANGE;``, ``DEFAULT := nan;`` taken as the middle of the range,
+rules without the closing ``;``); ``NOT (...)`` is pushed to the literals (De Morgan, exact
+for min/max). Refused, each located, all at once: other methods than COG, other operators
+than MIN/MAX, singletons (COGS), term kinds not run here (jFuzzyLogic's gbell, sigm, ...).
+An input without RANGE takes its terms' extent (the memberships are constant beyond it). Written: IEC point lists only (a gaussian, or a vertical
 edge inside the range, cannot be written), RANGE in every block.
 """
 
@@ -32,6 +35,7 @@ from fuzzynav.rulebase.interchange._common import (
     points_or_shape,
     push_not,
 )
+from fuzzynav.rulebase.interchange.fll import term_spec
 
 __all__ = ["read_fcl", "write_fcl"]
 
@@ -40,6 +44,14 @@ _TOKEN = re.compile(
     r"|(?P<num>[-+]?(?:\d+(?:\.\d+)?|\.\d+)(?:[eE][-+]?\d+)?)"
     r"|(?P<name>[A-Za-z_][A-Za-z0-9_]*)|(?P<punct>[();:,])|(?P<bad>\S)", re.DOTALL)
 _SHAPES = {"TRIAN": ("triangle", 3), "TRAPE": ("trapezoid", 4), "GAUSS": ("gaussian", 2)}
+# jFuzzyLogic's other term kinds (not run here yet), by their FCL names
+_JFUZZY = {"GBELL": "generalized bell", "SIGM": "sigmoid", "DSIGM": "difference of sigmoids",
+           "COSINE": "cosine", "FREEFORM": "free-form", "SINGLETONS": "singletons"}
+# fuzzylite's FCL terms are its FLL term kinds ("TERM low := Triangle 0 0.25 0.5;")
+_FUZZYLITE = ("Triangle", "Trapezoid", "Gaussian", "Rectangle", "Ramp", "Discrete", "Bell",
+              "Sigmoid", "SigmoidDifference", "SigmoidProduct", "GaussianProduct", "PiShape",
+              "SShape", "ZShape", "Cosine", "Concave", "Spike", "Binary", "Constant", "Linear",
+              "Function", "Arc", "SemiEllipse")
 _OPERATORS = {"AND": "MIN", "OR": "MAX", "ACT": "MIN", "ACCU": "MAX"}
 
 
@@ -139,16 +151,25 @@ class _Parser:
         while self.peek().word != end:
             self.variable_item(group, tok.text, spec)
         self.take(end)
+        if spec.get("default") == "nan":
+            del spec["default"]
+            spec["_nan"] = True
         _finish_variable(self.d, group, tok, spec)
 
     def variable_item(self, group: str, var: str, spec: dict[str, Any]) -> None:
-        tok = self.take("TERM", "RANGE", "METHOD", "DEFAULT", "ACCU",
+        tok = self.take("TERM", "RANGE", "METHOD", "DEFAULT", "ACCU", "ENABLED", "LOCK",
                         what="TERM, RANGE, METHOD, DEFAULT or END")
         if tok.word == "TERM":
             name = self.name("a term name")
             self.take(":=")
-            spec["terms"][name.text] = self.membership()
+            term = self.membership()
+            if term is None:
+                self.d.unread_term(group, var, name.text)
+            else:
+                spec["terms"][name.text] = term
             self.d.at((group, var, "terms", name.text), name.line, name.col)
+        elif tok.word in ("ENABLED", "LOCK"):
+            self.flag(tok)
         elif tok.word == "RANGE":
             self.take(":=")
             self.take("(")
@@ -160,14 +181,29 @@ class _Parser:
         elif tok.word == "DEFAULT":
             self.take(":=")
             at = self.peek()
-            if at.word == "NC":
-                raise _FclSyntaxError(at, "a number (DEFAULT := NC keeps the last value, which "
-                                  "fuzzynav does not do)")
-            spec["default"] = self.number()
-            self.d.at((group, var, "default"), at.line, at.col)
+            if at.word in ("NC", "NAN"):
+                self.pos += 1
+                if at.word == "NC":
+                    self.d.error(at.line, at.col, "DEFAULT := NC keeps the last value, which "
+                                 "fuzzynav does not do: give a number")
+                else:
+                    spec["default"], spec["_default_line"] = "nan", at.line
+            else:
+                spec["default"] = self.number()
+                self.d.at((group, var, "default"), at.line, at.col)
         else:
             self.operator(tok, "COG" if tok.word == "METHOD" else _OPERATORS[tok.word])
         self.take(";")
+
+    def flag(self, tok: _Tok) -> None:
+        """fuzzylite's ``ENABLED : TRUE;`` and ``LOCK : RANGE;`` (inputs are clipped anyway)."""
+        self.take(":")
+        value = self.name("TRUE, FALSE or a lock")
+        if tok.word == "ENABLED" and value.word == "FALSE":
+            self.d.error(value.line, value.col, "a disabled block cannot be imported: remove it")
+        elif tok.word == "LOCK" and value.word != "RANGE":
+            self.d.error(value.line, value.col, f"LOCK : {value.text} is not supported (only "
+                         "RANGE: fuzzynav clips inputs to their range)")
 
     def operator(self, tok: _Tok, expected: str) -> None:
         self.take(":")
@@ -176,7 +212,8 @@ class _Parser:
             self.d.error(value.line, value.col, f"{tok.word} : {value.text} is not supported: "
                          f"fuzzynav runs Mamdani max-min with centroid (expected {expected})")
 
-    def membership(self) -> dict[str, Any]:
+    def membership(self) -> dict[str, Any] | None:
+        """A term's spec; None when it cannot be read here (the problem noted)."""
         tok = self.peek()
         if tok.kind == "name" and tok.word in _SHAPES:
             self.pos += 1
@@ -184,9 +221,14 @@ class _Parser:
             params = [self.number() for _ in range(arity)]
             return {kind: params} if kind != "gaussian" else {
                 "gaussian": {"mean": params[0], "sigma": params[1]}}
+        if tok.kind == "name":
+            return self.named_term(tok)
         if tok.kind == "num":
-            raise _FclSyntaxError(tok, "a point list '(x, mu) ...' (singletons need COGS, which "
-                               "fuzzynav does not run)")
+            self.number()
+            self.d.error(tok.line, tok.col, "a singleton term (jFuzzyLogic, defuzzified by "
+                         "COGS: a Takagi-Sugeno constant) is not supported: fuzzynav runs "
+                         "Mamdani with centroid")
+            return None
         points = []
         while self.peek().text == "(":
             self.take("(")
@@ -198,6 +240,26 @@ class _Parser:
             raise _FclSyntaxError(self.peek(), "a point list '(x, mu) ...' or trian/trape/gauss")
         return {"_points": points}
 
+    def named_term(self, tok: _Tok) -> dict[str, Any] | None:
+        """fuzzylite's ``Triangle 0 0.25 0.5``, or a jFuzzyLogic kind not run here."""
+        self.pos += 1
+        params = []
+        while self.peek().kind == "num":
+            params.append(self.number())
+        kinds = {k.upper(): k for k in _FUZZYLITE}
+        if tok.word in kinds:
+            spec = term_spec(kinds[tok.word], params)
+            if not isinstance(spec, str):
+                return spec
+            why = spec
+        elif tok.word in _JFUZZY:
+            why = f"jFuzzyLogic's {tok.text} ({_JFUZZY[tok.word]}) terms are not supported"
+        else:
+            why = (f"unknown term kind '{tok.text}' (expected a point list, jFuzzyLogic's "
+                   "trian, trape, gauss, or fuzzylite's Triangle, Trapezoid, Gaussian, ...)")
+        self.d.error(tok.line, tok.col, why)
+        return None
+
     def ruleblock(self) -> None:
         self.take("RULEBLOCK")
         if self.peek().kind == "name" and self.peek().word not in _RULEBLOCK_ITEMS:
@@ -206,6 +268,11 @@ class _Parser:
             tok = self.take(*_RULEBLOCK_ITEMS, what="AND, OR, ACT, ACCU, RULE or END_RULEBLOCK")
             if tok.word == "RULE":
                 self.rule(tok)
+                if self.peek().text == ";":    # fuzzylite ends its rules without one
+                    self.take(";")
+                continue
+            if tok.word == "ENABLED":
+                self.flag(tok)
             else:
                 self.operator(tok, _OPERATORS[tok.word])
             self.take(";")
@@ -268,7 +335,7 @@ class _Parser:
 _BLOCKS: dict[str, Any] = {"VAR_INPUT": _Parser.declarations, "VAR_OUTPUT": _Parser.declarations,
                            "FUZZIFY": _Parser.fuzzify, "DEFUZZIFY": _Parser.fuzzify,
                            "RULEBLOCK": _Parser.ruleblock}
-_RULEBLOCK_ITEMS = ("AND", "OR", "ACT", "ACCU", "RULE")
+_RULEBLOCK_ITEMS = ("AND", "OR", "ACT", "ACCU", "RULE", "ENABLED")
 
 
 def _finish_variable(d: Draft, group: str, tok: _Tok, spec: dict[str, Any]) -> None:
@@ -284,7 +351,12 @@ def _finish_variable(d: Draft, group: str, tok: _Tok, spec: dict[str, Any]) -> N
         if "_points" in term:
             xs, mus = zip(*term["_points"], strict=True)
             spec["terms"][name] = points_or_shape(list(xs), list(mus), lo, hi)
-    if group == "outputs" and "default" not in spec:
+    line = spec.pop("_default_line", tok.line)
+    if spec.pop("_nan", False):
+        spec["default"] = 0.5 * (lo + hi)
+        d.warn(line, f"output '{tok.text}': DEFAULT := nan (fuzzylite's no-rule value) has no "
+                     f"counterpart; using the middle of the range, {num(0.5 * (lo + hi))}")
+    elif group == "outputs" and "default" not in spec:
         d.error(tok.line, tok.col, f"output '{tok.text}': expected DEFAULT := value (fuzzynav "
                                    "needs the value taken where no rule fires)")
 
@@ -301,6 +373,7 @@ def read_fcl(text: str, file: str = "<fcl>") -> tuple[RuleBase, list[str]]:
     except _FclSyntaxError as exc:
         draft.error(exc.tok.line, exc.tok.col,
                     f"expected {exc.expected}, but got '{exc.tok.text}'")
+        draft.incomplete = True
     draft.data["rules"] = parser.rules
     return build(draft, text.splitlines()), draft.warnings
 

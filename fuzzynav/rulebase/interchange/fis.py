@@ -9,7 +9,9 @@ What we run is Mamdani min/max with centroid: Type 'mamdani', AndMethod 'min', O
 ImpMethod 'min', AggMethod 'max', DefuzzMethod 'centroid'; trimf, trapmf, gaussmf
 ([sigma mean], MATLAB's order). MATLAB has no output default: where no rule fires it returns
 the middle of the output range, so that is the default read, and a written rule base must
-have it. MATLAB defuzzifies over 101 points, so the engine resolution read is 101.
+have it. MATLAB defuzzifies over 101 points, so the engine resolution read is 101. Comment
+lines start with ``%`` (MATLAB) or ``#`` (fuzzylite writes ``#Code automatically generated
+with fuzzylite 6.0.`` first).
 """
 
 from __future__ import annotations
@@ -59,7 +61,7 @@ class _Reader:
 
     def line(self, no: int, raw: str) -> None:
         text = raw.split("%", 1)[0].strip()
-        if not text:
+        if not text or text.startswith("#"):    # fuzzylite writes a '#' comment first
             return
         col = raw.index(text[0]) + 1
         head = _SECTION.match(text)
@@ -72,6 +74,7 @@ class _Reader:
             return
         if self.section is None:
             self.d.error(no, col, f"expected a section such as [System], but got '{text}'")
+            self.d.incomplete = True      # a line not understood: only the reading's problems
         elif self.section[0] == "Rules":
             self.rules.append((no, col, text))
         else:
@@ -82,6 +85,7 @@ class _Reader:
         key = key.strip()
         if not sep:
             self.d.error(no, col, f"expected Key=value, but got '{text}'")
+            self.d.incomplete = True
             return
         value_col = col + text.index("=") + 1
         assert self.section is not None
@@ -143,27 +147,31 @@ def _variable(reader: _Reader, kind: str, spec: dict[str, Any], data: dict[str, 
     name, _, _ = spec.get("Name", (None, spec["line"], spec["col"]))
     if not isinstance(name, str):
         d.error(spec["line"], spec["col"], f"[{kind}]: expected Name='...'")
+        d.incomplete = True
         return "", ["?"] * len(spec["mfs"])
     group = "inputs" if kind == "Input" else "outputs"
     out: dict[str, Any] = {"terms": {}}
     rng, no, col = spec.get("Range", (None, spec["line"], spec["col"]))
     if not (isinstance(rng, list) and len(rng) == 2 and None not in rng):
         d.error(no, col, f"{kind.lower()} '{name}': expected Range=[lo hi]")
+        d.unread((group, name, "range"))
     else:
         out["range"] = rng
         d.at((group, name, "range"), no, col)
         if group == "outputs":
             out["default"] = 0.5 * (rng[0] + rng[1])
-    names = []
+    names: list[str] = []
     for no, col, text in spec["mfs"]:
         m = _MF.match(text)
-        names.append(m.group(1) if m else "?")
+        names.append(m.group(1) if m else f"mf{len(names) + 1}")
         if not m:
             d.error(no, col, f"expected 'name':'kind',[parameters], but got {text}")
+            d.unread_term(group, name, names[-1])
             continue
         parsed = _mf(m.group(2), [number(p) for p in m.group(3).replace(",", " ").split()])
         if isinstance(parsed, str):
             d.error(no, col, f"term '{m.group(1)}': {parsed}")
+            d.unread_term(group, name, names[-1])
             continue
         out["terms"][m.group(1)] = parsed
         d.at((group, name, "terms", m.group(1)), no, col)
@@ -234,6 +242,8 @@ def read_fis(text: str, file: str = "<fis>") -> tuple[RuleBase, list[str]]:
         if rule is not None:
             draft.at(("rules", len(rules)), no, col)
             rules.append(rule)
+        else:
+            draft.unread(("rules", len(rules)))
     data["rules"] = rules
     return build(draft, lines), draft.warnings
 

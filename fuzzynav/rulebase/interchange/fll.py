@@ -8,11 +8,11 @@ point at the exact column.
 
 What we run is Mamdani min/max with centroid. Read: conjunction Minimum (or none),
 disjunction Maximum (or none), implication Minimum, aggregation Maximum, activation General,
-defuzzifier Centroid N (N becomes engine.resolution: fuzzylite integrates at N midpoints,
-we sample N points with both ends, so outputs agree to about 1e-3 of the span); terms
-Triangle, Trapezoid, Gaussian, Rectangle, Ramp, Discrete (height 1). Anything else is
-refused with what it is. fuzzylite's ``default: nan`` (its answer when no rule fires) has
-no counterpart: our outputs need a number, so the middle of the range is taken, with a
+defuzzifier Centroid N (N becomes engine.resolution; a bare Centroid takes fuzzylite's
+default, 1000); terms Triangle, Trapezoid, Gaussian, Rectangle, Ramp, Discrete (height 1;
+like fuzzylite's, its first and last grades hold beyond its first and last points).
+Anything else is refused with what it is, every problem at once.
+fuzzylite's ``default: nan`` (its answer when no rule fires) has no counterpart: our outputs need a number, so the middle of the range is taken, with a
 warning. ``lock-range`` is not read: fuzzynav always clips an input to its range (and
 flags it). Written: inputs with ``lock-range: true``, which makes fuzzylite clip too.
 """
@@ -37,7 +37,7 @@ from fuzzynav.rulebase.interchange._common import (
     points_or_shape,
 )
 
-__all__ = ["FUZZYLITE_RESOLUTION", "read_fll", "write_fll"]
+__all__ = ["FUZZYLITE_RESOLUTION", "read_fll", "term_spec", "write_fll"]
 
 #: fuzzylite's centroid resolution where a file gives none (pyfuzzylite 8's default).
 FUZZYLITE_RESOLUTION = 1000
@@ -66,6 +66,7 @@ class _Reader:
         key, sep, value = text.strip().partition(":")
         if not sep:
             self.d.error(no, col, f"expected 'key: value', but got '{text.strip()}'")
+            self.d.incomplete = True      # a line not understood: only the reading's problems
             return
         value_col = col + len(key) + 1 + (len(value) - len(value.lstrip()))
         value = value.strip()
@@ -74,6 +75,7 @@ class _Reader:
         elif self.section is None:
             self.d.error(no, col, f"expected a section ({', '.join(_SECTIONS)}), but got "
                                   f"'{key}'")
+            self.d.incomplete = True
         else:
             self.prop(no, value_col, key, value)
 
@@ -104,6 +106,7 @@ class _Reader:
             if hedge:
                 self.d.error(no, col + hedge.start(), f"hedge '{hedge.group(1)}' is not "
                              "supported (fuzzynav rules have only 'not')")
+                self.d.unread(("rules", len(self.rules)))
                 return
             self.d.at(("rules", len(self.rules)), no, col)
             self.rules.append(value)
@@ -127,6 +130,7 @@ class _Reader:
             parts = [number(p) for p in value.split()]
             if len(parts) != 2 or None in parts:
                 self.d.error(no, col, f"expected 'range: LO HI', but got '{value}'")
+                self.d.unread((*path, "range"))
                 return
             spec["range"] = parts
             self.d.at((*path, "range"), no, col)
@@ -179,6 +183,7 @@ class _Reader:
             spec["_default_line"] = no
         elif parsed is None:
             self.d.error(no, col, f"expected a number or nan, but got '{value}'")
+            self.d.unread((*path, "default"))
         else:
             spec["default"] = parsed
             self.d.at((*path, "default"), no, col)
@@ -187,23 +192,26 @@ class _Reader:
         parts = value.split()
         if len(parts) < 2:
             self.d.error(no, col, f"expected 'term: NAME KIND PARAMETERS', but got '{value}'")
+            self.d.incomplete = True
             return
         name, kind, raw = parts[0], parts[1], parts[2:]
         params = [number(p) for p in raw]
         where = col + value.index(kind, len(name))
         if None in params:
             self.d.error(no, where, f"term '{name}': expected numbers, but got '{' '.join(raw)}'")
+            self.d.unread_term(*path, name)
             return
-        spec = _term_spec(kind, [p for p in params if p is not None])
+        spec = term_spec(kind, [p for p in params if p is not None])
         if isinstance(spec, str):
             self.d.error(no, where, f"term '{name}': {spec}")
+            self.d.unread_term(*path, name)
             return
         self.data[path[0]][path[1]]["terms"][name] = spec
         self.d.at((*path, "terms", name), no, col)
 
 
-def _term_spec(kind: str, p: list[float]) -> dict[str, Any] | str:
-    """Our spec for an FLL term, or why it cannot be read."""
+def term_spec(kind: str, p: list[float]) -> dict[str, Any] | str:
+    """Our spec for an FLL term (also fuzzylite's FCL terms), or why it cannot be read."""
     if kind == "Discrete":
         if len(p) < 2 or len(p) % 2:
             return f"Discrete: expected x y pairs, but got {len(p)} numbers"
