@@ -13,8 +13,9 @@ meaning and ours), jFuzzyLogic's ``trian``, ``trape``, ``gauss``, and fuzzylite'
 rules without the closing ``;``); ``NOT (...)`` is pushed to the literals (De Morgan, exact
 for min/max). Refused, each located, all at once: other methods than COG, other operators
 than MIN/MAX, singletons (COGS), term kinds not run here (jFuzzyLogic's gbell, sigm, ...).
-An input without RANGE takes its terms' extent (the memberships are constant beyond it). Written: IEC point lists only (a gaussian, or a vertical
-edge inside the range, cannot be written), RANGE in every block.
+An input without RANGE takes its terms' extent (the memberships are constant beyond it).
+Written: IEC point lists only (a gaussian, or a vertical edge inside the range, cannot be
+written), RANGE in every block.
 """
 
 from __future__ import annotations
