@@ -13,8 +13,9 @@ default, 1000); terms Triangle, Trapezoid, Gaussian, Rectangle, Ramp, Discrete (
 like fuzzylite's, its first and last grades hold beyond its first and last points).
 Anything else is refused with what it is, every problem at once.
 fuzzylite's ``default: nan`` (its answer when no rule fires) has no counterpart: our
-outputs need a number, so the middle of the range is taken, with a warning. ``lock-range`` is not read: fuzzynav always clips an input to its range (and
-flags it). Written: inputs with ``lock-range: true``, which makes fuzzylite clip too.
+outputs need a number, so the middle of the range is taken, with a warning.
+``lock-range`` is not read: fuzzynav always clips an input to its range (and flags it).
+Written: inputs with ``lock-range: true``, which makes fuzzylite clip too.
 """
 
 from __future__ import annotations
