@@ -3,7 +3,8 @@
 ``read_any(path)`` and ``write_any(rb, path)`` choose the format by the file's extension.
 Readers return (rule base, warnings) and raise `RuleBaseError` with FILE:LINE:COL problems;
 writers return (text, warnings) and raise `ConversionError` naming everything the format
-cannot hold. Only what fuzzynav runs is read: Mamdani max-min with centroid.
+cannot hold, or with ``lossy`` write it anyway and say each loss. Only what fuzzynav runs is
+read: Mamdani max-min with centroid; parse- and build-stage problems come out together.
 """
 
 from __future__ import annotations
@@ -15,7 +16,8 @@ from pathlib import Path
 from fuzzynav.errors import ParameterError, RuleBaseError
 from fuzzynav.fuzzy.model import RuleBase
 from fuzzynav.rulebase.interchange._common import ConversionError
-from fuzzynav.rulebase.interchange.fcl import read_fcl, write_fcl
+from fuzzynav.rulebase.interchange.fcl import read_fcl
+from fuzzynav.rulebase.interchange.fcl_write import write_fcl
 from fuzzynav.rulebase.interchange.fis import read_fis, write_fis
 from fuzzynav.rulebase.interchange.fll import read_fll, write_fll
 from fuzzynav.rulebase.interchange.yamlfile import write_yaml
@@ -38,7 +40,7 @@ _EXTENSIONS = {".yaml": Format.YAML, ".yml": Format.YAML, ".fll": Format.FLL,
                ".fis": Format.FIS, ".fcl": Format.FCL}
 _READERS: dict[Format, Callable[[str, str], tuple[RuleBase, list[str]]]] = {
     Format.FLL: read_fll, Format.FIS: read_fis, Format.FCL: read_fcl}
-_WRITERS: dict[Format, Callable[[RuleBase], tuple[str, list[str]]]] = {
+_WRITERS: dict[Format, Callable[[RuleBase, bool], tuple[str, list[str]]]] = {
     Format.FLL: write_fll, Format.FIS: write_fis, Format.FCL: write_fcl}
 
 
@@ -66,13 +68,21 @@ def read_any(path: str | Path) -> tuple[RuleBase, list[str]]:
     return _READERS[fmt](text, str(path))
 
 
-def write_any(rb: RuleBase, path: str | Path, *, header: str = "") -> list[str]:
+def write_any(rb: RuleBase, path: str | Path, *, header: str = "", lossy: bool = False
+              ) -> list[str]:
     """Write ``rb`` in the format of ``path`` (by extension); returns the warnings.
-    ``header``: comment lines for a YAML file."""
+    ``header``: comment lines for a YAML file. ``lossy``: write what the format can hold
+    of what it cannot, each loss a warning starting 'lossy:' (see ``_lossy``)."""
     fmt = format_of(path)
     if fmt is Format.YAML:
         text, warnings = write_yaml(rb, header), list[str]()
     else:
-        text, warnings = _WRITERS[fmt](rb)
+        try:
+            text, warnings = _WRITERS[fmt](rb, lossy)
+        except ConversionError as exc:
+            hint = ("(not even with --lossy: these have no stated loss)" if lossy else
+                    "(fuzzynav convert --lossy writes it anyway where the loss can be stated: "
+                    "sources, relative_to, FIS defaults, gaussians in FCL)")
+            raise ConversionError(exc.format, exc.reasons, hint) from None
     Path(path).write_text(text, encoding="utf-8")
     return warnings

@@ -18,6 +18,7 @@ from typing import Any
 from fuzzynav.errors import FuzzyNavError, Problem, RuleBaseError
 from fuzzynav.fuzzy.membership import Gaussian, MembershipFunction, Points, Trapezoid, Triangle
 from fuzzynav.fuzzy.model import And, BoardConfig, Expr, Is, Mode, Or, RuleBase, SourceKind
+from fuzzynav.rulebase.interchange._lossy import LOSSY
 from fuzzynav.rulebase.loader import rulebase_from_document
 from fuzzynav.yamlsource import Document, KeyPath, dotted
 
@@ -29,11 +30,12 @@ __all__ = ["ConversionError", "Draft", "as_points", "build", "common_limits", "f
 class ConversionError(FuzzyNavError):
     """A rule base cannot be written in (or read from) a format; ``reasons`` says why."""
 
-    def __init__(self, fmt: str, reasons: Sequence[str]) -> None:
+    def __init__(self, fmt: str, reasons: Sequence[str], hint: str = "") -> None:
         self.format = fmt
         self.reasons = tuple(reasons)
         listing = "".join(f"\n  - {r}" for r in self.reasons)
-        super().__init__(f"{fmt} cannot hold this rule base:{listing}")
+        super().__init__(f"{fmt} cannot hold this rule base:{listing}"
+                         + (f"\n{hint}" if hint else ""))
 
 
 @dataclass
@@ -159,14 +161,20 @@ def push_not(expr: Expr) -> Expr:
     return And(tuple(push_not(op) for op in expr.operands))
 
 
-def common_limits(rb: RuleBase, fmt: str) -> tuple[list[str], list[str]]:
+def common_limits(rb: RuleBase, fmt: str, lossy: bool = False, kept_in: str = "a comment"
+                  ) -> tuple[list[str], list[str]]:
     """(reasons, warnings) that hold for every foreign format: sources, relative_to,
-    the board."""
-    reasons = [f"input '{v.name}' has a source ({v.source.kind.value}): {fmt} has no input "
-               "sources" for v in rb.inputs.values() if v.source.kind is not SourceKind.NAMED]
-    reasons += [f"output '{o.name}' is relative_to '{o.relative_to}': {fmt} has no "
-                "relative outputs" for o in rb.outputs.values() if o.relative_to is not None]
-    warnings = []
+    the board. ``lossy``: sources and relative_to are losses (warnings), not reasons; the
+    writer keeps them as text in ``kept_in``."""
+    found = [(f"input '{v.name}' has a source ({v.source.kind.value}): {fmt} has no input "
+              "sources", "a plain input supplied by name, the source")
+             for v in rb.inputs.values() if v.source.kind is not SourceKind.NAMED]
+    found += [(f"output '{o.name}' is relative_to '{o.relative_to}': {fmt} has no relative "
+               "outputs", "a plain output, the relation")
+              for o in rb.outputs.values() if o.relative_to is not None]
+    reasons = [] if lossy else [why for why, _ in found]
+    warnings = [f"{LOSSY}{why}; written as {what} kept in {kept_in}"
+                for why, what in found] if lossy else []
     if rb.mode is Mode.BOARD:
         warnings.append(f"{fmt} has no fuzzy board: engine.mode board is not written; the "
                         "file runs in float mode")

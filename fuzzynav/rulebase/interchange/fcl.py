@@ -27,18 +27,15 @@ from typing import Any
 from fuzzynav.fuzzy.model import And, Consequent, Expr, Is, Or, Rule, RuleBase
 from fuzzynav.rulebase.fmt import rule_text
 from fuzzynav.rulebase.interchange._common import (
-    ConversionError,
     Draft,
-    as_points,
     build,
-    common_limits,
     num,
     points_or_shape,
     push_not,
 )
 from fuzzynav.rulebase.interchange.fll import term_spec
 
-__all__ = ["read_fcl", "write_fcl"]
+__all__ = ["read_fcl"]
 
 _TOKEN = re.compile(
     r"(?P<comment>\(\*.*?\*\)|//[^\n]*)|(?P<op>:=|\.\.)"
@@ -377,41 +374,3 @@ def read_fcl(text: str, file: str = "<fcl>") -> tuple[RuleBase, list[str]]:
         draft.incomplete = True
     draft.data["rules"] = parser.rules
     return build(draft, text.splitlines()), draft.warnings
-
-
-def _block(rb: RuleBase, out: list[str], reasons: list[str]) -> None:
-    for kind, variables in (("FUZZIFY", rb.inputs), ("DEFUZZIFY", rb.outputs)):
-        for v in variables.values():
-            out.append(f"{kind} {v.name}")
-            for term, mf in v.terms.items():
-                pts, why = as_points(mf, v.lo, v.hi)
-                if why:
-                    reasons.append(f"{'input' if kind == 'FUZZIFY' else 'output'} '{v.name}', "
-                                   f"term '{term}': {why}; FCL terms are point lists")
-                out.append(f"    TERM {term} := " + " ".join(f"({num(x)}, {num(m)})"
-                                                             for x, m in pts) + ";")
-            out.append(f"    RANGE := ({num(v.lo)} .. {num(v.hi)});")
-            if kind == "DEFUZZIFY":
-                out += ["    METHOD : COG;", f"    DEFAULT := {num(v.default)};"]  # type: ignore[union-attr]
-            out += [f"END_{kind}", ""]
-
-
-def write_fcl(rb: RuleBase) -> tuple[str, list[str]]:
-    """FCL text of ``rb`` and warnings; `ConversionError` for what FCL cannot hold."""
-    reasons, warnings = common_limits(rb, "FCL")
-    out = [f"FUNCTION_BLOCK {rb.name.replace('-', '_')}", ""]
-    if rb.description:
-        out += [f"(* {rb.description.replace('*)', '* )')} *)", ""]
-    for kind, variables in (("VAR_INPUT", rb.inputs), ("VAR_OUTPUT", rb.outputs)):
-        out += [kind, *[f"    {n} : REAL;" for n in variables], "END_VAR", ""]
-    _block(rb, out, reasons)
-    if reasons:
-        raise ConversionError("FCL", reasons)
-    if rb.resolution != 101:
-        warnings.append(f"FCL has no resolution: engine.resolution {rb.resolution} is not "
-                        "written (a reader samples COG its own way)")
-    keywords = {w: w.upper() for w in ("if", "then", "and", "or", "is", "not", "with")}
-    out += ["RULEBLOCK rules", "    AND : MIN;", "    ACT : MIN;", "    ACCU : MAX;"]
-    out += [f"    RULE {k + 1} : {rule_text(r, keywords)};" for k, r in enumerate(rb.rules)]
-    out += ["END_RULEBLOCK", "", "END_FUNCTION_BLOCK"]
-    return "\n".join(out) + "\n", warnings

@@ -20,7 +20,16 @@ import re
 from typing import Any
 
 from fuzzynav.fuzzy.membership import Gaussian, MembershipFunction, Trapezoid, Triangle
-from fuzzynav.fuzzy.model import Expr, InputVariable, Is, Or, OutputVariable, Rule, RuleBase
+from fuzzynav.fuzzy.model import (
+    Expr,
+    InputVariable,
+    Is,
+    Or,
+    OutputVariable,
+    Rule,
+    RuleBase,
+    SourceKind,
+)
 from fuzzynav.rulebase.interchange._common import (
     ConversionError,
     Draft,
@@ -30,6 +39,7 @@ from fuzzynav.rulebase.interchange._common import (
     num,
     number,
 )
+from fuzzynav.rulebase.interchange._lossy import LOSSY, relative_note, source_note
 
 __all__ = ["MATLAB_POINTS", "read_fis", "write_fis"]
 
@@ -280,14 +290,18 @@ def _rule_indices(rb: RuleBase, r: int, rule: Rule) -> tuple[str, str]:
     return f"{' '.join(ants)}, {' '.join(cons)} ({num(rule.weight)}) : {connection}", ""
 
 
-def _reasons(rb: RuleBase) -> tuple[list[str], list[str]]:
-    reasons, warnings = common_limits(rb, "FIS")
+def _reasons(rb: RuleBase, lossy: bool) -> tuple[list[str], list[str]]:
+    reasons, warnings = common_limits(rb, "FIS", lossy, "a % comment line")
     for o in rb.outputs.values():
         mid = 0.5 * (o.lo + o.hi)
         if o.default != mid:
-            reasons.append(f"output '{o.name}' has default {num(o.default)}: FIS has no "
-                           f"default (MATLAB returns the middle of the range, {num(mid)}, "
-                           "where no rule fires)")
+            why = (f"output '{o.name}' has default {num(o.default)}: FIS has no default "
+                   f"(MATLAB returns the middle of the range, {num(mid)}, where no rule fires)")
+            if lossy:
+                warnings.append(f"{LOSSY}{why}; where no rule fires it gives {num(mid)}, "
+                                f"{num(mid - o.default)} from the default")
+            else:
+                reasons.append(why)
     for kind, variables in (("input", rb.inputs), ("output", rb.outputs)):
         for v in variables.values():
             reasons += [f"{kind} '{v.name}', term '{t}': points terms have no FIS "
@@ -299,9 +313,18 @@ def _reasons(rb: RuleBase) -> tuple[list[str], list[str]]:
     return reasons, warnings
 
 
-def write_fis(rb: RuleBase) -> tuple[str, list[str]]:
-    """FIS text of ``rb`` and warnings; `ConversionError` for what FIS cannot hold."""
-    reasons, warnings = _reasons(rb)
+def _note(v: InputVariable | OutputVariable) -> str:
+    """What FIS cannot say about a variable (written lossy, as a comment), or ""."""
+    if isinstance(v, InputVariable):
+        return source_note(v) if v.source.kind is not SourceKind.NAMED else ""
+    return relative_note(v) if v.relative_to is not None else ""
+
+
+def write_fis(rb: RuleBase, lossy: bool = False) -> tuple[str, list[str]]:
+    """FIS text of ``rb`` and warnings; `ConversionError` for what FIS cannot hold
+    (``lossy``: sources and relative_to become comment lines, defaults the middle of the
+    range, each said)."""
+    reasons, warnings = _reasons(rb, lossy)
     indices = [_rule_indices(rb, r, rule) for r, rule in enumerate(rb.rules)]
     reasons += [why for _, why in indices if why]
     if reasons:
@@ -314,7 +337,11 @@ def write_fis(rb: RuleBase) -> tuple[str, list[str]]:
         ("Input", list(rb.inputs.values())), ("Output", list(rb.outputs.values()))]
     for kind, variables in blocks:
         for k, v in enumerate(variables, start=1):
-            out += ["", f"[{kind}{k}]", f"Name='{v.name}'", f"Range=[{num(v.lo)} {num(v.hi)}]",
+            out.append("")
+            note = _note(v)
+            if note:
+                out.append(f"% {kind.lower()} '{v.name}': {note}")
+            out += [f"[{kind}{k}]", f"Name='{v.name}'", f"Range=[{num(v.lo)} {num(v.hi)}]",
                     f"NumMFs={len(v.terms)}"]
             out += [f"MF{j}={_mf_text(t, mf)}" for j, (t, mf) in enumerate(v.terms.items(), 1)]
     out += ["", "[Rules]", *[text for text, _ in indices]]

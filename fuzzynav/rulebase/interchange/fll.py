@@ -25,7 +25,7 @@ import re
 from typing import Any
 
 from fuzzynav.fuzzy.membership import Gaussian, MembershipFunction, Points, Trapezoid, Triangle
-from fuzzynav.fuzzy.model import RuleBase
+from fuzzynav.fuzzy.model import RuleBase, SourceKind
 from fuzzynav.rulebase.fmt import rule_text
 from fuzzynav.rulebase.interchange._common import (
     ConversionError,
@@ -37,6 +37,7 @@ from fuzzynav.rulebase.interchange._common import (
     number,
     points_or_shape,
 )
+from fuzzynav.rulebase.interchange._lossy import relative_note, source_note
 
 __all__ = ["FUZZYLITE_RESOLUTION", "read_fll", "term_spec", "write_fll"]
 
@@ -275,20 +276,26 @@ def _term_line(name: str, mf: MembershipFunction) -> str:
     return f"term: {name} Discrete {pairs}"
 
 
-def write_fll(rb: RuleBase) -> tuple[str, list[str]]:
-    """FLL text of ``rb`` and warnings; `ConversionError` for what FLL cannot hold."""
-    reasons, warnings = common_limits(rb, "FLL")
+def write_fll(rb: RuleBase, lossy: bool = False) -> tuple[str, list[str]]:
+    """FLL text of ``rb`` and warnings; `ConversionError` for what FLL cannot hold
+    (``lossy``: sources and relative_to are written as variable descriptions, and said)."""
+    reasons, warnings = common_limits(rb, "FLL", lossy, "its description")
     if reasons:
         raise ConversionError("FLL", reasons)
     out = [f"Engine: {rb.name}"]
     if rb.description:
         out.append(f"  description: {' '.join(rb.description.split())}")
     for v in rb.inputs.values():
-        out += [f"InputVariable: {v.name}", "  enabled: true",
-                f"  range: {num(v.lo)} {num(v.hi)}", "  lock-range: true"]
+        out.append(f"InputVariable: {v.name}")
+        if v.source.kind is not SourceKind.NAMED:
+            out.append(f"  description: {source_note(v)}")
+        out += ["  enabled: true", f"  range: {num(v.lo)} {num(v.hi)}", "  lock-range: true"]
         out += [f"  {_term_line(t, mf)}" for t, mf in v.terms.items()]
     for o in rb.outputs.values():
-        out += [f"OutputVariable: {o.name}", "  enabled: true",
+        out.append(f"OutputVariable: {o.name}")
+        if o.relative_to is not None:
+            out.append(f"  description: {relative_note(o)}")
+        out += ["  enabled: true",
                 f"  range: {num(o.lo)} {num(o.hi)}", "  lock-range: false",
                 "  aggregation: Maximum", f"  defuzzifier: Centroid {rb.resolution}",
                 f"  default: {num(o.default)}", "  lock-previous: false"]

@@ -1,0 +1,49 @@
+"""What a lossy conversion (``fuzzynav convert --lossy``) writes for what a format cannot hold.
+
+Each loss is said in a warning that starts ``lossy:``; nothing is dropped silently. A sonar
+(or any) source becomes a plain input supplied by name, the source kept as text; an output
+``relative_to`` an input becomes a plain output, the relation kept as text (whoever runs the
+file adds the input back); a gaussian becomes a point list, with the largest difference to
+the gaussian over the range stated.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from fuzzynav.fuzzy.membership import Gaussian
+from fuzzynav.fuzzy.model import InputVariable, OutputVariable, SourceKind
+
+__all__ = ["LOSSY", "gaussian_points", "relative_note", "source_note"]
+
+LOSSY = "lossy: "
+_GAUSS_POINTS = 49        # over mean +- 4 sigma: a step of sigma / 6
+_CHECK_POINTS = 4001
+
+
+def source_note(v: InputVariable) -> str:
+    """The input's source as text, e.g. ``source: sonar [22, 23, 0] reduce min``."""
+    s = v.source
+    if s.kind is SourceKind.SONAR:
+        return (f"source: sonar [{', '.join(map(str, s.sonar_indices))}] reduce "
+                f"{s.reduce.value}")
+    if s.kind is SourceKind.PREVIOUS:
+        return f"source: previous {s.previous}"
+    return f"source: {s.kind.value}"
+
+
+def relative_note(o: OutputVariable) -> str:
+    return (f"relative_to: {o.relative_to} (the final value is input '{o.relative_to}' plus "
+            "this output)")
+
+
+def gaussian_points(mf: Gaussian, lo: float, hi: float) -> tuple[list[tuple[float, float]],
+                                                                 float]:
+    """A point list for a gaussian on [lo, hi] (grades held beyond its ends, as FCL reads
+    them) and the largest difference between the two over [lo, hi]."""
+    a, b = max(lo, mf.mean - 4 * mf.sigma), min(hi, mf.mean + 4 * mf.sigma)
+    xs = np.linspace(a, b, _GAUSS_POINTS) if b > a else np.array([a])
+    mus = mf(xs)
+    grid = np.linspace(lo, hi, _CHECK_POINTS)
+    error = float(np.max(np.abs(np.interp(grid, xs, mus) - mf(grid))))
+    return [(float(x), float(m)) for x, m in zip(xs, mus, strict=True)], error
