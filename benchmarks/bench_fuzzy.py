@@ -8,6 +8,8 @@ compile of a 250-rule base. Medians of repeats on one core. Requirements (issue 
 board <= 20 us, float <= 40 us (also with inputs out of range: clipping costs nothing extra);
 batch board >= 3e6 rows/s, float >= 5e5 rows/s; compile of 250 rules <= 50 ms.
 ``--skfuzzy-compile`` also times scikit-fuzzy building the 250-rule base (tens of seconds).
+A second table times pyfuzzylite and simpful on the same rule base in the same run, fresh
+inputs for each (benchmarks/_others.py), with their worst difference to fuzzynav's float mode.
 """
 
 from __future__ import annotations
@@ -37,8 +39,9 @@ from fuzzynav.fuzzy.model import (
 )
 
 SEED = 20260101
+# 1990 chips, as many as the rules take (the 250-rule base of 8 inputs needs dozens)
 BOARD = BoardConfig(elements=64, grade_bits=4, rules_per_chip=102, inputs_per_chip=4,
-                    outputs_per_chip=2, chips=3)
+                    outputs_per_chip=2, chips=200)
 
 
 def _partition(lo: float, hi: float, names: list[str]) -> dict[str, Trapezoid | Triangle]:
@@ -219,11 +222,20 @@ def main() -> None:
     table = _measure_calls(obstacle_rulebase(40), reps)
     table += _measure_compile(reps, args.skfuzzy_compile)
     _print(table)
+    _print_others(obstacle_rulebase(40), reps)
 
 
 def _print(table: list[_Row]) -> None:
     print_table(("measure", "required", "fuzzynav", "scikit-fuzzy", "ratio"),
                 [(a, b, f"{c:,.1f}", f"{d:,.1f}", e) for a, b, c, d, e in table])
+
+
+def _print_others(rb: RuleBase, reps: int) -> None:
+    from _others import measure_others
+
+    print()
+    print_table(("other libraries, same rule base", "one row [us]", "many rows",
+                 "worst diff to fuzzynav float / range"), measure_others(rb, reps, SEED + 1))
 
 
 if __name__ == "__main__":

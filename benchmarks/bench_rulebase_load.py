@@ -28,7 +28,7 @@ TERMS = ("near", "medium", "far")
 def rulebase_text(n_rules: int = 250) -> str:
     """A board-sized file: 5 inputs x 3 terms, 2 outputs, ``n_rules`` 4-input rules."""
     lines = ["name: bench-250", "engine: {mode: board}",
-             "board: {rules_per_chip: 102, chips: 3}", "inputs:"]
+             "board: {rules_per_chip: 102, chips: 200}", "inputs:"]
     for name in INPUTS:
         lines += [f"  {name}:", "    range: [0.0, 4.0]", "    terms:",
                   "      near: {trapezoid: [0.0, 0.0, 0.4, 1.0]}",

@@ -66,24 +66,48 @@ class Placement:
 
 
 class _OpenChip:
+    """A chip being filled; its port sets as bit masks (bit i: input or output i)."""
+
     def __init__(self) -> None:
-        self.inputs: set[int] = set()
-        self.outputs: set[int] = set()
+        self.inputs = 0
+        self.outputs = 0
+        self.n_in = 0
+        self.n_out = 0
+        self.full = False             # every rule slot taken
         self.rules: list[ChipRule] = []
 
-    def growth(self, ins: frozenset[int], outs: frozenset[int], board: BoardConfig
-               ) -> int | None:
-        """Ports this item adds, or None when it does not fit."""
-        new_in, new_out = len(ins - self.inputs), len(outs - self.outputs)
-        if (len(self.rules) >= board.rules_per_chip
-                or len(self.inputs) + new_in > board.inputs_per_chip
-                or len(self.outputs) + new_out > board.outputs_per_chip):
-            return None
-        return new_in + new_out
+    def add(self, ins: int, outs: int, slots: list[ChipRule], rules_per_chip: int) -> None:
+        self.inputs |= ins
+        self.outputs |= outs
+        self.n_in, self.n_out = self.inputs.bit_count(), self.outputs.bit_count()
+        self.rules += slots
+        self.full = len(self.rules) >= rules_per_chip
 
     def freeze(self) -> Chip:
         slots = sorted(self.rules, key=lambda s: (s.chip_rule, s.outputs))   # file order
-        return Chip(tuple(sorted(self.inputs)), tuple(sorted(self.outputs)), tuple(slots))
+        return Chip(_bits(self.inputs), _bits(self.outputs), tuple(slots))
+
+
+def _bits(mask: int) -> tuple[int, ...]:
+    return tuple(i for i in range(mask.bit_length()) if mask >> i & 1)
+
+
+def _best(chips: list[_OpenChip], ins: int, outs: int, board: BoardConfig) -> int:
+    """The chip this group grows least (the first on ties), or -1 when none can take it."""
+    best, best_growth = -1, 1 << 30
+    free_in, free_out = board.inputs_per_chip, board.outputs_per_chip
+    for n, chip in enumerate(chips):
+        if chip.full:
+            continue
+        new_in = (ins & ~chip.inputs).bit_count()
+        if new_in > free_in - chip.n_in:
+            continue
+        growth = new_in + (outs & ~chip.outputs).bit_count()
+        if growth < best_growth and growth - new_in <= free_out - chip.n_out:
+            best, best_growth = n, growth
+            if growth == 0:
+                break
+    return best
 
 
 def _label(compiled: CompiledRuleBase, chip: int) -> str:
@@ -125,18 +149,18 @@ def place_rules(compiled: CompiledRuleBase, board: BoardConfig) -> Placement:
     order = sorted(groups, key=lambda k: (-(len(k[0]) + len(k[1])), -len(groups[k]), k))
     chips: list[_OpenChip] = []
     for key in order:
-        ins, outs = frozenset(key[0]), frozenset(key[1])
-        for slot in groups[key]:
-            fits = [(g, n) for n, chip in enumerate(chips)
-                    if (g := chip.growth(ins, outs, board)) is not None]
-            if fits:
-                target = chips[min(fits)[1]]
-            else:
-                target = _OpenChip()
-                chips.append(target)
-            target.inputs |= ins
-            target.outputs |= outs
-            target.rules.append(slot)
+        ins = sum(1 << i for i in key[0])
+        outs = sum(1 << o for o in key[1])
+        todo = groups[key]
+        while todo:                   # as many of the group as fit on the best chip, again
+            n = _best(chips, ins, outs, board)
+            if n < 0:
+                chips.append(_OpenChip())
+                n = len(chips) - 1
+            target = chips[n]
+            room = board.rules_per_chip - len(target.rules)
+            target.add(ins, outs, todo[:room], board.rules_per_chip)
+            todo = todo[room:]
     return Placement(tuple(c.freeze() for c in chips), tuple(unplaceable),
                      _lower_bound(items, board))
 
