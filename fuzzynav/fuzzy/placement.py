@@ -149,17 +149,17 @@ def place_rules(compiled: CompiledRuleBase, board: BoardConfig) -> Placement:
     order = sorted(groups, key=lambda k: (-(len(k[0]) + len(k[1])), -len(groups[k]), k))
     chips: list[_OpenChip] = []
     for key in order:
-        ins = sum(1 << i for i in key[0])
-        outs = sum(1 << o for o in key[1])
+        in_mask = sum(1 << i for i in key[0])
+        out_mask = sum(1 << o for o in key[1])
         todo = groups[key]
         while todo:                   # as many of the group as fit on the best chip, again
-            n = _best(chips, ins, outs, board)
+            n = _best(chips, in_mask, out_mask, board)
             if n < 0:
                 chips.append(_OpenChip())
                 n = len(chips) - 1
             target = chips[n]
             room = board.rules_per_chip - len(target.rules)
-            target.add(ins, outs, todo[:room], board.rules_per_chip)
+            target.add(in_mask, out_mask, todo[:room], board.rules_per_chip)
             todo = todo[room:]
     return Placement(tuple(c.freeze() for c in chips), tuple(unplaceable),
                      _lower_bound(items, board))
