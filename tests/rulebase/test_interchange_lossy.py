@@ -113,3 +113,24 @@ def test_cli_lossy_lists_each_loss(tmp_path: Path) -> None:
     assert result.exit_code == 0, result.output
     assert result.stderr.count("warning: lossy: ") == 6
     assert "(* source: sonar [22, 23, 0, 1, 2] reduce min *)" in out.read_text()
+
+
+def test_a_nested_rule_becomes_one_fis_rule_per_or_term_with_the_same_outputs() -> None:
+    tri = {"triangle": [0, 0.5, 1]}
+    rb = rulebase_from_dict({
+        "engine": {"mode": "float"},
+        "inputs": {v: {"range": [0, 1], "terms": {"lo": {"triangle": [0, 0, 1]}, "mid": tri,
+                                                   "hi": {"triangle": [0, 1, 1]}}}
+                   for v in ("x", "y", "w")},
+        "outputs": {"z": {"range": [0, 1], "default": 0.5, "terms": {
+            "a": {"triangle": [0, 0, 0.6]}, "b": {"triangle": [0.4, 1, 1]}}}},
+        "rules": ["if x is lo and (y is mid or w is not hi) then z is a with 0.7",
+                  "if (x is hi or y is hi) and (w is lo or w is mid) then z is b",
+                  "if x is mid then z is b"]})
+    text, _ = write_fis(rb)
+    assert "NumRules=7" in text                      # 2 + 4 + 1
+    back, _ = read_fis(text, "n.fis")
+    rng = np.random.default_rng(5)
+    rows = {n: rng.uniform(0, 1, 500) for n in rb.inputs}
+    np.testing.assert_allclose(back.engine("float").infer_batch(rows).outputs["z"],
+                               rb.engine("float").infer_batch(rows).outputs["z"], atol=1e-12)

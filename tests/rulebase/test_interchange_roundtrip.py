@@ -155,7 +155,8 @@ def test_what_formats_cannot_hold() -> None:
     rich = _load(RICH)
     with pytest.raises(ConversionError) as info:
         write_fis(rich)
-    assert "rule 0: FIS rules are one AND or one OR of literals, not nested" in info.value.reasons
+    # rule 0 is nested: it is split into one FIS rule per OR term, exactly (no reason)
+    assert not any(r.startswith("rule 0") for r in info.value.reasons)
     assert "input 'd', term 'far': points terms have no FIS counterpart (trimf, trapmf, " \
            "gaussmf only)" in info.value.reasons
     gauss = _load(RICH.replace("ahead: {triangle: [-30, 0, 30]}",

@@ -11,12 +11,15 @@ ImpMethod 'min', AggMethod 'max', DefuzzMethod 'centroid'; trimf, trapmf, gaussm
 the middle of the output range, so that is the default read, and a written rule base must
 have it. MATLAB defuzzifies over 101 points, so the engine resolution read is 101. Comment
 lines start with ``%`` (MATLAB) or ``#`` (fuzzylite writes ``#Code automatically generated
-with fuzzylite 6.0.`` first).
+with fuzzylite 6.0.`` first). A FIS rule is one AND or one OR of literals, each input at most
+once: a nested rule is written as one FIS rule per OR term of its expansion (exact under
+max-min with max aggregation).
 """
 
 from __future__ import annotations
 
 import re
+from collections.abc import Sequence
 from typing import Any
 
 from fuzzynav.fuzzy.membership import Gaussian, MembershipFunction, Trapezoid, Triangle
@@ -268,16 +271,25 @@ def _mf_text(term: str, mf: MembershipFunction) -> str | None:
     return None
 
 
-def _rule_indices(rb: RuleBase, r: int, rule: Rule) -> tuple[str, str]:
-    """(indices text, why not) of one rule."""
-    expr: Expr = rule.antecedent
-    literals = [expr] if isinstance(expr, Is) else list(expr.operands)
-    if not all(isinstance(x, Is) for x in literals):
-        return "", f"rule {r}: FIS rules are one AND or one OR of literals, not nested"
-    names = [x.variable for x in literals if isinstance(x, Is)]
-    if len(set(names)) != len(names):
-        return "", f"rule {r}: FIS tests each input at most once in a rule"
-    by_input = {x.variable: x for x in literals if isinstance(x, Is)}
+_MAX_SPLIT = 64      # FIS lines one nested rule may become
+
+
+def _conjunctions(expr: Expr) -> list[tuple[Is, ...]]:
+    """The antecedent as an OR of ANDs of literals (exact under max-min: the OR terms of a
+    rule are rules of their own, as max aggregation combines them)."""
+    if isinstance(expr, Is):
+        return [(expr,)]
+    parts = [_conjunctions(op) for op in expr.operands]
+    if isinstance(expr, Or):
+        return list(dict.fromkeys(c for part in parts for c in part))
+    out: list[tuple[Is, ...]] = [()]
+    for part in parts:
+        out = [tuple(dict.fromkeys(a + b)) for a in out for b in part][:_MAX_SPLIT + 1]
+    return out
+
+
+def _line(rb: RuleBase, rule: Rule, literals: Sequence[Is], connection: str) -> str:
+    by_input = {x.variable: x for x in literals}
     ants = []
     for name, var in rb.inputs.items():
         lit = by_input.get(name)
@@ -286,8 +298,26 @@ def _rule_indices(rb: RuleBase, r: int, rule: Rule) -> tuple[str, str]:
     sets = {c.variable: c.term for c in rule.consequents}
     cons = [str(list(o.terms).index(sets[n]) + 1) if n in sets else "0"
             for n, o in rb.outputs.items()]
-    connection = "2" if isinstance(expr, Or) else "1"
-    return f"{' '.join(ants)}, {' '.join(cons)} ({num(rule.weight)}) : {connection}", ""
+    return f"{' '.join(ants)}, {' '.join(cons)} ({num(rule.weight)}) : {connection}"
+
+
+def _rule_indices(rb: RuleBase, r: int, rule: Rule) -> tuple[list[str], str]:
+    """(FIS rule lines, why not) of one rule: one line for a literal, an AND or an OR of
+    literals; a nested antecedent one line per OR term."""
+    expr: Expr = rule.antecedent
+    flat = [expr] if isinstance(expr, Is) else list(expr.operands)
+    if all(isinstance(x, Is) for x in flat):
+        literals = [x for x in flat if isinstance(x, Is)]
+        if len({x.variable for x in literals}) == len(literals):
+            return [_line(rb, rule, literals, "2" if isinstance(expr, Or) else "1")], ""
+    conjunctions = _conjunctions(expr)
+    if len(conjunctions) > _MAX_SPLIT:
+        return [], f"rule {r}: more than {_MAX_SPLIT} OR terms once its nesting is expanded"
+    for conj in conjunctions:
+        if len({x.variable for x in conj}) != len(conj):
+            return [], (f"rule {r}: FIS tests each input at most once in a rule (after its OR "
+                        "terms are split into rules of their own)")
+    return [_line(rb, rule, conj, "1") for conj in conjunctions], ""
 
 
 def _reasons(rb: RuleBase, lossy: bool) -> tuple[list[str], list[str]]:
@@ -327,11 +357,12 @@ def write_fis(rb: RuleBase, lossy: bool = False) -> tuple[str, list[str]]:
     reasons, warnings = _reasons(rb, lossy)
     indices = [_rule_indices(rb, r, rule) for r, rule in enumerate(rb.rules)]
     reasons += [why for _, why in indices if why]
+    lines = [text for texts, _ in indices for text in texts]
     if reasons:
         raise ConversionError("FIS", reasons)
     out = ["[System]", f"Name='{rb.name}'", "Type='mamdani'", "Version=2.0",
            f"NumInputs={len(rb.inputs)}", f"NumOutputs={len(rb.outputs)}",
-           f"NumRules={len(rb.rules)}", "AndMethod='min'", "OrMethod='max'", "ImpMethod='min'",
+           f"NumRules={len(lines)}", "AndMethod='min'", "OrMethod='max'", "ImpMethod='min'",
            "AggMethod='max'", "DefuzzMethod='centroid'"]
     blocks: list[tuple[str, list[InputVariable | OutputVariable]]] = [
         ("Input", list(rb.inputs.values())), ("Output", list(rb.outputs.values()))]
@@ -344,6 +375,6 @@ def write_fis(rb: RuleBase, lossy: bool = False) -> tuple[str, list[str]]:
             out += [f"[{kind}{k}]", f"Name='{v.name}'", f"Range=[{num(v.lo)} {num(v.hi)}]",
                     f"NumMFs={len(v.terms)}"]
             out += [f"MF{j}={_mf_text(t, mf)}" for j, (t, mf) in enumerate(v.terms.items(), 1)]
-    out += ["", "[Rules]", *[text for text, _ in indices]]
+    out += ["", "[Rules]", *lines]
     return "\n".join(out) + "\n", warnings
 
