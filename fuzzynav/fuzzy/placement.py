@@ -18,6 +18,7 @@ possible. `Placement.lower_bound` is a bound no placement can beat.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -129,7 +130,7 @@ def _items(compiled: CompiledRuleBase, board: BoardConfig
             unplaceable.append(
                 f"{_label(compiled, c)} tests {len(ins)} inputs, a chip has "
                 f"{board.inputs_per_chip} input ports ({len(ins) - board.inputs_per_chip} "
-                "too many; split the rule or use a chip with more ports)")
+                "too many): split the rule")
             continue
         outs = sorted(dict.fromkeys(o for o, _ in compiled.rule_consequents[r]))
         step = board.outputs_per_chip
@@ -178,7 +179,8 @@ def board_capacity_problems(compiled: CompiledRuleBase, board: BoardConfig,
                             placement: Placement | None = None) -> list[str]:
     """What of ``compiled`` does not fit ``board``, each with by how much ([] when it fits)."""
     placement = placement or place_rules(compiled, board)
-    problems = list(placement.unplaceable)
+    hint = _wider_chips(compiled, board) if placement.unplaceable else ""
+    problems = [why + hint for why in placement.unplaceable]
     needed = placement.chips_needed
     if needed > board.chips:
         slots = sum(len(c.rules) for c in placement.chips)
@@ -191,6 +193,22 @@ def board_capacity_problems(compiled: CompiledRuleBase, board: BoardConfig,
             f"{board.inputs_per_chip} input and {board.outputs_per_chip} output ports take "
             f"{needed} chips{floor}, the board has {board.chips}: set board.chips to {needed}")
     return problems
+
+
+def _wider_chips(compiled: CompiledRuleBase, board: BoardConfig) -> str:
+    """", or ..." : the chip's other configuration (half the rules, twice the ports: the same
+    memory, 51 x 8 x 4 for the 1990 chip) and the chips it would take, when it holds all."""
+    wide = dataclasses.replace(board, rules_per_chip=max(1, board.rules_per_chip // 2),
+                               inputs_per_chip=2 * board.inputs_per_chip,
+                               outputs_per_chip=2 * board.outputs_per_chip)
+    other = place_rules(compiled, wide)
+    if other.unplaceable:
+        return ""
+    return (f", or configure the chips {wide.rules_per_chip} x {wide.inputs_per_chip} x "
+            f"{wide.outputs_per_chip} (rules x inputs x outputs, the same memory: "
+            f"board.rules_per_chip {wide.rules_per_chip}, inputs_per_chip "
+            f"{wide.inputs_per_chip}, outputs_per_chip {wide.outputs_per_chip}), which takes "
+            f"{other.chips_needed} chip{'s' if other.chips_needed != 1 else ''}")
 
 
 def check_board_capacity(compiled: CompiledRuleBase, board: BoardConfig) -> Placement:

@@ -59,8 +59,9 @@ def test_a_rulebase_that_does_not_fit_the_board() -> None:
         "slots on chips of 102 rules, 4 input and 2 output ports take 2 chips, the board has "
         "1: set board.chips to 2",
         f"{DATA / 'over_board.yaml'}:15:5: rules[0]: does not fit the fuzzy board: rule 0 "
-        "tests 5 inputs, a chip has 4 input ports (1 too many; split the rule or use a chip "
-        "with more ports)"]
+        "tests 5 inputs, a chip has 4 input ports (1 too many): split the rule, or configure "
+        "the chips 51 x 8 x 4 (rules x inputs x outputs, the same memory: board.rules_per_chip "
+        "51, inputs_per_chip 8, outputs_per_chip 4), which takes 1 chip"]
 
 
 def test_float_mode_misfit_is_a_warning(tmp_path: Path) -> None:

@@ -37,11 +37,13 @@ def _wide(n_inputs: int) -> And:
 def test_too_many_inputs_in_a_rule() -> None:
     rules = (rule(Is("x0", "lo"), ("y0", "lo")),) * 7 + (rule(_wide(5), ("y0", "hi")),)
     rb = _base(rules, BoardConfig())
-    why = ("rule 7 tests 5 inputs, a chip has 4 input ports (1 too many; split the rule or use "
-           "a chip with more ports)")
+    why = ("rule 7 tests 5 inputs, a chip has 4 input ports (1 too many): split the rule, or "
+           "configure the chips 51 x 8 x 4 (rules x inputs x outputs, the same memory: "
+           "board.rules_per_chip 51, inputs_per_chip 8, outputs_per_chip 4), which takes 1 chip")
     with pytest.raises(BoardCapacityError, match=r"^rule base does not fit the fuzzy board: "
                                                  r"rule 7 tests 5 inputs, a chip has 4 input "
-                                                 r"ports \(1 too many; .*\)$") as err:
+                                                 r"ports \(1 too many\): split the rule, .*"
+                                                 r"which takes 1 chip$") as err:
         rb.engine("board")
     assert err.value.violations == (why,)
     assert rb.engine("float").mode is Mode.FLOAT           # float mode has no board limits

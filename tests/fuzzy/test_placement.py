@@ -160,8 +160,9 @@ def test_what_cannot_be_placed_and_how_many_chips_it_takes() -> None:
     with pytest.raises(BoardCapacityError) as err:
         RuleBase("w", rb.inputs, rb.outputs, (wide, *spread)).engine("board")
     assert err.value.violations == (
-        "rule 0 tests 5 inputs, a chip has 4 input ports (1 too many; split the rule or use "
-        "a chip with more ports)",
+        "rule 0 tests 5 inputs, a chip has 4 input ports (1 too many): split the rule, or "
+        "configure the chips 51 x 8 x 4 (rules x inputs x outputs, the same memory: "
+        "board.rules_per_chip 51, inputs_per_chip 8, outputs_per_chip 4), which takes 1 chip",
         "4 rule slots on chips of 102 rules, 4 input and 2 output ports take 2 chips, the "
         "board has 1: set board.chips to 2")
     eng = RuleBase("w", rb.inputs, rb.outputs, spread, board=BoardConfig(chips=2)).engine("board")

@@ -62,9 +62,11 @@ def test_board_misfit_in_float_mode_is_a_warning_at_the_rule() -> None:
                                   board={"inputs_per_chip": 1}))
     problems = board_problems(rb)
     assert [p.key_path for p in problems] == ["rules[0]"]
-    assert problems[0].message == ("warning: does not fit the fuzzy board: rule 0 tests 2 "
-                                   "inputs, a chip has 1 input ports (1 too many; split the "
-                                   "rule or use a chip with more ports) (float mode only)")
+    assert problems[0].message == (
+        "warning: does not fit the fuzzy board: rule 0 tests 2 inputs, a chip has 1 input "
+        "ports (1 too many): split the rule, or configure the chips 51 x 2 x 4 (rules x inputs "
+        "x outputs, the same memory: board.rules_per_chip 51, inputs_per_chip 2, "
+        "outputs_per_chip 4), which takes 1 chip (float mode only)")
     board = rulebase_from_dict(_base(rules=["if x is lo and z is lo then y is lo"],
                                      board={"inputs_per_chip": 1}, engine={"mode": "board"}))
     assert board_problems(board)[0].message.startswith("does not fit the fuzzy board: rule 0")
