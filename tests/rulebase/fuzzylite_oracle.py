@@ -13,15 +13,18 @@ from __future__ import annotations
 import importlib.resources
 import importlib.util
 import math
+import shutil
+import subprocess
+import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from fuzzynav.errors import FuzzyNavError, RuleBaseError
-from fuzzynav.rulebase.interchange import ConversionError, read_fll
+from fuzzynav.rulebase.interchange import ConversionError, read_any
 
-__all__ = ["TOLERANCE", "Outcome", "available", "example_files", "run_example"]
+__all__ = ["TOLERANCE", "Outcome", "available", "example_files", "exporter", "run_example"]
 
 TOLERANCE = 1e-3        # of the output's range
 
@@ -39,6 +42,21 @@ class Outcome:
 
 def available() -> bool:
     return importlib.util.find_spec("fuzzylite") is not None
+
+
+def exporter() -> str | None:
+    """Debian's fuzzylite 6 command line (``apt-get install fuzzylite``), which writes an FLL
+    engine as FIS or FCL: fuzzylite's own exports of its examples, made at test time."""
+    return shutil.which("fuzzylite")
+
+
+def _export(fll: Path, fmt: str, folder: Path) -> Path:
+    cli = exporter()
+    assert cli is not None
+    out = folder / f"{fll.stem}.{fmt}"
+    subprocess.run([cli, "-i", str(fll), "-of", fmt, "-o", str(out)], check=True,
+                   capture_output=True, timeout=60)
+    return out
 
 
 def example_files() -> list[tuple[str, Path]]:
@@ -64,13 +82,16 @@ def _reasons(exc: Exception) -> str:
     return str(exc)
 
 
-def run_example(name: str, fll: Path) -> Outcome:
-    """Convert one example with fuzzynav and compare it with fuzzylite's table."""
-    try:
-        rb, _ = read_fll(fll.read_text(encoding="utf-8"), f"{name}.fll")
-        engine = rb.engine("float")
-    except (FuzzyNavError, ConversionError) as exc:
-        return Outcome(name, "refused", _reasons(exc))
+def run_example(name: str, fll: Path, fmt: str = "fll") -> Outcome:
+    """Convert one example with fuzzynav and compare it with fuzzylite's table; ``fmt`` fis
+    or fcl: convert fuzzylite's own export of it to that format instead."""
+    with tempfile.TemporaryDirectory() as folder:
+        source = fll if fmt == "fll" else _export(fll, fmt, Path(folder))
+        try:
+            rb, _ = read_any(source)
+            engine = rb.engine("float")
+        except (FuzzyNavError, ConversionError) as exc:
+            return Outcome(name, "refused", _reasons(exc))
     header, table = _table(fll.with_suffix(".fld"))
     inputs = {n: table[:, k] for k, n in enumerate(header) if n in rb.inputs}
     outputs = {n: k for k, n in enumerate(header) if n in rb.outputs}

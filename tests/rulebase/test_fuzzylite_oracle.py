@@ -5,7 +5,9 @@ output range; every file that does not convert is listed below with the missing 
 The list is the to-do of issue 13 item 1: a file that converts now must leave it (the test
 says so), and a file that stops converting fails the test. pyfuzzylite is installed by .ci/run
 (``--no-deps``: it declares numpy < 2, which the rest of the stack cannot take; it runs on
-numpy 2). Without it the tests skip outside CI and fail in CI.
+numpy 2), and so is Debian's fuzzylite 6 command line, which writes the examples as FIS and
+FCL (fuzzylite's own exports, made at test time). Without them the tests skip outside CI
+and fail in CI.
 """
 
 from __future__ import annotations
@@ -18,7 +20,14 @@ import pytest
 from fuzzynav.rulebase.interchange import read_fll, write_fll
 from fuzzynav.rulebase.loader import load_rulebase
 from fuzzynav.sim.shipped import shipped_rulebase
-from tests.rulebase.fuzzylite_oracle import TOLERANCE, available, example_files, run_example
+from tests.rulebase import fuzzylite_exports
+from tests.rulebase.fuzzylite_oracle import (
+    TOLERANCE,
+    available,
+    example_files,
+    exporter,
+    run_example,
+)
 
 if not available():
     if os.environ.get("CI"):
@@ -134,3 +143,24 @@ def test_fuzzylite_and_fuzzynav_agree_on_fresh_inputs() -> None:
 def test_fuzzylite_runs_what_fuzzynav_writes() -> None:
     text, _ = write_fll(load_rulebase(shipped_rulebase("tipping.yaml")))
     _compare_on_fresh_inputs(text, "tipping.fll", 13)
+
+
+@pytest.mark.parametrize("fmt", ["fis", "fcl"])
+def test_fuzzylites_own_fis_and_fcl_exports_convert_or_are_expected(fmt: str) -> None:
+    if exporter() is None:
+        if os.environ.get("CI"):
+            pytest.fail("Debian's fuzzylite is not installed (.ci/run installs it)")
+        pytest.skip("no fuzzylite command line: apt-get install fuzzylite")
+    expected = {"fis": fuzzylite_exports.FIS, "fcl": fuzzylite_exports.FCL}[fmt]
+    outcomes = [run_example(name, path, fmt) for name, path in example_files()]
+    wrong = []
+    for o in outcomes:
+        status, text = expected.get(o.name, ("pass", ""))
+        if o.status != status or text not in o.detail:
+            wrong.append(f"{o.name}: {o.status} ({o.detail.split('; ')[0]}), expected {status}"
+                         f"{' for ' + repr(text) if text else ''}: update fuzzylite_exports.py")
+    assert wrong == []
+    passed = [o for o in outcomes if o.status == "pass"]
+    assert len(passed) == 4 and all(o.worst <= TOLERANCE for o in passed)
+    # the mismatches are the end-sample bias only: within 5e-3 of the range
+    assert all(o.worst < 5e-3 for o in outcomes if o.status == "mismatch")

@@ -132,7 +132,8 @@ def test_sugeno_fis_is_refused_with_every_reason() -> None:
     assert f"{path}:8:11: AndMethod 'prod' cannot run in fuzzynav" in str(info.value)
     assert f"{path}:12:14: DefuzzMethod 'wtaver' cannot run" in str(info.value)
     assert lines[-1] == (f"{path}:24:5: term 'c': membership function 'constant' is not "
-                         "supported (expected one of: trimf, trapmf, gaussmf)")
+                         "supported (expected one of: trimf, trapmf, gaussmf, rectmf, rampmf, "
+                         "discretemf)")
     assert len(lines) == 7
 
 

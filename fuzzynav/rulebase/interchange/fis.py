@@ -11,7 +11,9 @@ ImpMethod 'min', AggMethod 'max', DefuzzMethod 'centroid'; trimf, trapmf, gaussm
 the middle of the output range, so that is the default read, and a written rule base must
 have it. MATLAB defuzzifies over 101 points, so the engine resolution read is 101. Comment
 lines start with ``%`` (MATLAB) or ``#`` (fuzzylite writes ``#Code automatically generated
-with fuzzylite 6.0.`` first). A FIS rule is one AND or one OR of literals, each input at most
+with fuzzylite 6.0.`` first); fuzzylite's own MF names ``rectmf``, ``rampmf`` and
+``discretemf`` (its FIS export of Rectangle, Ramp, Discrete) are read as FLL reads them.
+A FIS rule is one AND or one OR of literals, each input at most
 once: a nested rule is written as one FIS rule per OR term of its expansion (exact under
 max-min with max aggregation).
 """
@@ -43,6 +45,7 @@ from fuzzynav.rulebase.interchange._common import (
     number,
 )
 from fuzzynav.rulebase.interchange._lossy import LOSSY, relative_note, source_note
+from fuzzynav.rulebase.interchange.fll import term_spec
 
 __all__ = ["MATLAB_POINTS", "read_fis", "write_fis"]
 
@@ -140,10 +143,16 @@ def _shown(value: Any) -> str:
     return num(value) if isinstance(value, float) else str(value)
 
 
+# fuzzylite's own FIS names for its FLL terms (what its FIS exporter writes)
+_FUZZYLITE_MF = {"rectmf": "Rectangle", "rampmf": "Ramp", "discretemf": "Discrete"}
+
+
 def _mf(kind: str, params: list[float | None]) -> dict[str, Any] | str:
+    if kind in _FUZZYLITE_MF and None not in params:
+        return term_spec(_FUZZYLITE_MF[kind], [float(v) for v in params if v is not None])
     if kind not in _ARITY:
         return f"membership function '{kind}' is not supported (expected one of: " \
-               f"{', '.join(_ARITY)})"
+               f"{', '.join([*_ARITY, *_FUZZYLITE_MF])})"
     if len(params) != _ARITY[kind] or None in params:
         return f"{kind}: expected {_ARITY[kind]} numbers, but got {params}"
     p = [float(v) for v in params if v is not None]
