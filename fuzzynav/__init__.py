@@ -33,6 +33,8 @@ _LAZY: dict[str, str] = {
     **dict.fromkeys(("Engine", "InferenceResult", "BatchResult"), "fuzzynav.fuzzy.engine"),
     **dict.fromkeys(("load_rulebase", "rulebase_from_dict"), "fuzzynav.rulebase.loader"),
     "parse_rule": "fuzzynav.rulebase.grammar",
+    **dict.fromkeys(("place_rules", "Placement"), "fuzzynav.fuzzy.placement"),
+    "upgrade_text": "fuzzynav.rulebase.upgrade",
     **dict.fromkeys(("analyze", "Analysis"), "fuzzynav.rulebase.analysis"),
     **dict.fromkeys(("shaft_speeds", "body_velocity", "shaft_speeds_polar",
                     "cartesian_from_polar", "polar_from_cartesian", "saturate",
@@ -106,6 +108,7 @@ __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api
     "OutputVariable",
     "ParameterError",
     "PathFileError",
+    "Placement",
     "Platform",
     "PlatformBatch",
     "PlatformGeometry",
@@ -158,6 +161,7 @@ __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api
     "load_world",
     "parse_rule",
     "path_length",
+    "place_rules",
     "plot_errors",
     "plot_explanation",
     "plot_membership",
@@ -184,6 +188,7 @@ __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api
     "shipped_world",
     "surface_grid",
     "text_path",
+    "upgrade_text",
 ]
 
 
@@ -219,6 +224,7 @@ if TYPE_CHECKING:  # what type checkers and editors see; mirrors _LAZY
         Source,
         SourceKind,
     )
+    from fuzzynav.fuzzy.placement import Placement, place_rules
     from fuzzynav.robot.contacts import contact_sector, lever_arms
     from fuzzynav.robot.kinematics import (
         body_velocity,
@@ -246,6 +252,7 @@ if TYPE_CHECKING:  # what type checkers and editors see; mirrors _LAZY
     from fuzzynav.rulebase.analysis import Analysis, analyze
     from fuzzynav.rulebase.grammar import parse_rule
     from fuzzynav.rulebase.loader import load_rulebase, rulebase_from_dict
+    from fuzzynav.rulebase.upgrade import upgrade_text
     from fuzzynav.sensors.sonar import SonarRing
     from fuzzynav.sim.explain import Explanation, explain
     from fuzzynav.sim.keys import SettableKey, settable_keys

@@ -132,7 +132,8 @@ def test_sugeno_fis_is_refused_with_every_reason() -> None:
     assert f"{path}:8:11: AndMethod 'prod' cannot run in fuzzynav" in str(info.value)
     assert f"{path}:12:14: DefuzzMethod 'wtaver' cannot run" in str(info.value)
     assert lines[-1] == (f"{path}:24:5: term 'c': membership function 'constant' is not "
-                         "supported (expected one of: trimf, trapmf, gaussmf)")
+                         "supported (expected one of: trimf, trapmf, gaussmf, rectmf, rampmf, "
+                         "discretemf)")
     assert len(lines) == 7
 
 
@@ -153,8 +154,8 @@ RuleBlock: r
     ("  rule: if x is loo then y is a\n", "10:17", "rules[0]: unknown term 'loo' for input "
                                                    "'x'; did you mean 'lo'?"),
     ("  rule: if x is very lo then y is a\n", "10:17", "hedge 'very' is not supported"),
-    ("  conjunction: AlgebraicProduct\n", "10:16", "conjunction AlgebraicProduct is not "
-                                                   "supported"),
+    ("  conjunction: AlgebraicProduct\n  rule: if x is lo then y is a\n", "10:16",
+     "conjunction AlgebraicProduct is not supported"),
     ("  rule if x is lo then y is a\n", "10:3", "expected 'key: value', but got"),
 ])
 def test_fll_problems_point_into_the_file(body: str, where: str, message: str) -> None:

@@ -7,11 +7,15 @@ input and a ``DEFUZZIFY`` block per output (``TERM t := (x, mu) (x, mu) ...;``, 
 Keywords are case-insensitive; comments are ``(* ... *)`` (and ``//`` as jFuzzyLogic has it).
 
 Read: point-list terms (piecewise linear, constant beyond the end points: the standard's
-meaning and ours) and jFuzzyLogic's ``trian``, ``trape``, ``gauss``; ``NOT (...)`` is pushed
-to the literals (De Morgan, exact for min/max). Refused: other methods than COG, other
-operators than MIN/MAX, singletons. An input without RANGE takes its terms' extent (the
-memberships are constant beyond it). Written: IEC point lists only (a gaussian, or a vertical
-edge inside the range, cannot be written), RANGE in every block.
+meaning and ours), jFuzzyLogic's ``trian``, ``trape``, ``gauss``, and fuzzylite's dialect
+(``TERM low := Triangle 0.0 0.25 0.5;``: its FLL term kinds, read as `read_fll` reads them;
+``ENABLED : TRUE;``, ``LOCK : RANGE;``, ``DEFAULT := nan;`` taken as the middle of the range,
+rules without the closing ``;``); ``NOT (...)`` is pushed to the literals (De Morgan, exact
+for min/max). Refused, each located, all at once: other methods than COG, other operators
+than MIN/MAX, singletons (COGS), term kinds not run here (jFuzzyLogic's gbell, sigm, ...).
+An input without RANGE takes its terms' extent (the memberships are constant beyond it).
+Written: IEC point lists only (a gaussian, or a vertical edge inside the range, cannot be
+written), RANGE in every block.
 """
 
 from __future__ import annotations
@@ -23,23 +27,29 @@ from typing import Any
 from fuzzynav.fuzzy.model import And, Consequent, Expr, Is, Or, Rule, RuleBase
 from fuzzynav.rulebase.fmt import rule_text
 from fuzzynav.rulebase.interchange._common import (
-    ConversionError,
     Draft,
-    as_points,
     build,
-    common_limits,
     num,
     points_or_shape,
     push_not,
 )
+from fuzzynav.rulebase.interchange.fll import term_spec
 
-__all__ = ["read_fcl", "write_fcl"]
+__all__ = ["read_fcl"]
 
 _TOKEN = re.compile(
     r"(?P<comment>\(\*.*?\*\)|//[^\n]*)|(?P<op>:=|\.\.)"
     r"|(?P<num>[-+]?(?:\d+(?:\.\d+)?|\.\d+)(?:[eE][-+]?\d+)?)"
     r"|(?P<name>[A-Za-z_][A-Za-z0-9_]*)|(?P<punct>[();:,])|(?P<bad>\S)", re.DOTALL)
 _SHAPES = {"TRIAN": ("triangle", 3), "TRAPE": ("trapezoid", 4), "GAUSS": ("gaussian", 2)}
+# jFuzzyLogic's other term kinds (not run here yet), by their FCL names
+_JFUZZY = {"GBELL": "generalized bell", "SIGM": "sigmoid", "DSIGM": "difference of sigmoids",
+           "COSINE": "cosine", "FREEFORM": "free-form", "SINGLETONS": "singletons"}
+# fuzzylite's FCL terms are its FLL term kinds ("TERM low := Triangle 0 0.25 0.5;")
+_FUZZYLITE = ("Triangle", "Trapezoid", "Gaussian", "Rectangle", "Ramp", "Discrete", "Bell",
+              "Sigmoid", "SigmoidDifference", "SigmoidProduct", "GaussianProduct", "PiShape",
+              "SShape", "ZShape", "Cosine", "Concave", "Spike", "Binary", "Constant", "Linear",
+              "Function", "Arc", "SemiEllipse")
 _OPERATORS = {"AND": "MIN", "OR": "MAX", "ACT": "MIN", "ACCU": "MAX"}
 
 
@@ -139,16 +149,25 @@ class _Parser:
         while self.peek().word != end:
             self.variable_item(group, tok.text, spec)
         self.take(end)
+        if spec.get("default") == "nan":
+            del spec["default"]
+            spec["_nan"] = True
         _finish_variable(self.d, group, tok, spec)
 
     def variable_item(self, group: str, var: str, spec: dict[str, Any]) -> None:
-        tok = self.take("TERM", "RANGE", "METHOD", "DEFAULT", "ACCU",
+        tok = self.take("TERM", "RANGE", "METHOD", "DEFAULT", "ACCU", "ENABLED", "LOCK",
                         what="TERM, RANGE, METHOD, DEFAULT or END")
         if tok.word == "TERM":
             name = self.name("a term name")
             self.take(":=")
-            spec["terms"][name.text] = self.membership()
+            term = self.membership()
+            if term is None:
+                self.d.unread_term(group, var, name.text)
+            else:
+                spec["terms"][name.text] = term
             self.d.at((group, var, "terms", name.text), name.line, name.col)
+        elif tok.word in ("ENABLED", "LOCK"):
+            self.flag(tok)
         elif tok.word == "RANGE":
             self.take(":=")
             self.take("(")
@@ -160,14 +179,29 @@ class _Parser:
         elif tok.word == "DEFAULT":
             self.take(":=")
             at = self.peek()
-            if at.word == "NC":
-                raise _FclSyntaxError(at, "a number (DEFAULT := NC keeps the last value, which "
-                                  "fuzzynav does not do)")
-            spec["default"] = self.number()
-            self.d.at((group, var, "default"), at.line, at.col)
+            if at.word in ("NC", "NAN"):
+                self.pos += 1
+                if at.word == "NC":
+                    self.d.error(at.line, at.col, "DEFAULT := NC keeps the last value, which "
+                                 "fuzzynav does not do: give a number")
+                else:
+                    spec["default"], spec["_default_line"] = "nan", at.line
+            else:
+                spec["default"] = self.number()
+                self.d.at((group, var, "default"), at.line, at.col)
         else:
             self.operator(tok, "COG" if tok.word == "METHOD" else _OPERATORS[tok.word])
         self.take(";")
+
+    def flag(self, tok: _Tok) -> None:
+        """fuzzylite's ``ENABLED : TRUE;`` and ``LOCK : RANGE;`` (inputs are clipped anyway)."""
+        self.take(":")
+        value = self.name("TRUE, FALSE or a lock")
+        if tok.word == "ENABLED" and value.word == "FALSE":
+            self.d.error(value.line, value.col, "a disabled block cannot be imported: remove it")
+        elif tok.word == "LOCK" and value.word != "RANGE":
+            self.d.error(value.line, value.col, f"LOCK : {value.text} is not supported (only "
+                         "RANGE: fuzzynav clips inputs to their range)")
 
     def operator(self, tok: _Tok, expected: str) -> None:
         self.take(":")
@@ -176,7 +210,8 @@ class _Parser:
             self.d.error(value.line, value.col, f"{tok.word} : {value.text} is not supported: "
                          f"fuzzynav runs Mamdani max-min with centroid (expected {expected})")
 
-    def membership(self) -> dict[str, Any]:
+    def membership(self) -> dict[str, Any] | None:
+        """A term's spec; None when it cannot be read here (the problem noted)."""
         tok = self.peek()
         if tok.kind == "name" and tok.word in _SHAPES:
             self.pos += 1
@@ -184,9 +219,14 @@ class _Parser:
             params = [self.number() for _ in range(arity)]
             return {kind: params} if kind != "gaussian" else {
                 "gaussian": {"mean": params[0], "sigma": params[1]}}
+        if tok.kind == "name":
+            return self.named_term(tok)
         if tok.kind == "num":
-            raise _FclSyntaxError(tok, "a point list '(x, mu) ...' (singletons need COGS, which "
-                               "fuzzynav does not run)")
+            self.number()
+            self.d.error(tok.line, tok.col, "a singleton term (jFuzzyLogic, defuzzified by "
+                         "COGS: a Takagi-Sugeno constant) is not supported: fuzzynav runs "
+                         "Mamdani with centroid")
+            return None
         points = []
         while self.peek().text == "(":
             self.take("(")
@@ -198,6 +238,26 @@ class _Parser:
             raise _FclSyntaxError(self.peek(), "a point list '(x, mu) ...' or trian/trape/gauss")
         return {"_points": points}
 
+    def named_term(self, tok: _Tok) -> dict[str, Any] | None:
+        """fuzzylite's ``Triangle 0 0.25 0.5``, or a jFuzzyLogic kind not run here."""
+        self.pos += 1
+        params = []
+        while self.peek().kind == "num":
+            params.append(self.number())
+        kinds = {k.upper(): k for k in _FUZZYLITE}
+        if tok.word in kinds:
+            spec = term_spec(kinds[tok.word], params)
+            if not isinstance(spec, str):
+                return spec
+            why = spec
+        elif tok.word in _JFUZZY:
+            why = f"jFuzzyLogic's {tok.text} ({_JFUZZY[tok.word]}) terms are not supported"
+        else:
+            why = (f"unknown term kind '{tok.text}' (expected a point list, jFuzzyLogic's "
+                   "trian, trape, gauss, or fuzzylite's Triangle, Trapezoid, Gaussian, ...)")
+        self.d.error(tok.line, tok.col, why)
+        return None
+
     def ruleblock(self) -> None:
         self.take("RULEBLOCK")
         if self.peek().kind == "name" and self.peek().word not in _RULEBLOCK_ITEMS:
@@ -206,6 +266,11 @@ class _Parser:
             tok = self.take(*_RULEBLOCK_ITEMS, what="AND, OR, ACT, ACCU, RULE or END_RULEBLOCK")
             if tok.word == "RULE":
                 self.rule(tok)
+                if self.peek().text == ";":    # fuzzylite ends its rules without one
+                    self.take(";")
+                continue
+            if tok.word == "ENABLED":
+                self.flag(tok)
             else:
                 self.operator(tok, _OPERATORS[tok.word])
             self.take(";")
@@ -268,7 +333,7 @@ class _Parser:
 _BLOCKS: dict[str, Any] = {"VAR_INPUT": _Parser.declarations, "VAR_OUTPUT": _Parser.declarations,
                            "FUZZIFY": _Parser.fuzzify, "DEFUZZIFY": _Parser.fuzzify,
                            "RULEBLOCK": _Parser.ruleblock}
-_RULEBLOCK_ITEMS = ("AND", "OR", "ACT", "ACCU", "RULE")
+_RULEBLOCK_ITEMS = ("AND", "OR", "ACT", "ACCU", "RULE", "ENABLED")
 
 
 def _finish_variable(d: Draft, group: str, tok: _Tok, spec: dict[str, Any]) -> None:
@@ -284,7 +349,12 @@ def _finish_variable(d: Draft, group: str, tok: _Tok, spec: dict[str, Any]) -> N
         if "_points" in term:
             xs, mus = zip(*term["_points"], strict=True)
             spec["terms"][name] = points_or_shape(list(xs), list(mus), lo, hi)
-    if group == "outputs" and "default" not in spec:
+    line = spec.pop("_default_line", tok.line)
+    if spec.pop("_nan", False):
+        spec["default"] = 0.5 * (lo + hi)
+        d.warn(line, f"output '{tok.text}': DEFAULT := nan (fuzzylite's no-rule value) has no "
+                     f"counterpart; using the middle of the range, {num(0.5 * (lo + hi))}")
+    elif group == "outputs" and "default" not in spec:
         d.error(tok.line, tok.col, f"output '{tok.text}': expected DEFAULT := value (fuzzynav "
                                    "needs the value taken where no rule fires)")
 
@@ -301,43 +371,6 @@ def read_fcl(text: str, file: str = "<fcl>") -> tuple[RuleBase, list[str]]:
     except _FclSyntaxError as exc:
         draft.error(exc.tok.line, exc.tok.col,
                     f"expected {exc.expected}, but got '{exc.tok.text}'")
+        draft.incomplete = True
     draft.data["rules"] = parser.rules
     return build(draft, text.splitlines()), draft.warnings
-
-
-def _block(rb: RuleBase, out: list[str], reasons: list[str]) -> None:
-    for kind, variables in (("FUZZIFY", rb.inputs), ("DEFUZZIFY", rb.outputs)):
-        for v in variables.values():
-            out.append(f"{kind} {v.name}")
-            for term, mf in v.terms.items():
-                pts, why = as_points(mf, v.lo, v.hi)
-                if why:
-                    reasons.append(f"{'input' if kind == 'FUZZIFY' else 'output'} '{v.name}', "
-                                   f"term '{term}': {why}; FCL terms are point lists")
-                out.append(f"    TERM {term} := " + " ".join(f"({num(x)}, {num(m)})"
-                                                             for x, m in pts) + ";")
-            out.append(f"    RANGE := ({num(v.lo)} .. {num(v.hi)});")
-            if kind == "DEFUZZIFY":
-                out += ["    METHOD : COG;", f"    DEFAULT := {num(v.default)};"]  # type: ignore[union-attr]
-            out += [f"END_{kind}", ""]
-
-
-def write_fcl(rb: RuleBase) -> tuple[str, list[str]]:
-    """FCL text of ``rb`` and warnings; `ConversionError` for what FCL cannot hold."""
-    reasons, warnings = common_limits(rb, "FCL")
-    out = [f"FUNCTION_BLOCK {rb.name.replace('-', '_')}", ""]
-    if rb.description:
-        out += [f"(* {rb.description.replace('*)', '* )')} *)", ""]
-    for kind, variables in (("VAR_INPUT", rb.inputs), ("VAR_OUTPUT", rb.outputs)):
-        out += [kind, *[f"    {n} : REAL;" for n in variables], "END_VAR", ""]
-    _block(rb, out, reasons)
-    if reasons:
-        raise ConversionError("FCL", reasons)
-    if rb.resolution != 101:
-        warnings.append(f"FCL has no resolution: engine.resolution {rb.resolution} is not "
-                        "written (a reader samples COG its own way)")
-    keywords = {w: w.upper() for w in ("if", "then", "and", "or", "is", "not", "with")}
-    out += ["RULEBLOCK rules", "    AND : MIN;", "    ACT : MIN;", "    ACCU : MAX;"]
-    out += [f"    RULE {k + 1} : {rule_text(r, keywords)};" for k, r in enumerate(rb.rules)]
-    out += ["END_RULEBLOCK", "", "END_FUNCTION_BLOCK"]
-    return "\n".join(out) + "\n", warnings

@@ -9,16 +9,32 @@ What we run is Mamdani min/max with centroid: Type 'mamdani', AndMethod 'min', O
 ImpMethod 'min', AggMethod 'max', DefuzzMethod 'centroid'; trimf, trapmf, gaussmf
 ([sigma mean], MATLAB's order). MATLAB has no output default: where no rule fires it returns
 the middle of the output range, so that is the default read, and a written rule base must
-have it. MATLAB defuzzifies over 101 points, so the engine resolution read is 101.
+have it. MATLAB defuzzifies over 101 points, so the engine resolution read is 101. Comment
+lines start with ``%`` (MATLAB) or ``#`` (fuzzylite writes ``#Code automatically generated
+with fuzzylite 6.0.`` first); fuzzylite's own MF names ``rectmf``, ``rampmf`` and
+``discretemf`` (its FIS export of Rectangle, Ramp, Discrete) are read as FLL reads them.
+A FIS rule is one AND or one OR of literals, each input at most
+once: a nested rule is written as one FIS rule per OR term of its expansion (exact under
+max-min with max aggregation).
 """
 
 from __future__ import annotations
 
 import re
+from collections.abc import Sequence
 from typing import Any
 
 from fuzzynav.fuzzy.membership import Gaussian, MembershipFunction, Trapezoid, Triangle
-from fuzzynav.fuzzy.model import Expr, InputVariable, Is, Or, OutputVariable, Rule, RuleBase
+from fuzzynav.fuzzy.model import (
+    Expr,
+    InputVariable,
+    Is,
+    Or,
+    OutputVariable,
+    Rule,
+    RuleBase,
+    SourceKind,
+)
 from fuzzynav.rulebase.interchange._common import (
     ConversionError,
     Draft,
@@ -28,6 +44,8 @@ from fuzzynav.rulebase.interchange._common import (
     num,
     number,
 )
+from fuzzynav.rulebase.interchange._lossy import LOSSY, relative_note, source_note
+from fuzzynav.rulebase.interchange.fll import term_spec
 
 __all__ = ["MATLAB_POINTS", "read_fis", "write_fis"]
 
@@ -59,7 +77,7 @@ class _Reader:
 
     def line(self, no: int, raw: str) -> None:
         text = raw.split("%", 1)[0].strip()
-        if not text:
+        if not text or text.startswith("#"):    # fuzzylite writes a '#' comment first
             return
         col = raw.index(text[0]) + 1
         head = _SECTION.match(text)
@@ -72,6 +90,7 @@ class _Reader:
             return
         if self.section is None:
             self.d.error(no, col, f"expected a section such as [System], but got '{text}'")
+            self.d.incomplete = True      # a line not understood: only the reading's problems
         elif self.section[0] == "Rules":
             self.rules.append((no, col, text))
         else:
@@ -82,6 +101,7 @@ class _Reader:
         key = key.strip()
         if not sep:
             self.d.error(no, col, f"expected Key=value, but got '{text}'")
+            self.d.incomplete = True
             return
         value_col = col + text.index("=") + 1
         assert self.section is not None
@@ -123,10 +143,16 @@ def _shown(value: Any) -> str:
     return num(value) if isinstance(value, float) else str(value)
 
 
+# fuzzylite's own FIS names for its FLL terms (what its FIS exporter writes)
+_FUZZYLITE_MF = {"rectmf": "Rectangle", "rampmf": "Ramp", "discretemf": "Discrete"}
+
+
 def _mf(kind: str, params: list[float | None]) -> dict[str, Any] | str:
+    if kind in _FUZZYLITE_MF and None not in params:
+        return term_spec(_FUZZYLITE_MF[kind], [float(v) for v in params if v is not None])
     if kind not in _ARITY:
         return f"membership function '{kind}' is not supported (expected one of: " \
-               f"{', '.join(_ARITY)})"
+               f"{', '.join([*_ARITY, *_FUZZYLITE_MF])})"
     if len(params) != _ARITY[kind] or None in params:
         return f"{kind}: expected {_ARITY[kind]} numbers, but got {params}"
     p = [float(v) for v in params if v is not None]
@@ -143,27 +169,31 @@ def _variable(reader: _Reader, kind: str, spec: dict[str, Any], data: dict[str, 
     name, _, _ = spec.get("Name", (None, spec["line"], spec["col"]))
     if not isinstance(name, str):
         d.error(spec["line"], spec["col"], f"[{kind}]: expected Name='...'")
+        d.incomplete = True
         return "", ["?"] * len(spec["mfs"])
     group = "inputs" if kind == "Input" else "outputs"
     out: dict[str, Any] = {"terms": {}}
     rng, no, col = spec.get("Range", (None, spec["line"], spec["col"]))
     if not (isinstance(rng, list) and len(rng) == 2 and None not in rng):
         d.error(no, col, f"{kind.lower()} '{name}': expected Range=[lo hi]")
+        d.unread((group, name, "range"))
     else:
         out["range"] = rng
         d.at((group, name, "range"), no, col)
         if group == "outputs":
             out["default"] = 0.5 * (rng[0] + rng[1])
-    names = []
+    names: list[str] = []
     for no, col, text in spec["mfs"]:
         m = _MF.match(text)
-        names.append(m.group(1) if m else "?")
+        names.append(m.group(1) if m else f"mf{len(names) + 1}")
         if not m:
             d.error(no, col, f"expected 'name':'kind',[parameters], but got {text}")
+            d.unread_term(group, name, names[-1])
             continue
         parsed = _mf(m.group(2), [number(p) for p in m.group(3).replace(",", " ").split()])
         if isinstance(parsed, str):
             d.error(no, col, f"term '{m.group(1)}': {parsed}")
+            d.unread_term(group, name, names[-1])
             continue
         out["terms"][m.group(1)] = parsed
         d.at((group, name, "terms", m.group(1)), no, col)
@@ -234,6 +264,8 @@ def read_fis(text: str, file: str = "<fis>") -> tuple[RuleBase, list[str]]:
         if rule is not None:
             draft.at(("rules", len(rules)), no, col)
             rules.append(rule)
+        else:
+            draft.unread(("rules", len(rules)))
     data["rules"] = rules
     return build(draft, lines), draft.warnings
 
@@ -248,16 +280,25 @@ def _mf_text(term: str, mf: MembershipFunction) -> str | None:
     return None
 
 
-def _rule_indices(rb: RuleBase, r: int, rule: Rule) -> tuple[str, str]:
-    """(indices text, why not) of one rule."""
-    expr: Expr = rule.antecedent
-    literals = [expr] if isinstance(expr, Is) else list(expr.operands)
-    if not all(isinstance(x, Is) for x in literals):
-        return "", f"rule {r}: FIS rules are one AND or one OR of literals, not nested"
-    names = [x.variable for x in literals if isinstance(x, Is)]
-    if len(set(names)) != len(names):
-        return "", f"rule {r}: FIS tests each input at most once in a rule"
-    by_input = {x.variable: x for x in literals if isinstance(x, Is)}
+_MAX_SPLIT = 64      # FIS lines one nested rule may become
+
+
+def _conjunctions(expr: Expr) -> list[tuple[Is, ...]]:
+    """The antecedent as an OR of ANDs of literals (exact under max-min: the OR terms of a
+    rule are rules of their own, as max aggregation combines them)."""
+    if isinstance(expr, Is):
+        return [(expr,)]
+    parts = [_conjunctions(op) for op in expr.operands]
+    if isinstance(expr, Or):
+        return list(dict.fromkeys(c for part in parts for c in part))
+    out: list[tuple[Is, ...]] = [()]
+    for part in parts:
+        out = [tuple(dict.fromkeys(a + b)) for a in out for b in part][:_MAX_SPLIT + 1]
+    return out
+
+
+def _line(rb: RuleBase, rule: Rule, literals: Sequence[Is], connection: str) -> str:
+    by_input = {x.variable: x for x in literals}
     ants = []
     for name, var in rb.inputs.items():
         lit = by_input.get(name)
@@ -266,18 +307,40 @@ def _rule_indices(rb: RuleBase, r: int, rule: Rule) -> tuple[str, str]:
     sets = {c.variable: c.term for c in rule.consequents}
     cons = [str(list(o.terms).index(sets[n]) + 1) if n in sets else "0"
             for n, o in rb.outputs.items()]
-    connection = "2" if isinstance(expr, Or) else "1"
-    return f"{' '.join(ants)}, {' '.join(cons)} ({num(rule.weight)}) : {connection}", ""
+    return f"{' '.join(ants)}, {' '.join(cons)} ({num(rule.weight)}) : {connection}"
 
 
-def _reasons(rb: RuleBase) -> tuple[list[str], list[str]]:
-    reasons, warnings = common_limits(rb, "FIS")
+def _rule_indices(rb: RuleBase, r: int, rule: Rule) -> tuple[list[str], str]:
+    """(FIS rule lines, why not) of one rule: one line for a literal, an AND or an OR of
+    literals; a nested antecedent one line per OR term."""
+    expr: Expr = rule.antecedent
+    flat = [expr] if isinstance(expr, Is) else list(expr.operands)
+    if all(isinstance(x, Is) for x in flat):
+        literals = [x for x in flat if isinstance(x, Is)]
+        if len({x.variable for x in literals}) == len(literals):
+            return [_line(rb, rule, literals, "2" if isinstance(expr, Or) else "1")], ""
+    conjunctions = _conjunctions(expr)
+    if len(conjunctions) > _MAX_SPLIT:
+        return [], f"rule {r}: more than {_MAX_SPLIT} OR terms once its nesting is expanded"
+    for conj in conjunctions:
+        if len({x.variable for x in conj}) != len(conj):
+            return [], (f"rule {r}: FIS tests each input at most once in a rule (after its OR "
+                        "terms are split into rules of their own)")
+    return [_line(rb, rule, conj, "1") for conj in conjunctions], ""
+
+
+def _reasons(rb: RuleBase, lossy: bool) -> tuple[list[str], list[str]]:
+    reasons, warnings = common_limits(rb, "FIS", lossy, "a % comment line")
     for o in rb.outputs.values():
         mid = 0.5 * (o.lo + o.hi)
         if o.default != mid:
-            reasons.append(f"output '{o.name}' has default {num(o.default)}: FIS has no "
-                           f"default (MATLAB returns the middle of the range, {num(mid)}, "
-                           "where no rule fires)")
+            why = (f"output '{o.name}' has default {num(o.default)}: FIS has no default "
+                   f"(MATLAB returns the middle of the range, {num(mid)}, where no rule fires)")
+            if lossy:
+                warnings.append(f"{LOSSY}{why}; where no rule fires it gives {num(mid)}, "
+                                f"{num(mid - o.default)} from the default")
+            else:
+                reasons.append(why)
     for kind, variables in (("input", rb.inputs), ("output", rb.outputs)):
         for v in variables.values():
             reasons += [f"{kind} '{v.name}', term '{t}': points terms have no FIS "
@@ -289,24 +352,38 @@ def _reasons(rb: RuleBase) -> tuple[list[str], list[str]]:
     return reasons, warnings
 
 
-def write_fis(rb: RuleBase) -> tuple[str, list[str]]:
-    """FIS text of ``rb`` and warnings; `ConversionError` for what FIS cannot hold."""
-    reasons, warnings = _reasons(rb)
+def _note(v: InputVariable | OutputVariable) -> str:
+    """What FIS cannot say about a variable (written lossy, as a comment), or ""."""
+    if isinstance(v, InputVariable):
+        return source_note(v) if v.source.kind is not SourceKind.NAMED else ""
+    return relative_note(v) if v.relative_to is not None else ""
+
+
+def write_fis(rb: RuleBase, lossy: bool = False) -> tuple[str, list[str]]:
+    """FIS text of ``rb`` and warnings; `ConversionError` for what FIS cannot hold
+    (``lossy``: sources and relative_to become comment lines, defaults the middle of the
+    range, each said)."""
+    reasons, warnings = _reasons(rb, lossy)
     indices = [_rule_indices(rb, r, rule) for r, rule in enumerate(rb.rules)]
     reasons += [why for _, why in indices if why]
+    lines = [text for texts, _ in indices for text in texts]
     if reasons:
         raise ConversionError("FIS", reasons)
     out = ["[System]", f"Name='{rb.name}'", "Type='mamdani'", "Version=2.0",
            f"NumInputs={len(rb.inputs)}", f"NumOutputs={len(rb.outputs)}",
-           f"NumRules={len(rb.rules)}", "AndMethod='min'", "OrMethod='max'", "ImpMethod='min'",
+           f"NumRules={len(lines)}", "AndMethod='min'", "OrMethod='max'", "ImpMethod='min'",
            "AggMethod='max'", "DefuzzMethod='centroid'"]
     blocks: list[tuple[str, list[InputVariable | OutputVariable]]] = [
         ("Input", list(rb.inputs.values())), ("Output", list(rb.outputs.values()))]
     for kind, variables in blocks:
         for k, v in enumerate(variables, start=1):
-            out += ["", f"[{kind}{k}]", f"Name='{v.name}'", f"Range=[{num(v.lo)} {num(v.hi)}]",
+            out.append("")
+            note = _note(v)
+            if note:
+                out.append(f"% {kind.lower()} '{v.name}': {note}")
+            out += [f"[{kind}{k}]", f"Name='{v.name}'", f"Range=[{num(v.lo)} {num(v.hi)}]",
                     f"NumMFs={len(v.terms)}"]
             out += [f"MF{j}={_mf_text(t, mf)}" for j, (t, mf) in enumerate(v.terms.items(), 1)]
-    out += ["", "[Rules]", *[text for text, _ in indices]]
+    out += ["", "[Rules]", *lines]
     return "\n".join(out) + "\n", warnings
 

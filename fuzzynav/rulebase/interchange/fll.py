@@ -8,22 +8,24 @@ point at the exact column.
 
 What we run is Mamdani min/max with centroid. Read: conjunction Minimum (or none),
 disjunction Maximum (or none), implication Minimum, aggregation Maximum, activation General,
-defuzzifier Centroid N (N becomes engine.resolution: fuzzylite integrates at N midpoints,
-we sample N points with both ends, so outputs agree to about 1e-3 of the span); terms
-Triangle, Trapezoid, Gaussian, Rectangle, Ramp, Discrete (height 1). Anything else is
-refused with what it is. fuzzylite's ``default: nan`` (its answer when no rule fires) has
-no counterpart: our outputs need a number, so the middle of the range is taken, with a
-warning. ``lock-range`` is not read: fuzzynav always clips an input to its range (and
-flags it). Written: inputs with ``lock-range: true``, which makes fuzzylite clip too.
+defuzzifier Centroid N (N becomes engine.resolution; a bare Centroid takes fuzzylite's
+default, 1000); terms Triangle, Trapezoid, Gaussian, Rectangle, Ramp, Discrete (height 1;
+like fuzzylite's, its first and last grades hold beyond its first and last points).
+Anything else is refused with what it is, every problem at once.
+fuzzylite's ``default: nan`` (its answer when no rule fires) has no counterpart: our
+outputs need a number, so the middle of the range is taken, with a warning.
+``lock-range`` is not read: fuzzynav always clips an input to its range (and flags it).
+Written: inputs with ``lock-range: true``, which makes fuzzylite clip too.
 """
 
 from __future__ import annotations
 
+import math
 import re
 from typing import Any
 
 from fuzzynav.fuzzy.membership import Gaussian, MembershipFunction, Points, Trapezoid, Triangle
-from fuzzynav.fuzzy.model import RuleBase
+from fuzzynav.fuzzy.model import RuleBase, SourceKind
 from fuzzynav.rulebase.fmt import rule_text
 from fuzzynav.rulebase.interchange._common import (
     ConversionError,
@@ -35,8 +37,12 @@ from fuzzynav.rulebase.interchange._common import (
     number,
     points_or_shape,
 )
+from fuzzynav.rulebase.interchange._lossy import relative_note, source_note
 
-__all__ = ["read_fll", "write_fll"]
+__all__ = ["FUZZYLITE_RESOLUTION", "read_fll", "term_spec", "write_fll"]
+
+#: fuzzylite's centroid resolution where a file gives none (pyfuzzylite 8's default).
+FUZZYLITE_RESOLUTION = 1000
 
 _SECTIONS = ("Engine", "InputVariable", "OutputVariable", "RuleBlock")
 _ALLOWED = {"conjunction": ("Minimum", "none", ""), "disjunction": ("Maximum", "none", ""),
@@ -62,6 +68,7 @@ class _Reader:
         key, sep, value = text.strip().partition(":")
         if not sep:
             self.d.error(no, col, f"expected 'key: value', but got '{text.strip()}'")
+            self.d.incomplete = True      # a line not understood: only the reading's problems
             return
         value_col = col + len(key) + 1 + (len(value) - len(value.lstrip()))
         value = value.strip()
@@ -70,6 +77,7 @@ class _Reader:
         elif self.section is None:
             self.d.error(no, col, f"expected a section ({', '.join(_SECTIONS)}), but got "
                                   f"'{key}'")
+            self.d.incomplete = True
         else:
             self.prop(no, value_col, key, value)
 
@@ -100,6 +108,7 @@ class _Reader:
             if hedge:
                 self.d.error(no, col + hedge.start(), f"hedge '{hedge.group(1)}' is not "
                              "supported (fuzzynav rules have only 'not')")
+                self.d.unread(("rules", len(self.rules)))
                 return
             self.d.at(("rules", len(self.rules)), no, col)
             self.rules.append(value)
@@ -123,6 +132,7 @@ class _Reader:
             parts = [number(p) for p in value.split()]
             if len(parts) != 2 or None in parts:
                 self.d.error(no, col, f"expected 'range: LO HI', but got '{value}'")
+                self.d.unread((*path, "range"))
                 return
             spec["range"] = parts
             self.d.at((*path, "range"), no, col)
@@ -145,6 +155,8 @@ class _Reader:
             if not parts or parts[0] != "Centroid":
                 self.d.error(no, col, f"defuzzifier {value or 'none'} is not supported "
                                       "(expected Centroid)")
+            elif len(parts) == 1:
+                self.resolution(no, FUZZYLITE_RESOLUTION)
             elif len(parts) > 1:
                 resolution = number(parts[1])
                 if resolution is None or resolution < 2:
@@ -173,6 +185,7 @@ class _Reader:
             spec["_default_line"] = no
         elif parsed is None:
             self.d.error(no, col, f"expected a number or nan, but got '{value}'")
+            self.d.unread((*path, "default"))
         else:
             spec["default"] = parsed
             self.d.at((*path, "default"), no, col)
@@ -181,28 +194,33 @@ class _Reader:
         parts = value.split()
         if len(parts) < 2:
             self.d.error(no, col, f"expected 'term: NAME KIND PARAMETERS', but got '{value}'")
+            self.d.incomplete = True
             return
         name, kind, raw = parts[0], parts[1], parts[2:]
         params = [number(p) for p in raw]
         where = col + value.index(kind, len(name))
         if None in params:
             self.d.error(no, where, f"term '{name}': expected numbers, but got '{' '.join(raw)}'")
+            self.d.unread_term(*path, name)
             return
-        spec = _term_spec(kind, [p for p in params if p is not None])
+        spec = term_spec(kind, [p for p in params if p is not None])
         if isinstance(spec, str):
             self.d.error(no, where, f"term '{name}': {spec}")
+            self.d.unread_term(*path, name)
             return
         self.data[path[0]][path[1]]["terms"][name] = spec
         self.d.at((*path, "terms", name), no, col)
 
 
-def _term_spec(kind: str, p: list[float]) -> dict[str, Any] | str:
-    """Our spec for an FLL term, or why it cannot be read."""
+def term_spec(kind: str, p: list[float]) -> dict[str, Any] | str:
+    """Our spec for an FLL term (also fuzzylite's FCL terms), or why it cannot be read."""
     if kind == "Discrete":
         if len(p) < 2 or len(p) % 2:
             return f"Discrete: expected x y pairs, but got {len(p)} numbers"
         xs, ys = p[0::2], p[1::2]
-        return points_or_shape(xs, ys, min(xs), max(xs))
+        # fuzzylite keeps the end grades beyond the ends, as our points do: a shape is used
+        # only where it is the same function everywhere (no shoulders made from end grades)
+        return points_or_shape(xs, ys, -math.inf, math.inf)
     if kind not in _ARITY:
         return (f"{kind} terms are not supported (expected one of: Discrete, "
                 f"{', '.join(_ARITY)})")
@@ -258,20 +276,26 @@ def _term_line(name: str, mf: MembershipFunction) -> str:
     return f"term: {name} Discrete {pairs}"
 
 
-def write_fll(rb: RuleBase) -> tuple[str, list[str]]:
-    """FLL text of ``rb`` and warnings; `ConversionError` for what FLL cannot hold."""
-    reasons, warnings = common_limits(rb, "FLL")
+def write_fll(rb: RuleBase, lossy: bool = False) -> tuple[str, list[str]]:
+    """FLL text of ``rb`` and warnings; `ConversionError` for what FLL cannot hold
+    (``lossy``: sources and relative_to are written as variable descriptions, and said)."""
+    reasons, warnings = common_limits(rb, "FLL", lossy, "its description")
     if reasons:
         raise ConversionError("FLL", reasons)
     out = [f"Engine: {rb.name}"]
     if rb.description:
         out.append(f"  description: {' '.join(rb.description.split())}")
     for v in rb.inputs.values():
-        out += [f"InputVariable: {v.name}", "  enabled: true",
-                f"  range: {num(v.lo)} {num(v.hi)}", "  lock-range: true"]
+        out.append(f"InputVariable: {v.name}")
+        if v.source.kind is not SourceKind.NAMED:
+            out.append(f"  description: {source_note(v)}")
+        out += ["  enabled: true", f"  range: {num(v.lo)} {num(v.hi)}", "  lock-range: true"]
         out += [f"  {_term_line(t, mf)}" for t, mf in v.terms.items()]
     for o in rb.outputs.values():
-        out += [f"OutputVariable: {o.name}", "  enabled: true",
+        out.append(f"OutputVariable: {o.name}")
+        if o.relative_to is not None:
+            out.append(f"  description: {relative_note(o)}")
+        out += ["  enabled: true",
                 f"  range: {num(o.lo)} {num(o.hi)}", "  lock-range: false",
                 "  aggregation: Maximum", f"  defuzzifier: Centroid {rb.resolution}",
                 f"  default: {num(o.default)}", "  lock-previous: false"]
