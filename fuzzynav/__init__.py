@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING, Any
 
 from fuzzynav.errors import (
     BoardCapacityError,
+    CalibrationFileError,
     FuzzyNavError,
     InferenceInputError,
     InputFileError,
@@ -63,6 +64,10 @@ _LAZY: dict[str, str] = {
                     "fuzzynav.sim.track"),
     "RunConfig": "fuzzynav.sim.runconfig",
     **dict.fromkeys(("settable_keys", "SettableKey"), "fuzzynav.sim.keys"),
+    **dict.fromkeys(("calibrate", "CalibrationResult", "MeasurementNoise"),
+                    "fuzzynav.sim.calibrate"),
+    "Calibration": "fuzzynav.robot.calibration",
+    **dict.fromkeys(("load_calibration", "calibration_yaml"), "fuzzynav.calibfile"),
     **dict.fromkeys(("run_navigation", "NavigationResult"), "fuzzynav.sim.navigation"),
     "run_teleop": "fuzzynav.sim.teleop",
     **dict.fromkeys(("replay", "ReplayResult"), "fuzzynav.sim.replay"),
@@ -87,6 +92,9 @@ __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api
     "BatchResult",
     "BoardCapacityError",
     "BoardConfig",
+    "Calibration",
+    "CalibrationFileError",
+    "CalibrationResult",
     "DriveParams",
     "Engine",
     "Estimate",
@@ -100,6 +108,7 @@ __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api
     "InputFileError",
     "InputVariable",
     "JoystickScript",
+    "MeasurementNoise",
     "Mode",
     "NavigationResult",
     "Navigator",
@@ -143,6 +152,8 @@ __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api
     "__version__",
     "analyze",
     "body_velocity",
+    "calibrate",
+    "calibration_yaml",
     "cartesian_from_polar",
     "contact_sector",
     "drive_platform",
@@ -154,6 +165,7 @@ __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api
     "inverse_kinematic_matrix",
     "kinematic_matrix",
     "lever_arms",
+    "load_calibration",
     "load_rulebase",
     "load_run",
     "load_sweep",
@@ -208,6 +220,7 @@ def __dir__() -> list[str]:
 if TYPE_CHECKING:  # what type checkers and editors see; mirrors _LAZY
     from fuzzynav.batch import RunSpec, Sweep, SweepReport, expand, load_sweep, run_sweep
     from fuzzynav.batch.schemas import file_schema
+    from fuzzynav.calibfile import calibration_yaml, load_calibration
     from fuzzynav.control.follower import Follower, FollowerParams
     from fuzzynav.control.joystick import JoystickScript, drive_platform, read_joystick_csv
     from fuzzynav.control.navigator import NAVIGATOR_OUTPUTS, Navigator
@@ -225,6 +238,7 @@ if TYPE_CHECKING:  # what type checkers and editors see; mirrors _LAZY
         SourceKind,
     )
     from fuzzynav.fuzzy.placement import Placement, place_rules
+    from fuzzynav.robot.calibration import Calibration
     from fuzzynav.robot.contacts import contact_sector, lever_arms
     from fuzzynav.robot.kinematics import (
         body_velocity,
@@ -254,6 +268,7 @@ if TYPE_CHECKING:  # what type checkers and editors see; mirrors _LAZY
     from fuzzynav.rulebase.loader import load_rulebase, rulebase_from_dict
     from fuzzynav.rulebase.upgrade import upgrade_text
     from fuzzynav.sensors.sonar import SonarRing
+    from fuzzynav.sim.calibrate import CalibrationResult, MeasurementNoise, calibrate
     from fuzzynav.sim.explain import Explanation, explain
     from fuzzynav.sim.keys import SettableKey, settable_keys
     from fuzzynav.sim.loop import Outcome, Simulation

@@ -5,8 +5,9 @@
     │   ├── RuleBaseError         ... a rule-base file
     │   ├── WorldError            ... a world file
     │   ├── PathFileError         ... a via-point / joystick / CSV file
-    │   └── SweepFileError        ... a sweep file (its own problems and those of the
-    │                                 worlds and rule bases it names)
+    │   ├── SweepFileError        ... a sweep file (its own problems and those of the
+    │   │                             worlds and rule bases it names)
+    │   └── CalibrationFileError  ... a calibration file (fuzzynav calibrate --out)
     ├── BoardCapacityError        a rule base does not fit the emulated fuzzy board
     ├── InferenceInputError       a crisp input is missing, unknown, NaN or infinite
     └── ParameterError            a bad argument through the Python API (also a ValueError)
@@ -22,6 +23,7 @@ from dataclasses import dataclass
 
 __all__ = [
     "BoardCapacityError",
+    "CalibrationFileError",
     "FuzzyNavError",
     "InferenceInputError",
     "InputFileError",
@@ -90,6 +92,10 @@ class PathFileError(InputFileError):
 class SweepFileError(InputFileError):
     """A sweep file is wrong, or a world or rule base it names is (their problems name
     their own files)."""
+
+
+class CalibrationFileError(InputFileError):
+    """A calibration file is wrong, or is for another assembly kind."""
 
 
 class BoardCapacityError(FuzzyNavError):

@@ -19,7 +19,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "fuzzynav"
 LAYERS: dict[str, int] = {
     "errors": 0, "_types": 0, "geometry": 0,
     "fuzzy": 1, "robot": 1,
-    "yamlbounds": 2, "yamlsource": 2, "csvsource": 2, "filekind": 2,
+    "yamlbounds": 2, "yamlsource": 2, "csvsource": 2, "filekind": 2, "calibfile": 2,
     "rulebase": 2, "world": 2, "sensors": 2,
     "control": 3,
     "sim": 4, "batch": 4,
