@@ -25,6 +25,7 @@ from pathlib import Path
 from typing import Any
 
 from fuzzynav.errors import CalibrationFileError, ParameterError
+from fuzzynav.filekind import FileKind, other_kind
 from fuzzynav.robot.calibration import Calibration, calibrated_fields
 from fuzzynav.robot.params import AssemblyKind, PlatformGeometry
 from fuzzynav.yamlsource import Document, load_document, schema_problems
@@ -56,6 +57,9 @@ SCHEMA: dict[str, Any] = {
 def load_calibration(path: str | Path, *, kind: AssemblyKind | None = None) -> Calibration:
     """Read a calibration file; with ``kind``, it must be for that assembly kind."""
     loaded = load_document(path, keep_going=True)
+    other = other_kind(path, FileKind.CALIBRATION, loaded)  # a world given as --calibration
+    if other:
+        raise CalibrationFileError(other)
     if isinstance(loaded, list):
         raise CalibrationFileError(loaded)
     problems = schema_problems(loaded, SCHEMA)
@@ -128,11 +132,11 @@ def calibration_yaml(calibration: Calibration, procedure: Mapping[str, Any] | No
                  f"  # {_COMMENTS['direction_error_deg']}")
     if calibration.std:
         lines.append("uncertainty:  # one sigma of each estimate, same units")
-        for name, values in calibration.std.items():
-            if name == "direction_error_rad":
+        for key, values in calibration.std.items():
+            if key == "direction_error_rad":
                 lines.append(f"  direction_error_deg: {_numbers(values, 180 / math.pi)}")
             else:
-                lines.append(f"  {name}: {_numbers(values)}")
+                lines.append(f"  {key}: {_numbers(values)}")
     if procedure:
         lines.append(f"procedure: {json.dumps(dict(procedure), sort_keys=True)}")
     return "\n".join(lines) + "\n"

@@ -34,6 +34,7 @@ class FileKind(enum.Enum):
     SWEEP = "sweep"
     JOYSTICK = "joystick script"
     SONAR_LOG = "sonar log"
+    CALIBRATION = "calibration"
 
 
 #: The keys that tell a YAML file's kind, in the order they are tried.
@@ -42,6 +43,7 @@ KEYS: dict[FileKind, tuple[str, ...]] = {
     FileKind.RULEBASE: ("inputs", "outputs", "rules"),
     FileKind.VIA_POINTS: ("via_points",),
     FileKind.SWEEP: ("worlds", "rulebases"),
+    FileKind.CALIBRATION: ("calibration",),  # fuzzynav.calibfile.CALIBRATION_KEY
 }
 
 #: Where a file of each kind goes.
@@ -51,6 +53,8 @@ TAKEN_BY: dict[FileKind, str] = {
     FileKind.VIA_POINTS: "give it to fuzzynav track (fuzzynav track FILE), or as --poses to "
                          "fuzzynav scan",
     FileKind.SWEEP: "give it to fuzzynav sweep (fuzzynav sweep FILE --out DIR)",
+    FileKind.CALIBRATION: "give it with --calibration (fuzzynav track, run or teleop "
+                          "--calibration FILE)",
     FileKind.JOYSTICK: "give it with --script (fuzzynav teleop WORLD --script FILE)",
     FileKind.SONAR_LOG: "give it to fuzzynav replay (fuzzynav replay FILE --rulebase RB "
                         "--output OUT.csv)",
@@ -199,7 +203,9 @@ def unknown_kind_problem(doc: Document) -> Problem:
     hint = next((h for h in (did_you_mean(k, known) for k in keys) if h), "")
     rb, world = KEYS[FileKind.RULEBASE], KEYS[FileKind.WORLD]
     via, sweep = KEYS[FileKind.VIA_POINTS], KEYS[FileKind.SWEEP]
+    cal = KEYS[FileKind.CALIBRATION]
     return doc.problem((), f"cannot tell what this file is: expected a rule base (keys "
                            f"{', '.join(rb)}), a world (keys {', '.join(world)}, or GeoJSON), "
-                           f"a via-point list (key {', '.join(via)}) or a sweep (keys "
-                           f"{', '.join(sweep)}), but got {found}{hint}")
+                           f"a via-point list (key {', '.join(via)}), a sweep (keys "
+                           f"{', '.join(sweep)}) or a calibration (key {', '.join(cal)}), but "
+                           f"got {found}{hint}")

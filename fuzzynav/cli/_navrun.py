@@ -14,11 +14,29 @@ from fuzzynav.cli._numbers import fixed
 from fuzzynav.cli._output import exit_if_interrupted, note_clipped, write_run
 
 if TYPE_CHECKING:
+    from fuzzynav.robot.params import PlatformParams
     from fuzzynav.sim.loop import Observer, Outcome, Simulation
     from fuzzynav.sim.navigation import NavigationResult
     from fuzzynav.world.model import World
 
-__all__ = ["finish", "gif_options", "parse_sets", "progress_observers"]
+__all__ = ["CALIBRATION_OPTION", "calibrated", "finish", "gif_options", "parse_sets",
+           "progress_observers"]
+
+#: ``--calibration CAL.yaml`` of track, run and teleop.
+CALIBRATION_OPTION = click.option(
+    "--calibration", "calibration_file", type=click.Path(dir_okay=False), metavar="CAL.yaml",
+    help="Use this calibration (fuzzynav calibrate) as the controller's and the dead "
+         "reckoning's geometry.")
+
+
+def calibrated(platform: PlatformParams, calibration_file: str | None) -> PlatformParams:
+    """``platform`` with the geometry of ``calibration_file`` as its nominal one (if given);
+    a file for the other assembly kind is a located error."""
+    if calibration_file is None:
+        return platform
+    from fuzzynav.calibfile import load_calibration
+
+    return load_calibration(calibration_file, kind=platform.kind).apply(platform)
 
 
 def parse_sets(items: Sequence[str]) -> dict[str, Any]:

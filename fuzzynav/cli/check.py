@@ -93,12 +93,14 @@ def _check_csv(file: str) -> tuple[list[Problem], list[Problem]]:
 
 
 def _check_loader(file: str, kind: FileKind) -> tuple[list[Problem], list[Problem]]:
-    """(errors, warnings) of a via-point, joystick or sweep file, through its own loader;
+    """(errors, warnings) of a via-point, joystick, sweep or calibration file, through its
+    own loader;
     what it warns of (an old column name) is a warning of the file's."""
     import warnings
     from collections.abc import Callable
 
     from fuzzynav.batch import load_sweep
+    from fuzzynav.calibfile import load_calibration
     from fuzzynav.control.joystick import read_joystick_csv
     from fuzzynav.control.paths import load_via_points
     from fuzzynav.errors import InputFileError, Problem
@@ -106,7 +108,7 @@ def _check_loader(file: str, kind: FileKind) -> tuple[list[Problem], list[Proble
 
     loaders: dict[FileKind, Callable[[str], object]] = {
         FileKind.VIA_POINTS: load_via_points, FileKind.SWEEP: load_sweep,
-        FileKind.JOYSTICK: read_joystick_csv}
+        FileKind.JOYSTICK: read_joystick_csv, FileKind.CALIBRATION: load_calibration}
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", FutureWarning)
         try:

@@ -17,12 +17,15 @@ exits 130.
 from __future__ import annotations
 
 import time
+from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import click
 
 from fuzzynav.cli._navrun import (
+    CALIBRATION_OPTION,
+    calibrated,
     finish,
     gif_options,
     note_ray_caster,
@@ -53,6 +56,7 @@ __all__ = ["run"]
 @seed_option
 @duration_option(120.0, "Simulated time budget [s].")
 @set_option
+@CALIBRATION_OPTION
 @click.option("--out", "out_dir", type=click.Path(file_okay=False), default="run-out",
               show_default=True, callback=directory_out, help="Output directory.")
 @click.option("--plot", is_flag=True, help="Also write path.png.")
@@ -63,7 +67,8 @@ __all__ = ["run"]
                    "(Ctrl-C stops); one line per run, no progress bar.")
 @gif_options
 def run(world_file: str, *, rulebase_file: str | None, mode: str | None, seed: int,
-        duration_s: float, sets: tuple[str, ...], out_dir: str, plot: bool, gif: bool,
+        duration_s: float, sets: tuple[str, ...], calibration_file: str | None,
+        out_dir: str, plot: bool, gif: bool,
         quiet: bool, watch_files: bool, fps: int, every_s: float | None) -> None:
     """Navigate WORLD from its start to its goal with the sonar ring and a rule base."""
     from fuzzynav.sim.runconfig import RunConfig
@@ -72,6 +77,7 @@ def run(world_file: str, *, rulebase_file: str | None, mode: str | None, seed: i
     overrides = parse_sets(sets)
     config = RunConfig(duration_s=duration_s).with_overrides(
         {"mode": mode, **overrides} if mode else overrides)
+    config = replace(config, platform=calibrated(config.platform, calibration_file))
     rulebase = str(rulebase_file or shipped_rulebase())
 
     def once() -> None:

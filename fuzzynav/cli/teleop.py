@@ -11,11 +11,14 @@ from __future__ import annotations
 
 import time
 import warnings
+from dataclasses import replace
 from pathlib import Path
 
 import click
 
 from fuzzynav.cli._navrun import (
+    CALIBRATION_OPTION,
+    calibrated,
     finish,
     gif_options,
     note_ray_caster,
@@ -42,6 +45,7 @@ __all__ = ["teleop"]
 @seed_option
 @duration_option(None, "Simulated time [s] (default: the script's last reading + 2 s).")
 @set_option
+@CALIBRATION_OPTION
 @click.option("--out", "out_dir", type=click.Path(file_okay=False), default="teleop-out",
               show_default=True, callback=directory_out, help="Output directory.")
 @click.option("--plot", is_flag=True, help="Also write path.png.")
@@ -49,8 +53,8 @@ __all__ = ["teleop"]
 @quiet_option
 @gif_options
 def teleop(world_file: str, *, script_file: str, seed: int, duration_s: float | None,
-           sets: tuple[str, ...], out_dir: str, plot: bool, gif: bool, quiet: bool,
-           fps: int, every_s: float | None) -> None:
+           sets: tuple[str, ...], calibration_file: str | None, out_dir: str, plot: bool,
+           gif: bool, quiet: bool, fps: int, every_s: float | None) -> None:
     """Drive WORLD from its start with the joystick readings of a script."""
     from fuzzynav.control.joystick import read_joystick_csv
     from fuzzynav.sim.runconfig import RunConfig
@@ -66,6 +70,7 @@ def teleop(world_file: str, *, script_file: str, seed: int, duration_s: float | 
         click.echo(f"note: {warning.message}", err=True)
     budget_s = duration_s if duration_s is not None else default_teleop_duration(script)
     config = RunConfig(duration_s=budget_s).with_overrides(overrides)
+    config = replace(config, platform=calibrated(config.platform, calibration_file))
     note_ray_caster(quiet=quiet)
     observers = progress_observers(config.duration_s, world.name, quiet=quiet)
     started = time.perf_counter()

@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, Any
 
 import click
 
-from fuzzynav.cli._navrun import gif_options, parse_sets
+from fuzzynav.cli._navrun import CALIBRATION_OPTION, calibrated, gif_options, parse_sets
 from fuzzynav.cli._numbers import fixed
 from fuzzynav.cli._options import (
     RunCommand,
@@ -81,10 +81,11 @@ class _ViaPointBar:
               help="Ideal platform: no sensor bias or noise, true = nominal geometry.")
 @quiet_option
 @gif_options
+@CALIBRATION_OPTION
 def track(path: str | None, *, text: str | None, assembly: str | None, seed: int,
           duration_s: float | None, time_limit_s: float | None, sets: tuple[str, ...],
           out_dir: str, plot: bool, gif: bool, ideal: bool, quiet: bool, fps: int,
-          every_s: float | None) -> None:
+          every_s: float | None, calibration_file: str | None) -> None:
     """Follow the via points of PATH (YAML or CSV) or of --text on the simulated platform.
 
     Commands are clipped to the path's own limits (speed, turn_rate), or to
@@ -100,6 +101,7 @@ def track(path: str | None, *, text: str | None, assembly: str | None, seed: int
 
     via = load_via_points(path) if path is not None else text_path(str(text))
     params, duration_s = _platform(via, assembly, ideal, overrides, duration_s)
+    params = calibrated(params, calibration_file)
     limits = (params.v_max_m_s if "platform.v_max_m_s" in overrides else None,
               params.psidot_max_rad_s if "platform.psidot_max_rad_s" in overrides else None)
     result, wall_s = _simulate(via, params, seed, duration_s, limits, quiet=quiet)

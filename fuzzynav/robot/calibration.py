@@ -84,7 +84,7 @@ def geometry_from_deviations(deviations: FloatArray, nominal: PlatformGeometry,
         base = np.asarray(getattr(nominal, name), dtype=np.float64)
         new = base * (1.0 + part) if name in _RELATIVE else base + part
         changes[name] = (float(new[0]), float(new[1]), float(new[2]))
-    return replace(nominal, **changes)  # type: ignore[arg-type]
+    return replace(nominal, **changes)
 
 
 def effective_geometry(geometry: PlatformGeometry, sensors: SensorParams) -> PlatformGeometry:

@@ -24,7 +24,7 @@ import math
 from dataclasses import dataclass, field, replace
 
 import numpy as np
-from scipy.optimize import least_squares
+from scipy.optimize import least_squares  # type: ignore[import-untyped]
 
 from fuzzynav._types import FloatArray
 from fuzzynav.control.follower import Follower
