@@ -79,8 +79,9 @@ def _build(doc: Document, kind: AssemblyKind) -> Calibration:
     section = doc.data[CALIBRATION_KEY]
     if kind is AssemblyKind.LONGITUDINAL and "wheel_spacing_m" not in section:
         raise CalibrationFileError([doc.problem(
-            (CALIBRATION_KEY,), "missing key 'wheel_spacing_m' (a longitudinal calibration "
-                                "gives the wheel spacing d per assembly)", at_key=True)])
+            (CALIBRATION_KEY,), "missing required key 'wheel_spacing_m' (a longitudinal "
+                                "calibration gives the wheel spacing d per assembly)",
+            at_key=True)])
     values = {k: tuple(float(v) for v in section[k]) for k in _FIELDS if k in section}
     degrees = values.pop("direction_error_deg")
     values["direction_error_rad"] = tuple(math.radians(v) for v in degrees)

@@ -13,9 +13,10 @@ tachometer bias) whose true geometry is θ. Least squares (scipy.optimize.least_
 fits θ, as relative deviations from nominal (`robot.calibration`), to the measured offsets
 weighted by the measurement noise. The model is smooth and nearly linear in θ (deviations
 of order 1e-3), so its Jacobian is taken once, by forward differences at the nominal
-geometry, and kept. The uncertainties come from the covariance (JᵀJ)⁻¹, scaled by the
+geometry, and kept. Lever arms and wheel spacings carry a prior of their drawing tolerance
+(`PRIOR_RELATIVE_STD`). The uncertainties come from the covariance (JᵀJ / s² + P)⁻¹, s² the
 reduced chi-square when the runs scatter more than the measurement noise alone explains
-(random dead-reckoning errors of the runs themselves).
+(random dead-reckoning errors of the runs themselves), P the prior's information.
 """
 
 from __future__ import annotations
@@ -210,7 +211,10 @@ def calibrate(platform: PlatformParams, world: World, *, seed: int = 0,
     fit = least_squares(residuals, start, jac=lambda _x: jac_w, method="trf", x_scale=1e-3,
                         ftol=1e-6, xtol=1e-6, gtol=1e-6)
     chi2 = float(fit.fun[:m] @ fit.fun[:m])
-    cov = np.linalg.inv(jac_w.T @ jac_w) * max(1.0, chi2 / max(m - n, 1))
+    # runs scattering more than the measurement noise: the data count for less, the prior not
+    scatter = max(1.0, chi2 / max(m - n, 1))
+    data_jac = jac_w[:m]
+    cov = np.linalg.inv(data_jac.T @ data_jac / scatter + np.diag(prior**2))
     std = np.sqrt(np.diag(cov))
     calibration = _calibration(platform, fit.x, std)
     return CalibrationResult(
