@@ -114,7 +114,8 @@ def test_calibration_file_round_trip(lateral: CalibrationResult, tmp_path: Path)
 
 @pytest.mark.parametrize(("text", "message"), [
     ("calibration: {assembly: lateral, wheel_radius_m: [0.1, 0.1, 0.1], "
-     "direction_error_deg: [0, 0, 0]}\n", r"1:14: calibration: missing required key 'centre_distance_m'"),
+     "direction_error_deg: [0, 0, 0]}\n",
+     r"1:14: calibration: missing required key 'centre_distance_m'"),
     ("calibration: {assembly: longitudinal, wheel_radius_m: [0.1, 0.1, 0.1], "
      "centre_distance_m: [0.35, 0.35, 0.35], direction_error_deg: [0, 0, 0]}\n",
      r"calibration: missing required key 'wheel_spacing_m'"),
