@@ -2,12 +2,17 @@
 
     python benchmarks/paper_figures.py --figure {note,translation,systematic,rotation,spin,all}
                                        [--seeds N] [--window-error DEG]
+                                       [--switch-timing {predictive,loop}]
 
 Every run uses `fuzzynav.sim.track.realistic_platform` (a calibrated platform whose real
 wheel radii, lever arms, mounting and tachometer gains differ slightly from the nominal
 values the controller uses; tachometer noise; contact switches of longitudinal assemblies
 seen at 100 Hz only), with seeds 0..N-1. Prints one markdown table row per figure:
 paper against fuzzynav. The single-run rows match ``fuzzynav track`` with the same seed.
+
+``--switch-timing loop`` runs the paper's contact-switch timing (commands step at the loop
+instant after a switch is seen) instead of the predictive one (`SwitchTiming`), for the
+figures as they were before it.
 
 ``--window-error DEG`` adds to the rotation row the same runs with a photosensor window
 calibration error of DEG degrees of shaft angle (`SensorParams.contact_window_error_rad`):
@@ -27,13 +32,20 @@ from typing import Any
 import numpy as np
 
 from fuzzynav.control.paths import ViaPointPath, load_via_points
-from fuzzynav.robot.params import AssemblyKind, PlatformParams, SensorParams
-from fuzzynav.sim.track import realistic_platform, run_tracking
+from fuzzynav.robot.params import AssemblyKind, PlatformParams, SensorParams, SwitchTiming
+from fuzzynav.sim import track
+from fuzzynav.sim.track import run_tracking
 from fuzzynav.viz.handwriting import text_path
 
 TRAJECTORIES = Path(__file__).resolve().parents[1] / "worlds" / "trajectories"
 LAT, LON = AssemblyKind.LATERAL, AssemblyKind.LONGITUDINAL
 NOTE_TEXT = "ornl"
+TIMING = [SwitchTiming.PREDICTIVE]  # set by --switch-timing
+
+
+def realistic_platform(kind: AssemblyKind) -> PlatformParams:
+    """`fuzzynav.sim.track.realistic_platform` with the switch timing of --switch-timing."""
+    return replace(track.realistic_platform(kind), switch_timing=TIMING[0])
 
 
 def _runs(path: ViaPointPath, kind: AssemblyKind, seeds: int,
@@ -111,7 +123,8 @@ def rotation(seeds: int, window_error_deg: float = 0.0) -> None:
     cells = {}
     for kind in (LON, LAT):
         platforms = [("realistic", realistic_platform(kind)),
-                     ("contacts only", PlatformParams(kind=kind, sensors=SensorParams.ideal()))]
+                     ("contacts only", PlatformParams(kind=kind, sensors=SensorParams.ideal(),
+                                                      switch_timing=TIMING[0]))]
         if window_error_deg:
             platforms.append(("window", _window_error(realistic_platform(kind),
                                                       window_error_deg)))
@@ -161,7 +174,12 @@ def main() -> None:
     parser.add_argument("--window-error", type=float, default=0.0, metavar="DEG",
                         help="rotation figure: also run with photosensor windows DEG degrees "
                              "of shaft angle wider than the contact windows (default: off)")
+    parser.add_argument("--switch-timing", choices=[t.value for t in SwitchTiming],
+                        default=SwitchTiming.PREDICTIVE.value,
+                        help="when longitudinal commands step at a contact switch (default: "
+                             "predictive; loop: the paper's, at the next loop instant)")
     args = parser.parse_args()
+    TIMING[0] = SwitchTiming(args.switch_timing)
     figures = dict(FIGURES)
     if args.window_error:
         figures["rotation"] = functools.partial(rotation, window_error_deg=args.window_error)

@@ -42,6 +42,7 @@ __all__ = [
     "PlatformGeometry",
     "PlatformParams",
     "SensorParams",
+    "SwitchTiming",
     "Wheel",
 ]
 
@@ -67,6 +68,19 @@ class OdometryScheme(Enum):
 
     MIDPOINT = "midpoint"  # the paper: rotate by the mid-loop heading ψ + Δψ/2
     ARC = "arc"  # midpoint direction with the exact chord length (exact for a constant arc)
+
+
+class SwitchTiming(Enum):
+    """When the controller steps a longitudinal shaft's command at a contact switch.
+
+    ``LOOP`` is the paper's: at the first loop instant after the photosensors report the
+    switch (up to one period late). ``PREDICTIVE`` steps the command within the cycle, at
+    the instant the controller predicts from the shaft's angle in its contact window and the
+    drive's response to the command (`Platform`). Lateral assemblies have no step to time.
+    """
+
+    LOOP = "loop"
+    PREDICTIVE = "predictive"
 
 
 def _triple(value: object, name: str, *, positive: bool) -> Triple:
@@ -187,6 +201,7 @@ class PlatformParams:
     sensors: SensorParams = field(default_factory=SensorParams)
     loop_period_s: float = 0.01  # [s], 100 Hz
     odometry: OdometryScheme = OdometryScheme.MIDPOINT
+    switch_timing: SwitchTiming = SwitchTiming.LOOP
     # Preset limits: the simulator clips every command (joystick, navigator, follower)
     # to them, at most what the drives can give (`drive_limits`).
     v_max_m_s: float = 0.5  # [m/s]
@@ -197,6 +212,9 @@ class PlatformParams:
             raise ParameterError(f"kind: expected an AssemblyKind, but got {self.kind!r}")
         if not isinstance(self.odometry, OdometryScheme):
             raise ParameterError(f"odometry: expected an OdometryScheme, but got {self.odometry!r}")
+        if not isinstance(self.switch_timing, SwitchTiming):
+            raise ParameterError(f"switch_timing: expected a SwitchTiming, but got "
+                                 f"{self.switch_timing!r}")
         for name in ("loop_period_s", "v_max_m_s", "psidot_max_rad_s"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0.0):

@@ -34,7 +34,14 @@ from fuzzynav.robot.contacts import (
     wheels_of_state,
 )
 from fuzzynav.robot.odometry import Estimate, PoseRecord, chord_factor
-from fuzzynav.robot.params import AssemblyKind, OdometryScheme, PlatformParams, Wheel
+from fuzzynav.robot.params import (
+    AssemblyKind,
+    OdometryScheme,
+    PlatformParams,
+    SwitchTiming,
+    Wheel,
+)
+from fuzzynav.robot.switch_timing import Split, advance_timed, predict_switches, split_reckoning
 
 __all__ = ["Platform", "TrueState"]
 
@@ -104,9 +111,10 @@ class Platform:
     """
 
     __slots__ = (
-        "_bounds", "_counts", "_cpr_scale", "_detected", "_drive", "_ev", "_fwd_nom", "_h",
-        "_inv_cpr", "_inv_nom", "_inv_true", "_longitudinal", "_noise", "_noise_at", "_rng",
-        "_sense", "_tau", "_tv", "_w_max", "_window", "command", "estimate", "params", "truth",
+        "_bounds", "_counts", "_cpr_scale", "_detected", "_drive", "_ev", "_fwd_nom", "_gain",
+        "_h", "_inv_cpr", "_inv_nom", "_inv_true", "_longitudinal", "_noise", "_noise_at",
+        "_predictive", "_rng", "_sense", "_tau", "_tv", "_w_max", "_window", "command",
+        "estimate", "params", "truth",
     )  # fmt: skip
 
     def __init__(
@@ -131,6 +139,9 @@ class Platform:
         self._inv_nom = _flat(inverse)  # v = F⁻¹ w: dead reckoning, nominal geometry
         self._inv_true = _flat(contact_tables(p.true_geometry, p.kind)[1])  # the truth
         bias = sensors.tach_scale_bias
+        self._predictive = (self._longitudinal
+                            and p.switch_timing is SwitchTiming.PREDICTIVE)
+        self._gain = (1.0 + bias[0], 1.0 + bias[1], 1.0 + bias[2])
         self._w_max = p.drives.w_max_rad_s
         self._tau = p.drives.tau_s
         self._h = h = p.loop_period_s
@@ -224,6 +235,16 @@ class Platform:
             c0 *= k
             c1 *= k
             c2 *= k
+        else:
+            k = 1.0
+        if self._predictive:
+            due = predict_switches(self._tv[4:7], self.truth.sectors, readings=self._ev[4:7],
+                                   commands=(c0, c1, c2), tach_gain=self._gain,
+                                   tau_s=self._tau, horizon_s=self._h)
+            if min(due) < self._h:
+                self._advance_predicted((c0, c1, c2), due,
+                                        (vx_m_s * k, vy_m_s * k, psidot_rad_s * k))
+                return
         self._advance(c0, c1, c2)
 
     def step_polar(self, speed_m_s: float, theta_rad: float, psidot_rad_s: float) -> None:
@@ -293,6 +314,38 @@ class Platform:
                    t + h, q0, q1, q2, we0, we1, we2)
         self._sense_and_reckon(we0, we1, we2)
 
+    def _advance_predicted(self, before: Triple, due: Triple, body: Triple) -> None:
+        """A cycle in which the commands of the shafts predicted to switch step at the
+        predicted instants ``due`` to the rows of the new contact state (`switch_timing`),
+        all scaled down together if a new row would exceed w_max."""
+        lim, g0, g1, g2, h, _, _ = self._drive
+        detected = self._detected[0]
+        after = list(before)
+        for i in range(3):
+            if due[i] < h:
+                row = self._fwd_nom[detected ^ (1 << i)][3 * i: 3 * i + 3]
+                after[i] = row[0] * body[0] + row[1] * body[1] + row[2] * body[2]
+        peak = max(abs(after[0]), abs(after[1]), abs(after[2]))
+        scale = lim / peak if peak > lim else 1.0  # saturate for the new lever arms too
+        gains = (g0, g1, g2)
+        clip = [(min(max(c * scale * g, -lim), lim)) for c, g in zip(before, gains, strict=True)]
+        clip_after = [(min(max(c * scale * g, -lim), lim))
+                      for c, g in zip(after, gains, strict=True)]
+        self.command = (before[0] * scale, before[1] * scale, before[2] * scale)
+        v = self._tv
+        tr = self.truth
+        samples = sorted(t for t in due if t < h)
+        tr.state, speeds = advance_timed(
+            v, tr.sectors, self._inv_true, before=(clip[0], clip[1], clip[2]),
+            after=(clip_after[0], clip_after[1], clip_after[2]), steps=due, samples=samples,
+            tau_s=self._tau, h_s=h)
+        v[3] += h
+        self._bounds = _sector_bounds(tr.sectors)
+        g = self._gain
+        readings = [(t, (g[0] * w[0], g[1] * w[1], g[2] * w[2]))
+                    for t, w in zip(samples, speeds, strict=True)]
+        self._sense_and_reckon(v[7], v[8], v[9], split=(detected, due, readings))
+
     def _advance_switching(
         self, w_start: Triple, target: Triple, *, w_end: Triple, phi_end: Triple
     ) -> None:
@@ -311,8 +364,14 @@ class Platform:
     def _count(self, phi_rad: float) -> int:
         return math.floor(phi_rad * self._inv_cpr) if self._cpr_scale else 0
 
-    def _sense_and_reckon(self, we0: float, we1: float, we2: float) -> None:
-        """Read the sensors at the loop instant and advance the dead reckoning."""
+    def _sense_and_reckon(self, we0: float, we1: float, we2: float,
+                          split: Split | None = None) -> None:
+        """Read the sensors at the loop instant and advance the dead reckoning.
+
+        ``split`` (predictive switch timing): the contact state the cycle began with and
+        the predicted switch instants; a shaft whose reported contact changed is reckoned
+        with its old lever arm up to its instant, with the new one after it.
+        """
         b0, b1, b2, sigma, h, chord = self._sense
         m0 = b0 * we0
         m1 = b1 * we1
@@ -347,10 +406,15 @@ class Platform:
             d0 = m0 * h
             d1 = m1 * h
             d2 = m2 * h
-        a0, a1, a2, a3, a4, a5, a6, a7, a8 = self._inv_nom[state]
-        dxb = a0 * d0 + a1 * d1 + a2 * d2
-        dyb = a3 * d0 + a4 * d1 + a5 * d2
-        dpsi = a6 * d0 + a7 * d1 + a8 * d2
+        if split is None:
+            a0, a1, a2, a3, a4, a5, a6, a7, a8 = self._inv_nom[state]
+            dxb = a0 * d0 + a1 * d1 + a2 * d2
+            dyb = a3 * d0 + a4 * d1 + a5 * d2
+            dpsi = a6 * d0 + a7 * d1 + a8 * d2
+        else:
+            dxb, dyb, dpsi = split_reckoning(
+                self._inv_nom, state, split, increments=(d0, d1, d2), start=ev[4:7],
+                end=(m0, m1, m2), h_s=h, encoders=bool(self._cpr_scale))
         x, y, psi, t = ev[0:4]
         f = chord_factor(dpsi) if chord else 1.0
         mid = psi + 0.5 * dpsi

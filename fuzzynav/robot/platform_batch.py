@@ -34,7 +34,7 @@ from fuzzynav.robot.contacts import (
     detected_state_arrays,
 )
 from fuzzynav.robot.odometry import advance_pose_rotating
-from fuzzynav.robot.params import AssemblyKind, OdometryScheme, PlatformParams
+from fuzzynav.robot.params import AssemblyKind, OdometryScheme, PlatformParams, SwitchTiming
 
 __all__ = ["BatchEstimate", "BatchTruth", "PlatformBatch"]
 
@@ -137,6 +137,10 @@ class PlatformBatch:
         self.params = p = PlatformParams() if params is None else params
         if n < 1:
             raise ParameterError(f"n: expected at least 1 platform, but got {n}")
+        if p.kind is AssemblyKind.LONGITUDINAL and p.switch_timing is not SwitchTiming.LOOP:
+            raise ParameterError(f"switch_timing: PlatformBatch steps commands at the loop "
+                                 f"instants only ('loop'), but got '{p.switch_timing.value}'; "
+                                 f"use Platform for predictive switch timing")
         if p.sensors.tach_noise_std_rad_s > 0.0 and not isinstance(rng, np.random.Generator):
             raise ParameterError(
                 f"rng: expected a numpy.random.Generator for the tachometer noise, but got {rng!r}"

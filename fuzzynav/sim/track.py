@@ -29,6 +29,7 @@ from fuzzynav.robot.params import (
     PlatformGeometry,
     PlatformParams,
     SensorParams,
+    SwitchTiming,
 )
 from fuzzynav.robot.platform import Platform
 from fuzzynav.sim.loop import CommandLimits, Observer, Outcome, Simulation, run
@@ -90,8 +91,10 @@ def realistic_platform(kind: AssemblyKind) -> PlatformParams:
     radii 100.10, 99.95, 100.05 mm against 100 mm nominal (tyre tolerance ~0.1 %); centre
     distances 350.5, 349.5, 350.3 mm against 350 mm; assembly 2 mounted 0.1 deg off.
     Random (per seed): tachometer noise 0.02 rad/s per reading (~0.5 % of a typical
-    4 rad/s), the start shaft phase and, for longitudinal assemblies, the contact switches
-    that the photosensors report only at the 100 Hz loop instants.
+    4 rad/s), the start shaft phase and, for longitudinal assemblies, the contact switches.
+    Their commands step at the predicted switch instants (`SwitchTiming.PREDICTIVE`);
+    ``replace(realistic_platform(kind), switch_timing=SwitchTiming.LOOP)`` is the paper's
+    timing, at the 100 Hz loop instant after the photosensors report the switch.
     """
     true = PlatformGeometry(
         wheel_radius_m=(0.10010, 0.09995, 0.10005),
@@ -99,7 +102,8 @@ def realistic_platform(kind: AssemblyKind) -> PlatformParams:
         direction_error_rad=(0.0, math.radians(0.1), 0.0),
     )
     sensors = SensorParams(tach_scale_bias=(0.0015, -0.0010, 0.0020), tach_noise_std_rad_s=0.02)
-    return PlatformParams(kind=kind, true=true, sensors=sensors)
+    return PlatformParams(kind=kind, true=true, sensors=sensors,
+                          switch_timing=SwitchTiming.PREDICTIVE)
 
 
 def default_time_limit(path: ViaPointPath) -> float:

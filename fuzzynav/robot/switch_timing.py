@@ -1,0 +1,139 @@
+"""Predictive contact-switch timing for longitudinal assemblies (`SwitchTiming.PREDICTIVE`).
+
+With the paper's timing, a shaft whose contact switches inside a cycle keeps the command of
+the old lever arm until the next loop instant: up to one period at the wrong speed, which
+perturbs rotation and translation alike. Predictive timing steps that shaft's command at
+the instant the switch is predicted instead:
+
+- the controller knows each shaft's angle within its contact window: the photosensor edges
+  are time-stamped (an interrupt, like an encoder's index pulse) and the tachometer reading
+  is integrated since the last edge, so the angle estimate carries the tachometer's scale
+  error over the window, (φ - edge)(1 + b);
+- it knows the drive's response: the loop regulates the reading, which relaxes from the last
+  reading toward the command with the drive's time constant; the predicted switch is the
+  instant that response carries the angle estimate across the window's far edge
+  (`contacts.first_exit`, in reading units);
+- it steps the shaft's command at that instant, to the new contact's row, and scales the
+  whole command down with the others if that row would exceed w_max (the paper's
+  saturation, for both contacts). Stepping earlier, to make up the drive's lag τ, was
+  tried: a lead of τ/4 cut the spin-line drift further but doubled the end error of fast
+  spins near w_max; a lead of τ made both worse (the shaft reaches the edge early);
+- the cycle is cut at the command steps and each piece integrated exactly
+  (`contacts.split_cycle`);
+- the dead reckoning reckons a shaft whose contact changed with its old lever arm up to the
+  predicted instant and with the new one after it, the tachometers read at that instant
+  too (the edge's interrupt), each piece integrated by the trapezoidal rule.
+
+A shaft switches at most once a cycle here (a window is π/2 of shaft angle, at least
+157 ms at w_max = 10 rad/s).
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from collections.abc import Sequence
+
+from fuzzynav.robot import drives
+from fuzzynav.robot.contacts import SECTOR_RAD, first_exit, split_cycle
+
+__all__ = ["Split", "advance_timed", "predict_switches", "split_reckoning"]
+
+Triple = tuple[float, float, float]
+#: (contact state at the cycle's start, predicted switch instants, tachometer readings at
+#: the instants predicted within the cycle): what `split_reckoning` needs.
+Split = tuple[int, Triple, list[tuple[float, Triple]]]
+_FIRST_BOUNDARY = math.pi / 4.0
+
+
+def predict_switches(phi: Sequence[float], sectors: Sequence[int], *,
+                     readings: Sequence[float], commands: Sequence[float],
+                     tach_gain: Sequence[float], tau_s: float, horizon_s: float) -> Triple:
+    """Predicted switch instant of each shaft [s from now], ``inf`` when none is predicted
+    within ``horizon_s`` (the control period). ``phi`` are the shaft angles, ``sectors``
+    their contact sectors, ``readings`` the last tachometer readings, ``commands`` the
+    commands held [rad/s, reading units], ``tach_gain`` 1 + b of each tachometer (module
+    docstring)."""
+    lag = drives.lag_integral(horizon_s, tau_s)
+    out = [math.inf, math.inf, math.inf]
+    for i in range(3):
+        m, c = readings[i], commands[i]
+        low = _FIRST_BOUNDARY + sectors[i] * SECTOR_RAD
+        edge = low if m >= 0.0 else low + SECTOR_RAD  # the edge it last crossed
+        estimate = edge + (phi[i] - edge) * tach_gain[i]
+        end = estimate + c * horizon_s + (m - c) * lag
+        if low < end < low + SECTOR_RAD:
+            continue  # stays in its window (the common case: no root finding)
+        out[i] = first_exit(estimate, m, c, tau_s, sector=sectors[i], t_from=0.0,
+                            t_to=horizon_s)[0]
+    return (out[0], out[1], out[2])
+
+
+def advance_timed(v: list[float], sectors: list[int], tables: Sequence[Sequence[float]], *,
+                  before: Triple, after: Triple, steps: Triple, samples: Sequence[float],
+                  tau_s: float, h_s: float) -> tuple[int, list[Triple]]:
+    """Move the truth over one cycle in which shaft i's drive target is ``before[i]`` until
+    ``steps[i]`` [s] and ``after[i]`` from then on; returns the contact state at the end and
+    the shaft speeds at the instants ``samples`` (sorted, in (0, h)).
+
+    ``v`` is the platform's truth list (x, y, ψ, t, φ1..3, w1..3; t is left alone),
+    ``sectors`` its contact sectors (updated), ``tables`` the true inverse matrices.
+    """
+    cuts = sorted({t for t in steps if 0.0 < t < h_s} | {h_s})
+    start = 0.0
+    state = 0
+    speeds: list[Triple] = []
+    wanted = list(samples)
+    for end in cuts:
+        dt = end - start
+        lag = drives.lag_integral(dt, tau_s)
+        e = drives.decay(dt, tau_s)
+        phi0 = (v[4], v[5], v[6])
+        w0 = (v[7], v[8], v[9])
+        s = tuple(after[i] if steps[i] <= start else before[i] for i in range(3))
+        while wanted and wanted[0] <= end:  # speeds at the sample instants in this piece
+            k = drives.decay(wanted.pop(0) - start, tau_s)
+            speeds.append((s[0] + (w0[0] - s[0]) * k, s[1] + (w0[1] - s[1]) * k,
+                           s[2] + (w0[2] - s[2]) * k))
+        d = [s[i] * dt + (w0[i] - s[i]) * lag for i in range(3)]
+        phi1 = (phi0[0] + d[0], phi0[1] + d[1], phi0[2] + d[2])
+        w1 = (s[0] + (w0[0] - s[0]) * e, s[1] + (w0[1] - s[1]) * e, s[2] + (w0[2] - s[2]) * e)
+        state = split_cycle(v, sectors, tables, phi0=phi0,
+                            shafts=(w0, (s[0], s[1], s[2]), w1, phi1), drive=(tau_s, dt, lag))
+        v[4:10] = (*phi1, *w1)
+        start = end
+    return state, speeds
+
+
+def split_reckoning(tables: Sequence[Sequence[float]], state: int, split: Split, *,
+                    increments: Triple, start: Sequence[float], end: Triple, h_s: float,
+                    encoders: bool) -> Triple:
+    """Body displacement of a cycle cut at the predicted switch instants.
+
+    Each piece by the trapezoidal rule on the tachometer readings at its ends (``start`` at
+    the last loop instant, those at the switch instants, ``end`` now), scaled to the cycle's
+    ``increments`` when they come from encoders; with the nominal inverse matrices
+    ``tables`` of the contacts each piece had. A switch not predicted within the cycle counts
+    from its start. ``state`` is the contact state now.
+    """
+    old, due, readings = split
+    changed = old ^ state
+    at = [due[i] if changed >> i & 1 and due[i] < h_s else 0.0 for i in range(3)]
+    points = [(0.0, (start[0], start[1], start[2])), *readings, (h_s, end)]
+    pieces = [(t0, [0.5 * (r0[i] + r1[i]) * (t1 - t0) for i in range(3)])
+              for (t0, r0), (t1, r1) in itertools.pairwise(points)]
+    if encoders:  # the counts give each shaft's total
+        for i in range(3):
+            total = sum(p[1][i] for p in pieces)
+            for p in pieces:
+                p[1][i] = p[1][i] * increments[i] / total if total else increments[i] / len(pieces)
+    out = [0.0, 0.0, 0.0]
+    now = old
+    for t0, inc in pieces:
+        for i in range(3):  # the switches due by the start of this piece
+            if changed >> i & 1 and at[i] <= t0:
+                now = (now & ~(1 << i)) | (state & (1 << i))
+        m = tables[now]
+        for r in range(3):
+            out[r] += m[3 * r] * inc[0] + m[3 * r + 1] * inc[1] + m[3 * r + 2] * inc[2]
+    return (out[0], out[1], out[2])
