@@ -14,6 +14,9 @@ paper against fuzzynav. The single-run rows match ``fuzzynav track`` with the sa
 instant after a switch is seen) instead of the predictive one (`SwitchTiming`), for the
 figures as they were before it.
 
+``--calibrated`` calibrates the realistic platforms first (`fuzzynav.calibrate`, seed 0,
+worlds/lab.yaml) and runs every figure with the calibration applied.
+
 ``--window-error DEG`` adds to the rotation row the same runs with a photosensor window
 calibration error of DEG degrees of shaft angle (`SensorParams.contact_window_error_rad`):
 the one mechanism of the model whose contact errors do not cancel between switches.
@@ -41,11 +44,24 @@ TRAJECTORIES = Path(__file__).resolve().parents[1] / "worlds" / "trajectories"
 LAT, LON = AssemblyKind.LATERAL, AssemblyKind.LONGITUDINAL
 NOTE_TEXT = "ornl"
 TIMING = [SwitchTiming.PREDICTIVE]  # set by --switch-timing
+CALIBRATED: dict[AssemblyKind, PlatformParams] = {}  # filled by --calibrated
 
 
 def realistic_platform(kind: AssemblyKind) -> PlatformParams:
-    """`fuzzynav.sim.track.realistic_platform` with the switch timing of --switch-timing."""
-    return replace(track.realistic_platform(kind), switch_timing=TIMING[0])
+    """`fuzzynav.sim.track.realistic_platform` with the switch timing of --switch-timing,
+    calibrated (``fuzzynav calibrate --seed 0`` in worlds/lab.yaml) with --calibrated."""
+    return CALIBRATED.get(kind) or replace(track.realistic_platform(kind),
+                                           switch_timing=TIMING[0])
+
+
+def _calibrate_all() -> None:
+    from fuzzynav.sim.calibrate import calibrate
+    from fuzzynav.world import load_world
+
+    lab = load_world(TRAJECTORIES.parent / "lab.yaml")
+    for kind in (LAT, LON):
+        real = realistic_platform(kind)
+        CALIBRATED[kind] = calibrate(real, lab, seed=0).calibration.apply(real)
 
 
 def _runs(path: ViaPointPath, kind: AssemblyKind, seeds: int,
@@ -178,8 +194,13 @@ def main() -> None:
                         default=SwitchTiming.PREDICTIVE.value,
                         help="when longitudinal commands step at a contact switch (default: "
                              "predictive; loop: the paper's, at the next loop instant)")
+    parser.add_argument("--calibrated", action="store_true",
+                        help="calibrate the realistic platforms first (fuzzynav calibrate, "
+                             "seed 0, worlds/lab.yaml) and run every figure calibrated")
     args = parser.parse_args()
     TIMING[0] = SwitchTiming(args.switch_timing)
+    if args.calibrated:
+        _calibrate_all()
     figures = dict(FIGURES)
     if args.window_error:
         figures["rotation"] = functools.partial(rotation, window_error_deg=args.window_error)

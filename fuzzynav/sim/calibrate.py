@@ -40,12 +40,7 @@ from fuzzynav.robot.calibration import (
 )
 from fuzzynav.robot.params import PlatformParams, SensorParams
 from fuzzynav.robot.platform import Platform
-from fuzzynav.sim.calibration_procedure import (
-    DEFAULT_LEG_M,
-    Strip,
-    place_strip,
-    procedure_paths,
-)
+from fuzzynav.sim.calibration_procedure import Strip, place_strip, procedure_paths
 from fuzzynav.sim.loop import Simulation, run
 from fuzzynav.sim.observers import TimeLimit
 from fuzzynav.sim.plant import PlatformPlant
@@ -179,13 +174,14 @@ class _Model:
 
 def calibrate(platform: PlatformParams, world: World, *, seed: int = 0,
               noise: MeasurementNoise | None = None,
-              leg_m: float = DEFAULT_LEG_M, footprint_radius_m: float = 0.45,
+              leg_m: float | None = None, footprint_radius_m: float = 0.45,
               ) -> CalibrationResult:
     """Calibrate ``platform`` (the real one: its truth and sensors are driven, never read)
     by the procedure of `fuzzynav.sim.calibration_procedure` placed in ``world``.
 
-    ``seed`` seeds the runs' random errors and the measurement noise. The result's
-    calibration applies to the platform with `Calibration.apply`.
+    ``seed`` seeds the runs' random errors and the measurement noise; ``leg_m`` fixes the
+    legs' length (default: as long as fits, `place_strip`). The result's calibration
+    applies to the platform with `Calibration.apply`.
     """
     if not isinstance(platform, PlatformParams):
         raise ParameterError(f"platform: expected PlatformParams, but got {platform!r}")

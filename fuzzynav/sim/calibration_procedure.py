@@ -8,9 +8,9 @@ heading error) and their imbalance (the centre circles); spinning while translat
 senses, couples every lever arm with every direction, and for longitudinal assemblies with
 both wheels of each shaft. All runs lie on one straight strip of the floor:
 
-- 12 straight legs, the length of the strip, holding the heading: 6 out with platform
-  headings 0, 60, ..., 300 deg to the strip, 6 back with headings 30, 90, ..., 330 deg, so
-  the body directions cover the circle every 30 deg;
+- 24 straight legs, the length of the strip, holding the heading: 12 out with platform
+  headings 0, 30, ..., 330 deg to the strip, 12 back with headings 15, 45, ..., 345 deg, so
+  the body directions cover the circle every 15 deg;
 - 2 spins of two and a half turns at the strip's middle, counter-clockwise and clockwise;
 - 4 legs spinning two and a half turns while translating, out and back, both senses.
 
@@ -20,8 +20,9 @@ around a circle of that radius, which whole turns would close.
 
 Every run starts on its first via point, placed and known (a person puts the platform on a
 mark); only its end poses are observed: the dead-reckoned one and an external measurement.
-A strip that does not fit the world (with the footprint and a margin) is refused, with the
-room it needs.
+The strip is as long as fits the world, up to `MAX_LEG_M` (longer legs show the radii and
+mountings more precisely, the measurement noise being fixed); a world without room for
+`MIN_LEG_M` (with the footprint and a margin) is refused, with the room it needs.
 """
 
 from __future__ import annotations
@@ -37,13 +38,15 @@ from fuzzynav.control.paths import ViaPointPath
 from fuzzynav.errors import ParameterError
 from fuzzynav.world.model import World
 
-__all__ = ["DEFAULT_LEG_M", "FOLLOWER", "Strip", "place_strip", "procedure_paths"]
+__all__ = ["FOLLOWER", "MAX_LEG_M", "MIN_LEG_M", "Strip", "place_strip", "procedure_paths"]
 
-DEFAULT_LEG_M = 5.0  # [m] the length of the straight legs
+MAX_LEG_M = 6.0  # [m] the longest straight legs the procedure uses
+MIN_LEG_M = 3.0  # [m] the shortest: below it the calibration is refused
+_LEG_STEP_M = 0.25
 MARGIN_M = 0.10  # [m] kept free beyond the footprint (the runs wander by millimetres)
 #: How the follower drives the procedure: brisk, precise at the via points.
 FOLLOWER = FollowerParams(
-    speed_max_mps=0.4, turn_rate_max_radps=math.radians(90.0), accel_mps2=0.5,
+    speed_max_mps=0.5, turn_rate_max_radps=math.radians(90.0), accel_mps2=0.5,
     turn_accel_radps2=math.radians(180.0), r_slow_m=0.10, psi_slow_rad=math.radians(10.0),
     r_new_m=0.005, psi_new_rad=math.radians(1.0), heading_lead_s=0.02,
 )
@@ -72,11 +75,11 @@ class Strip:
 def _local_runs(length_m: float) -> list[tuple[str, list[tuple[float, float, float]]]]:
     d = length_m
     runs: list[tuple[str, list[tuple[float, float, float]]]] = []
-    for k in range(6):
-        out = math.radians(60.0 * k)
-        back = math.radians(60.0 * k + 30.0)
-        runs.append((f"leg out, heading {60 * k} deg", [(0.0, 0.0, out), (d, 0.0, out)]))
-        runs.append((f"leg back, heading {60 * k + 30} deg",
+    for k in range(12):
+        out = math.radians(30.0 * k)
+        back = math.radians(30.0 * k + 15.0)
+        runs.append((f"leg out, heading {30 * k} deg", [(0.0, 0.0, out), (d, 0.0, out)]))
+        runs.append((f"leg back, heading {30 * k + 15} deg",
                      [(d, 0.0, back), (0.0, 0.0, back)]))
     for sense, sign in (("ccw", 1.0), ("cw", -1.0)):
         runs.append((f"spin {sense}", [(d / 2, 0.0, 0.0), (d / 2, 0.0, sign * _TURNS_RAD)]))
@@ -100,28 +103,38 @@ def _fits(world: World, strip: Strip, half_width_m: float) -> bool:
     return bool(world.free_space.contains(line.buffer(half_width_m)))
 
 
-def place_strip(world: World, *, length_m: float = DEFAULT_LEG_M,
+def place_strip(world: World, *, length_m: float | None = None,
                 footprint_radius_m: float = 0.45) -> Strip:
     """A strip for the procedure in ``world``: along the longer side through the middle of
-    the bounds, else from the world's start along its heading; `ParameterError` (with the
-    room needed) when neither fits."""
-    if not (math.isfinite(length_m) and length_m > 0.0):
+    the bounds, else from the world's start along its heading; as long as fits, from
+    `MAX_LEG_M` down to `MIN_LEG_M` (or exactly ``length_m``). `ParameterError`, with the
+    room needed, when none fits."""
+    if length_m is not None and not (math.isfinite(length_m) and length_m > 0.0):
         raise ParameterError(f"length_m: expected a length > 0 m, but got {length_m!r}")
     half = footprint_radius_m + MARGIN_M
+    steps = round((MAX_LEG_M - MIN_LEG_M) / _LEG_STEP_M)
+    lengths = ([length_m] if length_m is not None else
+               [MAX_LEG_M - k * _LEG_STEP_M for k in range(steps + 1)])
+    for length in lengths:
+        for strip in _candidates(world, length):
+            if _fits(world, strip, half):
+                return strip
+    need = lengths[-1]
+    raise ParameterError(
+        f"calibration: the procedure does not fit in world '{world.name}': it needs a free "
+        f"straight strip {need + 2 * half:.2f} m long and {2 * half:.2f} m wide (legs of at "
+        f"least {need:g} m, footprint radius {footprint_radius_m:g} m, margin {MARGIN_M:g} m); "
+        f"tried along the longer side through the middle of the bounds"
+        + (" and from the world's start along its heading" if world.start else ""))
+
+
+def _candidates(world: World, length_m: float) -> list[Strip]:
     xmin, ymin, xmax, ymax = world.bounds
     cx, cy = (xmin + xmax) / 2.0, (ymin + ymax) / 2.0
     angle = 0.0 if xmax - xmin >= ymax - ymin else math.pi / 2.0
-    candidates = [Strip(cx - length_m / 2.0 * math.cos(angle),
-                        cy - length_m / 2.0 * math.sin(angle), angle, length_m)]
+    out = [Strip(cx - length_m / 2.0 * math.cos(angle), cy - length_m / 2.0 * math.sin(angle),
+                 angle, length_m)]
     if world.start is not None:
         x, y, psi = world.start
-        candidates.append(Strip(x, y, psi, length_m))
-    for strip in candidates:
-        if _fits(world, strip, half):
-            return strip
-    raise ParameterError(
-        f"calibration: the procedure does not fit in world '{world.name}': it needs a free "
-        f"straight strip {length_m + 2 * half:.2f} m long and {2 * half:.2f} m wide (legs of "
-        f"{length_m:g} m, footprint radius {footprint_radius_m:g} m, margin {MARGIN_M:g} m); "
-        f"tried along the longer side through the middle of the bounds"
-        + (" and from the world's start along its heading" if world.start else ""))
+        out.append(Strip(x, y, psi, length_m))
+    return out
