@@ -31,10 +31,10 @@ def test_calibrate_refuses_non_platform_keys_and_a_world_without_room(tmp_path: 
     assert result.exit_code == 1
     assert "--set: expected platform keys" in result.output and "sonar.noise" in result.output
     small = tmp_path / "small.yaml"
-    small.write_text("name: small\nbounds: [0, 0, 4, 4]\nobstacles: []\n")
+    small.write_text("name: small\nbounds: [0, 0, 3.5, 3.5]\nobstacles: []\n")
     result = _run("calibrate", "--world", str(small), "--out", str(tmp_path / "c.yaml"))
     assert result.exit_code == 1
-    assert "needs a free straight strip 6.10 m long and 1.10 m wide" in result.output
+    assert "needs a free straight strip 4.10 m long and 1.10 m wide" in result.output
     result = _run("calibrate", "--out", str(tmp_path / "c.yaml"), "--set",
                   "platform.true.wheel_radius_m=0.1,0.1")
     assert result.exit_code == 1 and "expected 3 values" in result.output

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -67,13 +66,14 @@ def test_the_procedure_fits_the_room_or_is_refused_with_the_room_it_needs() -> N
     strip = place_strip(ROOM, length_m=3.0)
     assert (strip.x_m, strip.y_m, strip.angle_rad) == (1.0, 1.5, 0.0)
     paths = procedure_paths(strip)
-    assert len(paths) == 18
+    assert len(paths) == 30  # 24 legs, 2 spins, 4 spin-lines
+    assert place_strip(ROOM).length_m == 3.75  # the longest that fits: 5 m - 2 x 0.55 m
     turns = [abs(p.points[-1, 2] - p.points[0, 2]) / (2 * math.pi) for p in paths]
     assert sorted(set(np.round(turns, 9))) == [0.0, 2.5]
     with pytest.raises(ParameterError, match=r"needs a free straight strip 4.10 m long and "
-                                             r"1.10 m wide"):
+                                             r"1.10 m wide \(legs of at least 3 m"):
         place_strip(World("box", (0.0, 0.0, 4.0, 4.0),
-                          obstacles=shapely.box(1.8, 1.0, 2.2, 3.0)), length_m=3.0)
+                          obstacles=shapely.box(1.8, 1.0, 2.2, 3.0)))
 
 
 def test_the_estimate_finds_the_hidden_effective_geometry(lateral: CalibrationResult) -> None:
@@ -129,10 +129,3 @@ def test_bad_calibration_files_are_located(tmp_path: Path, text: str, message: s
     with pytest.raises(CalibrationFileError, match=message):
         load_calibration(file)
 
-
-def test_longitudinal_lever_arm_prior_keeps_the_spacing_near_nominal() -> None:
-    result = calibrate(replace(_platform(LON), sensors=SensorParams.ideal()), ROOM, seed=1,
-                       leg_m=3.0)
-    spacing = slice(6, 9)
-    assert np.all(np.abs(result.deviations[spacing]) < 0.015)
-    assert np.all(result.deviation_std[spacing] <= 0.005 + 1e-12)

@@ -1,0 +1,97 @@
+"""Predictive contact-switch timing: the prediction, the timed cycle, and what it buys."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from fuzzynav.errors import ParameterError
+from fuzzynav.robot.contacts import contact_tables
+from fuzzynav.robot.params import (
+    AssemblyKind,
+    PlatformGeometry,
+    PlatformParams,
+    SensorParams,
+    SwitchTiming,
+)
+from fuzzynav.robot.platform import Platform
+from fuzzynav.robot.platform_batch import PlatformBatch
+from fuzzynav.robot.switch_timing import advance_timed, predict_switches
+
+TAU, H = 0.02, 0.01
+EDGE = 3 * math.pi / 4  # the top of sector 0 (wheel A while φ mod π in [π/4, 3π/4))
+
+
+def _crossing(phi0: float, w0: float, c: float, boundary: float) -> float:
+    """Bisection on the first-order response: an independent root."""
+    def phi(t: float) -> float:
+        return phi0 + c * t + (w0 - c) * TAU * (1 - math.exp(-t / TAU))
+    lo, hi = 0.0, H
+    for _ in range(80):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if phi(mid) < boundary else (lo, mid)
+    return 0.5 * (lo + hi)
+
+
+def test_prediction_meets_the_drive_response_and_carries_the_tachometer_gain() -> None:
+    phi = EDGE - 0.03
+    due = predict_switches((phi, 1.0, phi), (0, 0, 0), readings=(4.0, 4.0, 3.0),
+                           commands=(4.0, 4.0, 5.0), tach_gain=(1.0, 1.0, 1.0), tau_s=TAU,
+                           horizon_s=H)
+    assert due[0] == pytest.approx(0.03 / 4.0, abs=1e-12)  # steady: distance over speed
+    assert due[1] == math.inf  # far from an edge
+    assert due[2] == pytest.approx(_crossing(phi, 3.0, 5.0, EDGE), abs=1e-9)
+    # a tachometer reading 1 % high integrates 1 % too much since the last edge (π/4)
+    biased = predict_switches((phi,) * 3, (0, 0, 0), readings=(4.0,) * 3, commands=(4.0,) * 3,
+                              tach_gain=(1.01,) * 3, tau_s=TAU, horizon_s=H)
+    assert biased[0] == pytest.approx((0.03 - 0.01 * (phi - math.pi / 4)) / 4.0, abs=1e-12)
+
+
+def test_a_timed_step_follows_the_two_piece_drive_response() -> None:
+    tables = contact_tables(PlatformGeometry(), AssemblyKind.LONGITUDINAL)[1]
+    flat = [tuple(float(x) for x in m.ravel()) for m in tables]
+    v = [0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0, 2.0, 2.0, 2.0]
+    sectors = [0, 0, 0]
+    state, speeds = advance_timed(v, sectors, flat, before=(2.0, 2.0, 2.0),
+                                  after=(6.0, 2.0, 2.0), steps=(0.004, H, H),
+                                  samples=[0.004], tau_s=TAU, h_s=H)
+    e = math.exp(-0.006 / TAU)
+    assert v[7] == pytest.approx(6.0 + (2.0 - 6.0) * e)  # steady 2, then toward 6 for 6 ms
+    assert v[4] == pytest.approx(1.0 + 2.0 * 0.004 + 6.0 * 0.006 - 4.0 * TAU * (1 - e))
+    assert speeds == [pytest.approx((2.0, 2.0, 2.0))]
+    assert state == 7 and sectors == [0, 0, 0]  # all still on wheel A
+
+
+def _spin(timing: SwitchTiming, kind: AssemblyKind = AssemblyKind.LONGITUDINAL
+          ) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    robot = Platform(PlatformParams(kind=kind, sensors=SensorParams.ideal(),
+                                    switch_timing=timing), None, shaft_angles_rad=(0.3, 1.1, 2.0))
+    for _ in range(400):
+        robot.step(0.2, 0.0, 1.0)
+    return robot.true_pose, robot.estimate.pose
+
+
+def test_predictive_timing_cuts_the_dead_reckoning_error_of_spinning_while_translating() -> None:
+    def error(timing: SwitchTiming) -> float:
+        (tx, ty, _), (ex, ey, _) = _spin(timing)
+        return math.hypot(tx - ex, ty - ey)
+
+    loop, predictive = error(SwitchTiming.LOOP), error(SwitchTiming.PREDICTIVE)
+    assert loop == pytest.approx(5.06e-3, abs=0.05e-3)  # golden: 4 s, 229 deg, 0.8 m
+    assert predictive < loop / 3.0
+    lateral = [_spin(t, AssemblyKind.LATERAL) for t in SwitchTiming]
+    assert lateral[0] == lateral[1]  # nothing to time on a lateral platform
+
+
+def test_batch_refuses_predictive_timing_and_the_key_is_settable() -> None:
+    from fuzzynav.sim.runconfig import RunConfig
+
+    params = PlatformParams(switch_timing=SwitchTiming.PREDICTIVE)
+    with pytest.raises(ParameterError, match="PlatformBatch steps commands at the loop"):
+        PlatformBatch(params, 4, np.random.default_rng(0))
+    PlatformBatch(replace(params, kind=AssemblyKind.LATERAL), 2, np.random.default_rng(0))
+    config = RunConfig().with_overrides({"platform.switch_timing": "predictive"})
+    assert config.platform.switch_timing is SwitchTiming.PREDICTIVE
