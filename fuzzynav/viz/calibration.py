@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -25,7 +26,7 @@ def plot_calibration(result: CalibrationResult, world: World, file: str | Path) 
     fig = Figure(figsize=(8.0, max(3.0, min(8.0, 8.0 * (ymax - ymin) / (xmax - xmin))) + 0.6))
     FigureCanvasAgg(fig)
     ax = fig.add_subplot()
-    draw_world(ax, world, pose=result.runs[0].path.points[0])
+    draw_world(ax, replace(world, start=None, goal=None))  # the runs, not a robot's cones
     for run in result.runs:
         points = run.path.points
         ax.plot(points[:, 0], points[:, 1], color="0.7", lw=0.8)
