@@ -82,3 +82,14 @@ def test_run_takes_the_calibration_and_true_keys(tmp_path: Path) -> None:
                   str(longitudinal), "--set", "platform.kind=lateral", "--out",
                   str(tmp_path / "r"))
     assert result.exit_code == 1 and "for the lateral platform being run" in result.output
+
+
+def test_a_file_of_another_kind_is_told_apart(tmp_path: Path) -> None:
+    world = str(Path(__file__).resolve().parents[2] / "worlds" / "lab.yaml")
+    result = _run("track", SQUARE, "--calibration", world, "--out", str(tmp_path / "t"))
+    assert result.exit_code == 1
+    assert "this is a world" in result.output and "not a calibration" in result.output
+    cal = _cal_file(tmp_path, AssemblyKind.LATERAL)
+    result = _run("track", str(cal), "--out", str(tmp_path / "t"))
+    assert result.exit_code == 1
+    assert "this is a calibration" in result.output and "--calibration" in result.output
