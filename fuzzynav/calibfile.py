@@ -30,7 +30,7 @@ from fuzzynav.robot.calibration import Calibration, calibrated_fields
 from fuzzynav.robot.params import AssemblyKind, PlatformGeometry
 from fuzzynav.yamlsource import Document, load_document, schema_problems
 
-__all__ = ["CALIBRATION_KEY", "calibration_yaml", "load_calibration"]
+__all__ = ["CALIBRATION_KEY", "SCHEMA", "calibration_yaml", "load_calibration"]
 
 CALIBRATION_KEY = "calibration"  # the key that tells a calibration file (fuzzynav check)
 _TRIPLE = {"type": "array", "minItems": 3, "maxItems": 3, "items": {"type": "number"}}

@@ -22,6 +22,7 @@ SCHEMAS: dict[str, tuple[str, str]] = {
     "world": ("fuzzynav.world._schema", "WORLD_SCHEMA"),
     "viapoints": ("fuzzynav.control.paths", "VIA_POINTS_SCHEMA"),
     "sweep": ("fuzzynav.batch.sweepfile", "SWEEP_SCHEMA"),
+    "calibration": ("fuzzynav.calibfile", "SCHEMA"),
 }
 
 

@@ -93,3 +93,17 @@ def test_a_file_of_another_kind_is_told_apart(tmp_path: Path) -> None:
     result = _run("track", str(cal), "--out", str(tmp_path / "t"))
     assert result.exit_code == 1
     assert "this is a calibration" in result.output and "--calibration" in result.output
+
+
+def test_schema_calibration_validates_a_written_file(tmp_path: Path) -> None:
+    import jsonschema
+
+    from fuzzynav.yamlsource import load_document
+
+    result = _run("schema", "calibration")
+    assert result.exit_code == 0
+    schema = json.loads(result.output)
+    doc = load_document(_cal_file(tmp_path, AssemblyKind.LATERAL))
+    jsonschema.validate(doc.data, schema)  # type: ignore[union-attr]
+    with_bad = {"calibration": {"assembly": "diagonal"}}
+    assert list(jsonschema.Draft7Validator(schema).iter_errors(with_bad))
