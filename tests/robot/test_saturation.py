@@ -30,8 +30,8 @@ SPEED = st.floats(-1.0, 1.0, allow_nan=False)
 def _independent_factor(p: Platform, v: tuple[float, float, float]) -> float:
     """min(1, w_max / max|w|) from eq. 10 with the lever arms of the reported contacts."""
     arms = lever_arms(p.params.nominal, p.params.kind, p.estimate.contact_state)
-    w = shaft_speeds(*v, 0.1, arms)
-    return min(1.0, 10.0 / float(np.max(np.abs(w))))
+    w_max = float(np.max(np.abs(shaft_speeds(*v, 0.1, arms))))
+    return 1.0 if w_max == 0.0 else min(1.0, 10.0 / w_max)  # a subnormal command: w underflows
 
 
 @settings(deadline=None, max_examples=60)
