@@ -4,11 +4,15 @@ from __future__ import annotations
 
 from typing import Any
 
-__all__ = ["GEOJSON_SCHEMA", "WORLD_SCHEMA"]
+__all__ = ["DIFFICULTY_KEYS", "GEOJSON_SCHEMA", "WORLD_SCHEMA"]
 
 _NUMBER = {"type": "number"}
 _POINT = {"type": "array", "items": _NUMBER, "minItems": 2, "maxItems": 2}
 _POSITIVE = {"type": "number", "exclusiveMinimum": 0}
+_NONNEGATIVE = {"type": "number", "minimum": 0}
+#: The figures a generated world records under ``difficulty:`` (fuzzynav.world.planning).
+DIFFICULTY_KEYS = ("shortest_path_m", "straight_line_m", "narrowest_passage_m", "clutter",
+                   "footprint_radius_m")
 
 
 def _closed(properties: dict[str, Any], required: list[str] | None = None) -> dict[str, Any]:
@@ -45,6 +49,14 @@ WORLD_SCHEMA: dict[str, Any] = {
         "start": _closed({"x": _NUMBER, "y": _NUMBER, "psi": _NUMBER}, ["x", "y"]),
         "goal": _closed({"x": _NUMBER, "y": _NUMBER}, ["x", "y"]),
         "via_points": {"type": "array", "items": _POINT},
+        "difficulty": _closed({key: _NONNEGATIVE for key in DIFFICULTY_KEYS}),
+        "generator": _closed({
+            "family": {"type": "string"},
+            "seed": {"type": "integer", "minimum": 0},
+            "size": {"type": "array", "items": _POSITIVE, "minItems": 2, "maxItems": 2},
+            "options": {"type": "object"},
+            "map": {"type": "string"},
+        }),
     }, ["bounds"]),
 }
 

@@ -2,9 +2,10 @@
 
 `random_world_yaml` places obstacles (rotated rectangles, convex polygons, circles) one by
 one and keeps an obstacle only if the robot's footprint can still get from start to goal:
-the free space shrunk by the footprint radius (``buffer(-r)``) must hold start and goal
-in one piece. Coordinates are rounded to the millimetre before every check, so the file
-written is exactly the world checked; the same seed gives the same bytes.
+the free space shrunk by the footprint radius (`fuzzynav.world.planning.reachable_piece`)
+must hold start and goal in one piece (the ``clutter`` world family draws its layouts
+here). Coordinates are rounded to the millimetre before every check, so the file written is
+exactly the world checked; the same seed gives the same bytes.
 """
 
 from __future__ import annotations
@@ -16,9 +17,13 @@ import shapely
 from shapely.geometry.base import BaseGeometry
 
 from fuzzynav.errors import ParameterError
+from fuzzynav.world._layout import Layout, emit_yaml
+from fuzzynav.world._layout import mm as _mm
+from fuzzynav.world._layout import num as _num
 from fuzzynav.world.model import DEFAULT_FOOTPRINT_RADIUS_M
+from fuzzynav.world.planning import reachable_piece
 
-__all__ = ["random_world_yaml"]
+__all__ = ["clutter_layout", "random_world_yaml"]
 
 _MAX_TRIES_PER_OBSTACLE = 50
 _CLEAR_OF_ENDS_M = 0.5  # extra room kept around start and goal [m]
@@ -30,6 +35,17 @@ def random_world_yaml(rng: np.random.Generator, n_obstacles: int,
                       name: str = "random") -> str:
     """The YAML text of a random world with ``n_obstacles`` obstacles (fewer if they do
     not fit after many tries: the header comment says how many were placed)."""
+    layout, placed = clutter_layout(rng, n_obstacles, size_m, footprint_radius_m)
+    header = [f"Random world: seed-reproducible, {placed} of {n_obstacles} obstacles placed;",
+              "start and goal are connected for a footprint of radius "
+              f"{float(footprint_radius_m):g} m (fuzzynav world random)."]
+    return emit_yaml(layout, name=name, header=header, difficulty=None, generator=None)
+
+
+def clutter_layout(rng: np.random.Generator, n_obstacles: int, size_m: tuple[float, float],
+                   footprint_radius_m: float) -> tuple[Layout, int]:
+    """A room with up to ``n_obstacles`` random obstacles, each kept only if start and goal
+    stay connected; the layout and how many were placed."""
     width, height = (float(v) for v in size_m)
     r = float(footprint_radius_m)
     if n_obstacles < 0:
@@ -45,28 +61,17 @@ def random_world_yaml(rng: np.random.Generator, n_obstacles: int,
     psi_deg = _mm(float(rng.uniform(-180.0, 180.0)))
     keep_clear = shapely.union_all([shapely.Point(start).buffer(r + _CLEAR_OF_ENDS_M),
                                     shapely.Point(goal).buffer(r + _CLEAR_OF_ENDS_M)])
-    placed: list[tuple[str, BaseGeometry]] = []
+    layout = Layout((width, height), (*start, psi_deg), goal)
     for _ in range(n_obstacles):
         for _ in range(_MAX_TRIES_PER_OBSTACLE):
             text, geom = _obstacle(rng, width, height)
             # A hull need not contain its draw centre, so near a wall it can fall outside.
             if geom.intersects(keep_clear) or geom.intersection(room).area < 0.5 * geom.area:
                 continue
-            if _connected(room, [g for _, g in placed] + [geom], start, goal, r):
-                placed.append((text, geom))
+            if _connected(room, [g for _, g in layout.obstacles] + [geom], start, goal, r):
+                layout.obstacles.append((text, geom))
                 break
-    lines = [
-        f"# Random world: seed-reproducible, {len(placed)} of {n_obstacles} obstacles placed;",
-        "# start and goal are connected for a footprint of radius "
-        f"{r:g} m (fuzzynav world random).",
-        f"name: {name}",
-        f"bounds: [0, 0, {_num(width)}, {_num(height)}]",
-        "obstacles:" + ("" if placed else " []"),
-        *(f"  - {text}" for text, _ in placed),
-        f"start: {{x: {_num(start[0])}, y: {_num(start[1])}, psi: {_num(psi_deg)}}}",
-        f"goal: {{x: {_num(goal[0])}, y: {_num(goal[1])}}}",
-    ]
-    return "\n".join(lines) + "\n"
+    return layout, len(layout.obstacles)
 
 
 def _obstacle(rng: np.random.Generator, width: float,
@@ -106,18 +111,4 @@ def _connected(room: BaseGeometry, obstacles: list[BaseGeometry],
                start: tuple[float, float], goal: tuple[float, float], r: float) -> bool:
     """Whether a disc of radius r can move from start to goal among the obstacles."""
     free = room.difference(shapely.union_all(obstacles)) if obstacles else room
-    reachable = free.buffer(-r)
-    a, b = shapely.Point(start), shapely.Point(goal)
-    for part in shapely.get_parts(reachable):
-        if part.covers(a):
-            return bool(part.covers(b))
-    return False
-
-
-def _mm(value: float) -> float:
-    return round(float(value), 3)
-
-
-def _num(value: float) -> str:
-    text = repr(round(float(value), 3))
-    return text[:-2] if text.endswith(".0") else text
+    return reachable_piece(free, start, goal, r) is not None
