@@ -50,6 +50,10 @@ _LAZY: dict[str, str] = {
     "PlatformTrace": "fuzzynav.robot.trace",
     **dict.fromkeys(("load_world", "World"), "fuzzynav.world"),
     "random_world_yaml": "fuzzynav.world.generate",
+    **dict.fromkeys(("generate_world", "GeneratedWorld"), "fuzzynav.world.families"),
+    "world_from_map": "fuzzynav.world.mapimport",
+    "Difficulty": "fuzzynav.world.planning",
+    **dict.fromkeys(("load_suite", "run_bench", "Suite", "BenchReport"), "fuzzynav.bench"),
     "SonarRing": "fuzzynav.sensors.sonar",
     **dict.fromkeys(("Follower", "FollowerParams"), "fuzzynav.control.follower"),
     **dict.fromkeys(("ViaPointPath", "load_via_points", "framed_path", "path_length"),
@@ -90,11 +94,13 @@ __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api
     "Analysis",
     "AssemblyKind",
     "BatchResult",
+    "BenchReport",
     "BoardCapacityError",
     "BoardConfig",
     "Calibration",
     "CalibrationFileError",
     "CalibrationResult",
+    "Difficulty",
     "DriveParams",
     "Engine",
     "Estimate",
@@ -103,6 +109,7 @@ __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api
     "FollowerParams",
     "FuzzyNavError",
     "Gaussian",
+    "GeneratedWorld",
     "InferenceInputError",
     "InferenceResult",
     "InputFileError",
@@ -138,6 +145,7 @@ __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api
     "SonarRing",
     "Source",
     "SourceKind",
+    "Suite",
     "Sweep",
     "SweepFileError",
     "SweepReport",
@@ -162,12 +170,14 @@ __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api
     "explain",
     "file_schema",
     "framed_path",
+    "generate_world",
     "inverse_kinematic_matrix",
     "kinematic_matrix",
     "lever_arms",
     "load_calibration",
     "load_rulebase",
     "load_run",
+    "load_suite",
     "load_sweep",
     "load_via_points",
     "load_world",
@@ -187,6 +197,7 @@ __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api
     "realistic_platform",
     "replay",
     "rulebase_from_dict",
+    "run_bench",
     "run_navigation",
     "run_sweep",
     "run_teleop",
@@ -201,6 +212,7 @@ __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api
     "surface_grid",
     "text_path",
     "upgrade_text",
+    "world_from_map",
 ]
 
 
@@ -220,6 +232,7 @@ def __dir__() -> list[str]:
 if TYPE_CHECKING:  # what type checkers and editors see; mirrors _LAZY
     from fuzzynav.batch import RunSpec, Sweep, SweepReport, expand, load_sweep, run_sweep
     from fuzzynav.batch.schemas import file_schema
+    from fuzzynav.bench import BenchReport, Suite, load_suite, run_bench
     from fuzzynav.calibfile import calibration_yaml, load_calibration
     from fuzzynav.control.follower import Follower, FollowerParams
     from fuzzynav.control.joystick import JoystickScript, drive_platform, read_joystick_csv
@@ -288,4 +301,7 @@ if TYPE_CHECKING:  # what type checkers and editors see; mirrors _LAZY
     from fuzzynav.viz.runplot import plot_run
     from fuzzynav.viz.track import plot_errors, plot_paths
     from fuzzynav.world import World, load_world
+    from fuzzynav.world.families import GeneratedWorld, generate_world
     from fuzzynav.world.generate import random_world_yaml
+    from fuzzynav.world.mapimport import world_from_map
+    from fuzzynav.world.planning import Difficulty

@@ -1,8 +1,8 @@
 """What kind of user file this is, and which command or option takes it.
 
 A YAML file is told by its keys (a rule base has ``inputs``/``outputs``/``rules``, a world
-``bounds``/``obstacles`` or is GeoJSON, a via-point list ``via_points``, a sweep
-``worlds``/``rulebases``), a CSV file by its header (a joystick script has ``vx``/``vy``/a
+``bounds``/``obstacles`` or is GeoJSON, a via-point list ``via_points``, a bench suite
+``families`` (or ``worlds`` without ``rulebases``), a sweep ``worlds``/``rulebases``), a CSV file by its header (a joystick script has ``vx``/``vy``/a
 ``psidot`` column, a sonar log ``time_s``/``sonar_NN_m``, a via-point or pose list
 ``x, y, psi_deg``). `fuzzynav check` checks each file as what it is; every loader given a file
 of another known kind refuses it with one problem that says what the file is and where it
@@ -32,6 +32,7 @@ class FileKind(enum.Enum):
     WORLD = "world"
     VIA_POINTS = "via-point list"
     SWEEP = "sweep"
+    SUITE = "bench suite"
     JOYSTICK = "joystick script"
     SONAR_LOG = "sonar log"
     CALIBRATION = "calibration"
@@ -42,6 +43,7 @@ KEYS: dict[FileKind, tuple[str, ...]] = {
     FileKind.WORLD: ("bounds", "obstacles"),
     FileKind.RULEBASE: ("inputs", "outputs", "rules"),
     FileKind.VIA_POINTS: ("via_points",),
+    FileKind.SUITE: ("families",),
     FileKind.SWEEP: ("worlds", "rulebases"),
     FileKind.CALIBRATION: ("calibration",),  # fuzzynav.calibfile.CALIBRATION_KEY
 }
@@ -55,6 +57,7 @@ TAKEN_BY: dict[FileKind, str] = {
     FileKind.SWEEP: "give it to fuzzynav sweep (fuzzynav sweep FILE --out DIR)",
     FileKind.CALIBRATION: "give it with --calibration (fuzzynav track, run or teleop "
                           "--calibration FILE)",
+    FileKind.SUITE: "give it to fuzzynav bench (fuzzynav bench FILE --out DIR)",
     FileKind.JOYSTICK: "give it with --script (fuzzynav teleop WORLD --script FILE)",
     FileKind.SONAR_LOG: "give it to fuzzynav replay (fuzzynav replay FILE --rulebase RB "
                         "--output OUT.csv)",
@@ -76,7 +79,10 @@ def yaml_kind(path: str | Path, data: Any) -> FileKind | None:
         return None
     if data.get("type") == "FeatureCollection":
         return FileKind.WORLD
-    return next((kind for kind, keys in KEYS.items() if any(k in data for k in keys)), None)
+    found = next((kind for kind, keys in KEYS.items() if any(k in data for k in keys)), None)
+    if found is FileKind.SWEEP and "rulebases" not in data:
+        return FileKind.SUITE  # worlds without rule bases: a suite of world files
+    return found
 
 
 def csv_kind(columns: Sequence[str]) -> FileKind | None:
@@ -203,9 +209,9 @@ def unknown_kind_problem(doc: Document) -> Problem:
     hint = next((h for h in (did_you_mean(k, known) for k in keys) if h), "")
     rb, world = KEYS[FileKind.RULEBASE], KEYS[FileKind.WORLD]
     via, sweep = KEYS[FileKind.VIA_POINTS], KEYS[FileKind.SWEEP]
-    cal = KEYS[FileKind.CALIBRATION]
+    cal, suite = KEYS[FileKind.CALIBRATION], KEYS[FileKind.SUITE]
     return doc.problem((), f"cannot tell what this file is: expected a rule base (keys "
                            f"{', '.join(rb)}), a world (keys {', '.join(world)}, or GeoJSON), "
                            f"a via-point list (key {', '.join(via)}), a sweep (keys "
-                           f"{', '.join(sweep)}) or a calibration (key {', '.join(cal)}), but "
-                           f"got {found}{hint}")
+                           f"{', '.join(sweep)}), a bench suite (key {', '.join(suite)}) or a "
+                           f"calibration (key {', '.join(cal)}), but got {found}{hint}")

@@ -31,6 +31,9 @@ class RunSpec:
     seed: int
     duration_s: float | None = None
     overrides: tuple[tuple[str, Any], ...] = ()
+    #: Extra identity columns (a bench's family, world seed, ...): part of the run's id
+    #: and of its row; none for a sweep.
+    tags: tuple[tuple[str, Any], ...] = ()
 
     @property
     def run_id(self) -> str:
@@ -43,6 +46,8 @@ class RunSpec:
             "duration_s": self.duration_s,
             "overrides": [[k, _plain(v)] for k, v in self.overrides],
         }
+        if self.tags:  # absent for sweeps: their ids stay what they were
+            ident["tags"] = [[k, _plain(v)] for k, v in self.tags]
         text = json.dumps(ident, sort_keys=True, separators=(",", ":"))
         return hashlib.sha256(text.encode("utf-8")).hexdigest()[:20]
 
@@ -56,13 +61,15 @@ class RunSpec:
         return (base or RunConfig()).with_overrides(changes)
 
     def identity(self) -> dict[str, Any]:
-        """The leading columns of this run's row: world, rulebase, mode, seed, overrides."""
-        row: dict[str, Any] = {
+        """The leading columns of this run's row: tags, world, rulebase, mode, seed,
+        overrides."""
+        row: dict[str, Any] = {key: _plain(value) for key, value in self.tags}
+        row.update({
             "world": self.world.label,
             "rulebase": self.rulebase.label,
             "mode": None if self.mode is None else self.mode.value,
             "seed": self.seed,
-        }
+        })
         row.update((key, _plain(value)) for key, value in self.overrides)
         return row
 

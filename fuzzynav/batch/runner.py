@@ -19,7 +19,7 @@ from fuzzynav.batch.store import ResultsStore
 from fuzzynav.batch.sweepfile import Sweep, load_sweep
 from fuzzynav.batch.worker import RunFunction, RunRecord
 
-__all__ = ["Progress", "SweepReport", "run_sweep"]
+__all__ = ["Progress", "SweepReport", "run_specs", "run_sweep"]
 
 
 @dataclass(frozen=True)
@@ -75,8 +75,32 @@ def run_sweep(
     """
     plan = load_sweep(sweep) if isinstance(sweep, str | Path) else sweep
     specs = expand(plan)
+    leading = ["world", "rulebase", "mode", "seed", *plan.override_keys]
+    return run_specs(plan.name, specs, out_dir, manifest=_manifest(plan, specs),
+                     leading=leading, workers=workers, scheduler=scheduler,
+                     executor=executor, traces=traces, retry_failed=retry_failed,
+                     run_fn=run_fn, progress=progress)
+
+
+def run_specs(
+    name: str,
+    specs: list[RunSpec],
+    out_dir: str | Path,
+    *,
+    manifest: dict[str, object],
+    leading: list[str],
+    workers: int | None = None,
+    scheduler: str | None = None,
+    executor: Executor | None = None,
+    traces: bool = False,
+    retry_failed: bool = False,
+    run_fn: RunFunction | None = None,
+    progress: Callable[[Progress], None] | None = None,
+) -> SweepReport:
+    """`run_sweep` for a list of run specs (a bench's): the same store, resumption and
+    executors; ``leading`` columns come first in results.parquet."""
     with ResultsStore(out_dir) as store:
-        store.write_manifest(_manifest(plan, specs))
+        store.write_manifest(manifest)
         done_before = store.finished(include_failed=not retry_failed)
         todo = [s for s in specs if s.run_id not in done_before]
         state = Progress(len(specs), len(specs) - len(todo), 0, 0)
@@ -92,9 +116,8 @@ def run_sweep(
                     if executor is None:
                         pool.close()
         finally:
-            leading = ["world", "rulebase", "mode", "seed", *plan.override_keys]
             rows = store.consolidate([s.run_id for s in specs], leading)
-    return SweepReport(plan.name, len(specs), state.skipped, state.done, state.failed, rows,
+    return SweepReport(name, len(specs), state.skipped, state.done, state.failed, rows,
                        store.results_path)
 
 

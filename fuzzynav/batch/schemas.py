@@ -23,6 +23,7 @@ SCHEMAS: dict[str, tuple[str, str]] = {
     "viapoints": ("fuzzynav.control.paths", "VIA_POINTS_SCHEMA"),
     "sweep": ("fuzzynav.batch.sweepfile", "SWEEP_SCHEMA"),
     "calibration": ("fuzzynav.calibfile", "SCHEMA"),
+    "suite": ("fuzzynav.bench.suite", "SUITE_SCHEMA"),
 }
 
 

@@ -12,6 +12,7 @@ from fuzzynav.cli._app import main
 
 # One import and one add_command per command module, alphabetically.
 from fuzzynav.cli.analyze import analyze
+from fuzzynav.cli.bench import bench
 from fuzzynav.cli.calibrate import calibrate
 from fuzzynav.cli.check import check
 from fuzzynav.cli.convert import convert
@@ -30,6 +31,7 @@ from fuzzynav.cli.track import track
 from fuzzynav.cli.world import world
 
 main.add_command(analyze)
+main.add_command(bench)
 main.add_command(calibrate)
 main.add_command(check)
 main.add_command(convert)

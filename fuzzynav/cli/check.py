@@ -1,4 +1,4 @@
-"""``fuzzynav check FILE...``: validate rule bases, worlds, via-point and sweep files.
+"""``fuzzynav check FILE...``: validate rule bases, worlds, via-point, sweep and suite files.
 
 Prints "FILE: ok" on stdout for every good file (its warnings on stderr), and every problem
 of every bad file on stderr, then exits 0 when all are fine and 1 when any has a problem.
@@ -101,6 +101,7 @@ def _check_loader(file: str, kind: FileKind) -> tuple[list[Problem], list[Proble
 
     from fuzzynav.batch import load_sweep
     from fuzzynav.calibfile import load_calibration
+    from fuzzynav.bench import load_suite
     from fuzzynav.control.joystick import read_joystick_csv
     from fuzzynav.control.paths import load_via_points
     from fuzzynav.errors import InputFileError, Problem
@@ -108,7 +109,8 @@ def _check_loader(file: str, kind: FileKind) -> tuple[list[Problem], list[Proble
 
     loaders: dict[FileKind, Callable[[str], object]] = {
         FileKind.VIA_POINTS: load_via_points, FileKind.SWEEP: load_sweep,
-        FileKind.JOYSTICK: read_joystick_csv, FileKind.CALIBRATION: load_calibration}
+        FileKind.SUITE: load_suite, FileKind.JOYSTICK: read_joystick_csv,
+        FileKind.CALIBRATION: load_calibration}
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", FutureWarning)
         try:

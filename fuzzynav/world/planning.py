@@ -13,9 +13,9 @@ Difficulty figures of a world (`difficulty`), all about its shortest route:
 
 - ``shortest_path_m``: the route's length; ``straight_line_m``: start to goal as the crow
   flies;
-- ``narrowest_passage_m``: the narrowest gap the route passes through, the length of the
-  free chord across the route (perpendicular to it) at the tightest point, sampled every
-  `_SAMPLE_M` along it;
+- ``narrowest_passage_m``: the narrowest gap the route passes through: the shortest free
+  chord through a point of the route (points every `_SAMPLE_M`, chords in `_DIRECTIONS`
+  directions through each), at most `PASSAGE_CAP_M` (wider is reported as the cap);
 - ``clutter``: the share of the area within `CLUTTER_BAND_M` of the route that obstacles
   and walls cover.
 """
@@ -34,13 +34,18 @@ from shapely.geometry.base import BaseGeometry
 from fuzzynav._types import FloatArray
 from fuzzynav.world.model import World
 
-__all__ = ["CLUTTER_BAND_M", "Difficulty", "Route", "difficulty", "reachable_piece",
+__all__ = ["CLUTTER_BAND_M", "PASSAGE_CAP_M", "Difficulty", "Route", "difficulty", "reachable_piece",
            "shortest_route"]
 
 CLUTTER_BAND_M = 1.0  # [m] half-width of the band around the route that `clutter` measures
-_SAMPLE_M = 0.05      # [m] spacing of the chords that find the narrowest passage
+PASSAGE_CAP_M = 6.0   # [m] a wider narrowest passage is reported as this
+_SAMPLE_M = 0.05      # [m] spacing of the samples that find the narrowest passage
+_DIRECTIONS = 12      # chords through each sample, 15 degrees apart (within 1 % of across)
+_CHUNK = 64           # samples cast at a time (memory)
 _MAX_CELLS = 1_500_000  # a finer grid than this is coarsened (memory, time)
 _QUAD_SEGS = 8
+_TIGHTEN_ROUNDS = 8
+_RELAX_HALVINGS = 5
 #: shapely draws the buffer's arcs as chords, which come closer to an obstacle corner than
 #: the radius by the factor cos(pi / (4 quad_segs)); buffering by r / cos(...) keeps every
 #: point of the reachable space at least r from every obstacle (conservative by ~0.5 %).
@@ -99,9 +104,8 @@ def shortest_route(free_space: BaseGeometry, start: tuple[float, float],
     for _ in range(4):
         cells = _grid_path(piece, start, goal, res)
         if cells is not None:
-            points = _shortcut(piece, [start, *cells, goal])
-            length = sum(math.dist(p, q) for p, q in zip(points, points[1:], strict=False))
-            return Route(tuple(points), length)
+            points = _tighten(piece, _shortcut(piece, [start, *cells, goal]), res)
+            return Route(tuple(points), _length(points))
         res /= 2.0
     return None  # connected only through a gap narrower than a quarter of the grid
 
@@ -190,6 +194,49 @@ def _shortcut(piece: BaseGeometry, points: list[tuple[float, float]]
     return out
 
 
+def _tighten(piece: BaseGeometry, points: list[tuple[float, float]],
+             res: float) -> list[tuple[float, float]]:
+    """Shortcut again along the polyline resampled every ``res``, while it gets shorter
+    (a grid path's corners are cut where the grid chose them; resampling lets the cuts
+    slide towards the taut string)."""
+    for _ in range(_TIGHTEN_ROUNDS):
+        tighter = _shortcut(piece, _relax(piece, _resample(points, res)))
+        if _length(tighter) >= _length(points) - 1e-6:
+            break
+        points = tighter
+    return points
+
+
+def _relax(piece: BaseGeometry, points: list[tuple[float, float]]
+           ) -> list[tuple[float, float]]:
+    """Each inner point moved towards the middle of its neighbours as far as both its
+    segments stay in sight (a few halvings): the string pulled taut round corners."""
+    out = list(points)
+    for i in range(1, len(out) - 1):
+        (ax, ay), (px, py), (bx, by) = out[i - 1], out[i], out[i + 1]
+        mx, my = (ax + bx) / 2.0, (ay + by) / 2.0
+        step = 1.0
+        for _ in range(_RELAX_HALVINGS):
+            q = (px + step * (mx - px), py + step * (my - py))
+            if _sees(piece, out[i - 1], q) and _sees(piece, q, out[i + 1]):
+                out[i] = q
+                break
+            step /= 2.0
+    return out
+
+
+def _resample(points: list[tuple[float, float]], res: float) -> list[tuple[float, float]]:
+    out = [points[0]]
+    for (x0, y0), (x1, y1) in zip(points, points[1:], strict=False):
+        k = max(math.ceil(math.hypot(x1 - x0, y1 - y0) / res), 1)
+        out += [(x0 + (x1 - x0) * i / k, y0 + (y1 - y0) * i / k) for i in range(1, k + 1)]
+    return out
+
+
+def _length(points: list[tuple[float, float]]) -> float:
+    return sum(math.dist(p, q) for p, q in zip(points, points[1:], strict=False))
+
+
 def _sees(piece: BaseGeometry, a: tuple[float, float], b: tuple[float, float]) -> bool:
     return bool(piece.covers(shapely.LineString([a, b])))
 
@@ -214,41 +261,53 @@ def difficulty(world: World, radius_m: float, route: Route | None = None) -> Dif
 
 
 def _narrowest(world: World, route: Route) -> float:
-    """The shortest free chord across the route (perpendicular to it) over its samples."""
-    xmin, ymin, xmax, ymax = world.bounds
-    span = math.hypot(xmax - xmin, ymax - ymin)
-    centres, normals = _samples(route)
-    if len(centres) == 0:
-        return span
-    ends_a = centres + span * normals
-    ends_b = centres - span * normals
-    chords = shapely.linestrings(np.stack([ends_a, ends_b], axis=1))
-    pieces = shapely.intersection(chords, world.free_space)
-    best = span
-    for piece, (cx, cy) in zip(pieces, centres, strict=True):
-        here = shapely.Point(cx, cy)
-        for part in shapely.get_parts(piece):
-            if part.length > 0 and part.distance(here) < 1e-6:
-                best = min(best, float(part.length))
-                break
+    """The shortest free chord through a route sample, over the samples and `_DIRECTIONS`
+    directions each (a gap crossed at a slant is still measured across), at most
+    `PASSAGE_CAP_M`: rays cast both ways from each sample against the walls within half
+    the cap (an STRtree picks them), in chunks of samples."""
+    centres = _samples(route)
+    edges = np.asarray(world.edges, dtype=np.float64)
+    if len(centres) == 0 or len(edges) == 0:
+        return PASSAGE_CAP_M
+    reach = PASSAGE_CAP_M / 2.0
+    angles = np.arange(2 * _DIRECTIONS) * (math.pi / _DIRECTIONS)
+    ux, uy = np.cos(angles), np.sin(angles)                     # (2K,) both ways
+    tree = shapely.STRtree(shapely.linestrings(edges.reshape(-1, 2, 2)))
+    best = PASSAGE_CAP_M
+    for lo in range(0, len(centres), _CHUNK):
+        part = centres[lo:lo + _CHUNK]
+        si, ei = tree.query(shapely.points(part), predicate="dwithin", distance=reach)
+        order = np.argsort(si, kind="stable")
+        si, ei = si[order], ei[order]
+        ex = (edges[ei, 2] - edges[ei, 0])[:, None]
+        ey = (edges[ei, 3] - edges[ei, 1])[:, None]
+        wx = (edges[ei, 0] - part[si, 0])[:, None]
+        wy = (edges[ei, 1] - part[si, 1])[:, None]
+        denom = ux * ey - uy * ex                                # (M, 2K)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = (wx * ey - wy * ex) / denom                      # along the ray
+            s = (wx * uy - wy * ux) / denom                      # along the edge
+        t = np.where((s >= 0.0) & (s <= 1.0) & (t >= 0.0) & np.isfinite(t), t, reach)
+        free = np.full((len(part), 2 * _DIRECTIONS), reach)
+        if len(si):  # the nearest wall of each ray, sample by sample
+            rows, starts = np.unique(si, return_index=True)
+            free[rows] = np.minimum(np.minimum.reduceat(t, starts, axis=0), reach)
+        chord = free[:, :_DIRECTIONS] + free[:, _DIRECTIONS:]
+        best = min(best, float(chord.min()))
     return best
 
 
-def _samples(route: Route) -> tuple[FloatArray, FloatArray]:
-    """Points every `_SAMPLE_M` along each segment of the route, and the unit normals."""
-    centres, normals = [], []
+def _samples(route: Route) -> FloatArray:
+    """Points every `_SAMPLE_M` or less along each segment of the route, shape (N, 2)."""
+    centres = []
     for (x0, y0), (x1, y1) in zip(route.points, route.points[1:], strict=False):
         length = math.hypot(x1 - x0, y1 - y0)
         if length == 0.0:
             continue
-        k = max(int(length / _SAMPLE_M), 1)
+        k = max(math.ceil(length / _SAMPLE_M), 1)
         t = (np.arange(k + 1) / k)[:, None]
         centres.append(np.array([x0, y0]) + t * np.array([x1 - x0, y1 - y0]))
-        normal = np.array([-(y1 - y0), x1 - x0]) / length
-        normals.append(np.broadcast_to(normal, (k + 1, 2)))
-    if not centres:
-        return np.zeros((0, 2)), np.zeros((0, 2))
-    return np.concatenate(centres), np.concatenate(normals)
+    return np.concatenate(centres) if centres else np.zeros((0, 2))
 
 
 def _clutter(world: World, line: shapely.LineString) -> float:

@@ -6,8 +6,8 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-import numpy as np
 import shapely
+from numpy.random import Generator
 from shapely.geometry.base import BaseGeometry
 
 from fuzzynav.world._layout import Layout
@@ -17,7 +17,7 @@ from fuzzynav.world.planning import reachable_piece
 __all__ = ["Draw", "Family", "Refusals", "connected", "keeps_clear"]
 
 #: (rng, size (W, H) [m], options, footprint radius [m]) -> a drawn layout.
-Draw = Callable[[np.random.Generator, tuple[float, float], Mapping[str, Any], float], Layout]
+Draw = Callable[[Generator, tuple[float, float], Mapping[str, Any], float], Layout]
 #: (size, options, footprint radius) -> why these parameters cannot give a solvable world.
 Refusals = Callable[[tuple[float, float], Mapping[str, Any], float], list[str]]
 

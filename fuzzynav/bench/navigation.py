@@ -1,0 +1,84 @@
+"""One bench run: `run_navigation`, or with ``map_aided`` the planner's via points fed to
+the navigator as sub-goals; the row keeps a thinned copy of the true path for pictures."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from fuzzynav.control.navigator import Navigator
+from fuzzynav.control.subgoals import SubGoalNavigator
+from fuzzynav.fuzzy.engine import Engine
+from fuzzynav.sim.navigation import NavigationResult, run_navigation, simulate
+from fuzzynav.sim.runconfig import RunConfig
+from fuzzynav.world.model import World
+from fuzzynav.world.planning import Route, shortest_route
+
+__all__ = ["PATH_STRIDE", "PLANNER_MARGINS_M", "VIA_SPACING_M", "bench_navigation",
+           "plan_via_points"]
+
+#: Loop steps between the points of the path kept in a bench row (0.25 s at 100 Hz).
+PATH_STRIDE = 25
+#: Least spacing of the via points handed to the navigator [m] (the route's own points
+#: crowd round corners).
+VIA_SPACING_M = 0.75
+#: Clearance the planner keeps beyond the footprint [m], tried in turn until one has a
+#: route: a route hugging the inflated obstacles would leave the sonar navigator no room.
+PLANNER_MARGINS_M = (0.35, 0.2, 0.1, 0.0)
+
+
+def plan_via_points(world: World, start: tuple[float, float], goal: tuple[float, float],
+                    radius_m: float) -> Route | None:
+    """The global planner of the map-aided mode: a short route in the free space inflated
+    by the footprint and the largest margin of `PLANNER_MARGINS_M` that leaves one."""
+    for margin in PLANNER_MARGINS_M:
+        route = shortest_route(world.free_space, start, goal, radius_m + margin)
+        if route is not None:
+            return route
+    return None
+
+
+def _thinned(points: tuple[tuple[float, float], ...]) -> list[tuple[float, float]]:
+    """The points at least `VIA_SPACING_M` apart, the last (the goal) always kept."""
+    out: list[tuple[float, float]] = []
+    for p in points[:-1]:
+        if not out or math.dist(out[-1], p) >= VIA_SPACING_M:
+            out.append(p)
+    if out and math.dist(out[-1], points[-1]) < VIA_SPACING_M:
+        out.pop()
+    return [*out, points[-1]]
+
+
+def bench_navigation(world: World, engine: Engine, config: RunConfig, /, *, seed: int,
+                     map_aided: bool = False) -> NavigationResult:
+    """A bench run (module docstring); a `RunFunction` for the sweep machinery."""
+    if not map_aided:
+        result = run_navigation(world, engine, config, seed=seed)
+    else:
+        result = _map_aided(world, engine, config, seed)
+    x = result.trace.steps.column("x_m")
+    y = result.trace.steps.column("y_m")
+    keep = np.r_[np.arange(0, len(x), PATH_STRIDE), len(x) - 1]
+    result.summary["path_xy_m"] = np.round(np.stack([x[keep], y[keep]], axis=1), 3).tolist()
+    return result
+
+
+def _map_aided(world: World, engine: Engine, config: RunConfig, seed: int) -> NavigationResult:
+    start = config.start if config.start is not None else world.start
+    goal = config.goal if config.goal is not None else world.goal
+    if start is None or goal is None:  # run_navigation says it the usual way
+        return run_navigation(world, engine, config, seed=seed)
+    route = plan_via_points(world, (start[0], start[1]), goal, config.footprint_radius_m)
+    via = _thinned(route.points[1:]) if route is not None else [goal]
+    navigator = Navigator(engine, via[0], n_transducers=config.sonar.n_transducers)
+    controller = SubGoalNavigator(navigator, via)
+    result = simulate(world, controller, config, seed=seed, start=(start[0], start[1], start[2]),
+                      goal=goal, engine=engine)
+    extra: dict[str, Any] = {"rulebase": engine.rulebase.name,
+                             "rulebase_file": engine.rulebase.file, "mode": engine.mode.value,
+                             "via_points_m": [list(p) for p in via],
+                             "via_points_reached": controller.current}
+    result.summary.update(extra)
+    return result

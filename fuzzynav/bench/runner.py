@@ -1,0 +1,162 @@
+"""Run a suite: `run_bench`. Worlds are generated (or read), run on the sweep machinery.
+
+``DIR/worlds/`` holds every world of the suite as a file (a failure is reproduced with
+``fuzzynav run DIR/worlds/NAME.yaml --seed N``); ``DIR/runs/`` the rows of the finished runs
+(a rerun goes on where it stopped, as a sweep does); ``DIR/results.parquet`` one row a run
+with its family, world seed, the world's difficulty figures, outcome, times, path ratio;
+``DIR/bench.json`` the table by family and the score (`fuzzynav.bench.table`).
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+import math
+import os
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from fuzzynav.batch.executors import Executor
+from fuzzynav.batch.grid import RunSpec
+from fuzzynav.batch.runner import Progress, SweepReport, run_specs
+from fuzzynav.batch.sweepfile import InputFile
+from fuzzynav.bench.navigation import bench_navigation
+from fuzzynav.bench.suite import Suite, load_suite
+from fuzzynav.bench.table import FamilyRow, derived_columns, family_table, score
+from fuzzynav.errors import ParameterError
+from fuzzynav.fuzzy.model import Mode
+from fuzzynav.sim.runconfig import RunConfig
+from fuzzynav.sim.shipped import shipped_rulebase
+from fuzzynav.world import world_from_document
+from fuzzynav.world.families import generate_world
+from fuzzynav.world.planning import difficulty
+
+__all__ = ["BenchReport", "run_bench", "suite_worlds"]
+
+_MIN_DURATION_S = 120.0
+_PATH_FACTOR = 4.0   # default budget: this many times the shortest path at v_max
+
+
+@dataclass(frozen=True)
+class BenchReport:
+    """What a bench did: the table by family, the score, where its files are."""
+
+    name: str
+    rows: tuple[FamilyRow, ...]      # one a family, then "all"
+    score: float
+    results_path: Path
+    out_dir: Path
+    sweep: SweepReport
+    map_aided: bool = False
+
+    @property
+    def overall(self) -> FamilyRow:
+        return self.rows[-1]
+
+
+@dataclass(frozen=True)
+class BenchWorld:
+    """One world of a suite: its file (in DIR/worlds/), family, seed and difficulty."""
+
+    item: InputFile
+    family: str
+    world_seed: int | None
+    figures: dict[str, float]
+
+
+def suite_worlds(suite: Suite, out_dir: Path) -> list[BenchWorld]:
+    """Every world of ``suite``, written to ``out_dir/worlds/`` (generated ones made anew:
+    the same seed gives the same bytes, so a rerun finds the same run ids)."""
+    folder = out_dir / "worlds"
+    folder.mkdir(parents=True, exist_ok=True)
+    out = []
+    for plan in suite.families:
+        for seed in plan.seeds:
+            made = generate_world(plan.family, seed, size_m=plan.size_m, options=plan.options,
+                                  name=f"{plan.family}-{seed}")
+            item = _written(folder / f"{plan.family}-{seed}.yaml", made.text)
+            out.append(BenchWorld(item, plan.family, seed, made.difficulty.as_dict()))
+    for given in suite.worlds:
+        world = world_from_document(given.document())
+        figures = difficulty(world, RunConfig().footprint_radius_m)
+        if figures is None:
+            raise ParameterError(f"world '{given.label}': its goal cannot be reached by the "
+                                 "footprint, so it cannot be benched")
+        item = _written(folder / Path(given.label).name, given.text)
+        out.append(BenchWorld(item, "file", None, figures.as_dict()))
+    return out
+
+
+def _written(path: Path, text: str) -> InputFile:
+    if not path.is_file() or path.read_text(encoding="utf-8") != text:
+        tmp = path.with_name(f".{path.name}.tmp")
+        tmp.write_text(text, encoding="utf-8")
+        os.replace(tmp, path)
+    return InputFile.read(f"worlds/{path.name}", path)
+
+
+def run_bench(suite: Suite | str | Path, out_dir: str | Path, *,
+              rulebase: str | Path | None = None, mode: Mode | str | None = None,
+              map_aided: bool = False, workers: int | None = None,
+              scheduler: str | None = None, executor: Executor | None = None,
+              retry_failed: bool = False,
+              progress: Callable[[Progress], None] | None = None) -> BenchReport:
+    """Run every run of ``suite`` into ``out_dir`` (module docstring) and tabulate it.
+
+    ``rulebase`` defaults to the shipped navigator; ``mode`` to its own arithmetic;
+    ``map_aided`` follows a global planner's via points (`bench_navigation`).
+    """
+    plan = load_suite(suite) if isinstance(suite, str | Path) else suite
+    out = Path(out_dir)
+    rb_path = Path(rulebase) if rulebase is not None else shipped_rulebase()
+    try:
+        rb_item = InputFile.read(str(rulebase or rb_path.name), rb_path)
+    except OSError as exc:
+        raise ParameterError(f"rulebase: cannot read {rb_path}: {exc}") from None
+    run_mode = Mode(mode) if isinstance(mode, str) else mode
+    worlds = suite_worlds(plan, out)
+    specs = [_spec(w, rb_item, run_mode, seed, plan, map_aided)
+             for w in worlds for seed in range(plan.seeds)]
+    leading = ["family", "world_seed", "world", "seed", "map", "rulebase", "mode"]
+    sweep = run_specs(plan.name, specs, out, manifest=_manifest(plan, rb_item, map_aided),
+                      leading=leading, workers=workers, scheduler=scheduler,
+                      executor=executor, retry_failed=retry_failed,
+                      run_fn=functools.partial(bench_navigation, map_aided=map_aided),
+                      progress=progress)
+    return _tabulate(plan, out, sweep, map_aided)
+
+
+def _spec(world: BenchWorld, rulebase: InputFile, mode: Mode | None, seed: int, suite: Suite,
+          map_aided: bool) -> RunSpec:
+    v_max = RunConfig().platform.v_max_m_s
+    duration = suite.duration_s or max(
+        _MIN_DURATION_S, _PATH_FACTOR * world.figures["shortest_path_m"] / v_max)
+    tags = (("family", world.family), ("world_seed", world.world_seed), ("map", map_aided),
+            *world.figures.items())
+    return RunSpec(world.item, rulebase, mode, seed, float(math.ceil(duration)), (), tags)
+
+
+def _manifest(suite: Suite, rulebase: InputFile, map_aided: bool) -> dict[str, object]:
+    return {"name": suite.name, "file": str(suite.file), "kind": "bench",
+            "runs": suite.n_runs, "worlds": suite.n_worlds, "seeds": suite.seeds,
+            "rulebase": rulebase.label, "map": map_aided,
+            "families": {p.family: {"count": p.count, "seed_start": p.seed_start,
+                                    "options": p.options} for p in suite.families}}
+
+
+def _tabulate(suite: Suite, out: Path, sweep: SweepReport, map_aided: bool) -> BenchReport:
+    import pandas as pd
+
+    frame = derived_columns(pd.read_parquet(sweep.results_path))
+    tmp = sweep.results_path.with_name(".results.parquet.bench.tmp")
+    frame.to_parquet(tmp, index=False)
+    os.replace(tmp, sweep.results_path)
+    rows = family_table(frame)
+    total = score(frame)
+    summary: dict[str, Any] = {"name": suite.name, "map": map_aided, "runs": len(frame),
+                               "score": total, "families": [r.as_dict() for r in rows]}
+    (out / "bench.json").write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
+    return BenchReport(suite.name, tuple(rows), total, sweep.results_path, out, sweep,
+                       map_aided)

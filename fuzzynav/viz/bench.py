@@ -1,0 +1,80 @@
+"""The picture of a bench: outcome rates by family, and thumbnails of failed runs."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from matplotlib.patches import Circle
+
+from fuzzynav.viz.navigation import _draw_world
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+
+    from fuzzynav.world.model import World
+
+__all__ = ["plot_bench"]
+
+_OUTCOMES = (("goal_reached", "tab:green", "goal"), ("collision", "tab:red", "collision"),
+             ("time_limit", "tab:orange", "time-out"))
+_THUMB_COLUMNS = 4
+
+
+def plot_bench(frame: Any, world_of: Callable[[str], World], file: str | Path, *,
+               title: str = "", max_failures: int = 12) -> int:
+    """Rates by family (stacked bars) above up to ``max_failures`` failed runs, each its
+    world and true path; ``world_of(label)`` loads a row's world. Returns the number of
+    failures drawn."""
+    failed = frame[~frame["success"]].head(max_failures)
+    rows = math.ceil(len(failed) / _THUMB_COLUMNS)
+    fig = Figure(figsize=(12.0, 3.6 + 2.6 * rows), layout="constrained")
+    FigureCanvasAgg(fig)
+    grid = fig.add_gridspec(1 + rows, _THUMB_COLUMNS, height_ratios=[1.4] + [1.0] * rows)
+    _rates(fig.add_subplot(grid[0, :]), frame, title)
+    for k, (_, run) in enumerate(failed.iterrows()):
+        ax = fig.add_subplot(grid[1 + k // _THUMB_COLUMNS, k % _THUMB_COLUMNS])
+        _thumbnail(ax, run, world_of(str(run["world"])))
+    fig.savefig(file, dpi=90)
+    return len(failed)
+
+
+def _rates(ax: Axes, frame: Any, title: str) -> None:
+    families = list(dict.fromkeys(frame["family"]))
+    bottom = np.zeros(len(families))
+    for outcome, colour, label in _OUTCOMES:
+        share = np.array([100.0 * float((frame.loc[frame["family"] == f, "outcome"]
+                                         == outcome).mean()) for f in families])
+        ax.bar(families, share, bottom=bottom, color=colour, label=label)
+        bottom += share
+    errors = np.array([100.0 * float(frame.loc[frame["family"] == f, "error"].notna().mean())
+                       for f in families])
+    if errors.any():
+        ax.bar(families, errors, bottom=bottom, color="0.5", label="error")
+    ax.set(ylabel="runs [%]", ylim=(0, 100), title=title or "outcomes by family")
+    ax.legend(loc="upper right", fontsize=8, ncols=4)
+
+
+def _thumbnail(ax: Axes, run: Any, world: World) -> None:
+    _draw_world(ax, world)
+    path = np.asarray([p for p in (run.get("path_xy_m") if run.get("path_xy_m") is not None
+                                   else [])], dtype=float).reshape(-1, 2)
+    if len(path):
+        ax.plot(path[:, 0], path[:, 1], color="tab:blue", lw=1.0)
+        colour = dict((o, c) for o, c, _ in _OUTCOMES).get(run.get("outcome"), "0.3")
+        ax.add_patch(Circle(tuple(path[-1]), float(run.get("footprint_radius_m", 0.45)),
+                            fill=False, color=colour, lw=1.2))
+    if world.start is not None:
+        ax.plot(world.start[0], world.start[1], "o", color="tab:blue", ms=4)
+    if world.goal is not None:
+        ax.plot(*world.goal, "*", color="tab:green", ms=9)
+    ax.set_xlabel("")
+    ax.set_ylabel("")
+    ax.tick_params(labelsize=6)
+    what = run.get("outcome") if run.get("error") is None else "error"
+    ax.set_title(f"{Path(str(run['world'])).stem} seed {run['seed']}: {what}", fontsize=8)
