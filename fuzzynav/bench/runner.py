@@ -117,7 +117,7 @@ def run_bench(suite: Suite | str | Path, out_dir: str | Path, *,
         raise ParameterError(f"rulebase: cannot read {rb_path}: {exc}") from None
     run_mode = Mode(mode) if isinstance(mode, str) else mode
     worlds = suite_worlds(plan, out)
-    specs = [_spec(w, rb_item, run_mode, seed, plan, map_aided)
+    specs = [_spec(w, rb_item, mode=run_mode, seed=seed, suite=plan, map_aided=map_aided)
              for w in worlds for seed in range(plan.seeds)]
     leading = ["family", "world_seed", "world", "seed", "map", "rulebase", "mode"]
     sweep = run_specs(plan.name, specs, out, manifest=_manifest(plan, rb_item, map_aided),
@@ -128,8 +128,8 @@ def run_bench(suite: Suite | str | Path, out_dir: str | Path, *,
     return _tabulate(plan, out, sweep, map_aided)
 
 
-def _spec(world: BenchWorld, rulebase: InputFile, mode: Mode | None, seed: int, suite: Suite,
-          map_aided: bool) -> RunSpec:
+def _spec(world: BenchWorld, rulebase: InputFile, *, mode: Mode | None, seed: int,
+          suite: Suite, map_aided: bool) -> RunSpec:
     v_max = RunConfig().platform.v_max_m_s
     duration = suite.duration_s or max(
         _MIN_DURATION_S, _PATH_FACTOR * world.figures["shortest_path_m"] / v_max)

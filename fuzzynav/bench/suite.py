@@ -27,7 +27,7 @@ from fuzzynav.errors import FuzzyNavError, InputFileError, Problem, did_you_mean
 from fuzzynav.filekind import FileKind, other_kind
 from fuzzynav.sim.runconfig import MAX_DURATION_S
 from fuzzynav.world import world_from_document
-from fuzzynav.world.families import FAMILIES, family
+from fuzzynav.world.families import FAMILIES, Family, family
 from fuzzynav.world.model import DEFAULT_FOOTPRINT_RADIUS_M
 from fuzzynav.yamlsource import Document, KeyPath, load_document, schema_problems
 
@@ -138,26 +138,40 @@ def _plans(doc: Document, problems: list[Problem]) -> tuple[FamilyPlan, ...]:
                                         f"(families: {', '.join(FAMILIES)})", at_key=True))
             continue
         options = dict(plan.get("options") or {})
-        by_name = {o.name: o for o in fam.options}
-        values = {o.name: o.default for o in fam.options}
-        bad = False
-        for key, value in options.items():
-            option = by_name.get(key)
-            why = (f"unknown option '{key}' of {fam.name}{did_you_mean(str(key), list(by_name))}"
-                   f" (options: {', '.join(by_name)})") if option is None else option.check(value)[1]
-            if why:
-                problems.append(doc.problem((*where, "options", key), why, at_key=option is None))
-                bad = True
-            elif option is not None:
-                values[key] = option.check(value)[0]
-        size = tuple(float(v) for v in plan["size"]) if "size" in plan else None
-        reasons = [] if bad else fam.refusals(size or fam.default_size_m, values,  # type: ignore[arg-type]
-                                              DEFAULT_FOOTPRINT_RADIUS_M)
-        problems += [doc.problem(where, f"{fam.name} cannot give a world the footprint can "
-                                        f"cross: {why}") for why in reasons]
+        size = (float(plan["size"][0]), float(plan["size"][1])) if "size" in plan else None
+        values = _options(doc, fam, options, where, problems)
+        if values is not None:
+            reasons = fam.refusals(size or fam.default_size_m, values,
+                                   DEFAULT_FOOTPRINT_RADIUS_M)
+            problems += [doc.problem(where, f"{fam.name} cannot give a world the footprint "
+                                            f"can cross: {why}") for why in reasons]
         out.append(FamilyPlan(fam.name, int(plan["count"]), int(plan["seed_start"]), options,
-                              size))  # type: ignore[arg-type]
+                              size))
     return tuple(out)
+
+
+def _options(doc: Document, fam: Family, options: dict[str, Any], where: KeyPath,
+             problems: list[Problem]) -> dict[str, Any] | None:
+    """The family's options with the given ones checked (None if any is refused: each
+    refusal is a problem at its key)."""
+    by_name = {o.name: o for o in fam.options}
+    values: dict[str, Any] = {o.name: o.default for o in fam.options}
+    ok = True
+    for key, value in options.items():
+        option = by_name.get(key)
+        if option is None:
+            problems.append(doc.problem((*where, "options", key), f"unknown option '{key}' "
+                                        f"of {fam.name}{did_you_mean(str(key), list(by_name))}"
+                                        f" (options: {', '.join(by_name)})", at_key=True))
+            ok = False
+            continue
+        checked, why = option.check(value)
+        if why:
+            problems.append(doc.problem((*where, "options", key), why))
+            ok = False
+        else:
+            values[key] = checked
+    return values if ok else None
 
 
 def _worlds(doc: Document, path: Path, problems: list[Problem]) -> tuple[InputFile, ...]:

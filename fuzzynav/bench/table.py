@@ -30,7 +30,7 @@ def derived_columns(frame: Any) -> Any:
     out = frame.copy()
     out["world_seed"] = out["world_seed"].astype("Int64")  # NaN for file worlds
     ok = out["error"].isna()
-    outcome = out["outcome"] if "outcome" in out else None
+    outcome = out.get("outcome")
     out["success"] = ok & (outcome == "goal_reached") if outcome is not None else False
     out["ideal_time_s"] = out["shortest_path_m"] / v_max
     goal = out["success"]
@@ -64,13 +64,13 @@ class FamilyRow:
 
 def _row(name: str, part: Any) -> FamilyRow:
     n = len(part)
-    outcome = part["outcome"] if "outcome" in part else None
+    outcome = part.get("outcome")
 
     def share(value: str) -> float:
         return float((outcome == value).sum() / n) if n and outcome is not None else 0.0
 
     goals = part[part["success"]]
-    clearance = part["min_clearance_m"] if "min_clearance_m" in part else None
+    clearance = part.get("min_clearance_m")
     return FamilyRow(
         family=name, runs=n, goal=share("goal_reached"), collision=share("collision"),
         time_out=share("time_limit"), errors=int(part["error"].notna().sum()),

@@ -41,18 +41,30 @@ class SubGoalNavigator:
         self.current = 0
         self.navigator.goal_xy = self.goals[0]
 
-    # what the navigation loop reads of a sensing controller
+    # what the navigation loop reads of a sensing controller: the navigator's own
     @property
     def inferences(self) -> int:
         return self.navigator.inferences
+
+    @inferences.setter
+    def inferences(self, value: int) -> None:
+        self.navigator.inferences = value
 
     @property
     def last_inputs(self) -> tuple[float, ...]:
         return self.navigator.last_inputs
 
+    @last_inputs.setter
+    def last_inputs(self, value: tuple[float, ...]) -> None:
+        self.navigator.last_inputs = value
+
     @property
     def last_result(self) -> InferenceResult | None:
         return self.navigator.last_result
+
+    @last_result.setter
+    def last_result(self, value: InferenceResult | None) -> None:
+        self.navigator.last_result = value
 
     def sense(self, indices: Sequence[int], ranges_m: Sequence[float]) -> None:
         self.navigator.sense(indices, ranges_m)

@@ -31,7 +31,7 @@ def plot_bench(frame: Any, world_of: Callable[[str], World], file: str | Path, *
     """Rates by family (stacked bars) above up to ``max_failures`` failed runs, each its
     world and true path; ``world_of(label)`` loads a row's world. Returns the number of
     failures drawn."""
-    failed = frame[~frame["success"]].head(max_failures)
+    failed = _spread(frame[~frame["success"]], max_failures)
     rows = math.ceil(len(failed) / _THUMB_COLUMNS)
     fig = Figure(figsize=(12.0, 3.6 + 2.6 * rows), layout="constrained")
     FigureCanvasAgg(fig)
@@ -42,6 +42,13 @@ def plot_bench(frame: Any, world_of: Callable[[str], World], file: str | Path, *
         _thumbnail(ax, run, world_of(str(run["world"])))
     fig.savefig(file, dpi=90)
     return len(failed)
+
+
+def _spread(failed: Any, n: int) -> Any:
+    """Up to ``n`` failed runs, taken family by family in turn (each family shows some)."""
+    ranks = failed.groupby("family", sort=False).cumcount()
+    order = sorted(range(len(failed)), key=lambda i: (int(ranks.iloc[i]), i))
+    return failed.iloc[order[:n]]
 
 
 def _rates(ax: Axes, frame: Any, title: str) -> None:

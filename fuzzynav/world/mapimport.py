@@ -82,7 +82,8 @@ def world_from_map(path: str | Path, *, simplify_m: float | None = None,
     res = float(loaded.data["resolution"])
     obstacles, bounds = _geometry(occupied, res, loaded.data["origin"],
                                   res / 2 if simplify_m is None else float(simplify_m))
-    return _emit(loaded, obstacles, bounds, occupied, name or Path(path).stem, start, goal)
+    return _emit(loaded, obstacles, bounds, occupied, name=name or Path(path).stem,
+                 start=start, goal=goal)
 
 
 class _Spec:
@@ -178,7 +179,7 @@ def _geometry(occupied: np.ndarray, res: float, origin: list[float], tolerance: 
 
 
 def _emit(doc: Document, obstacles: BaseGeometry, bounds: tuple[float, float, float, float],
-          occupied: np.ndarray, name: str, start: tuple[float, ...] | None,
+          occupied: np.ndarray, *, name: str, start: tuple[float, ...] | None,
           goal: tuple[float, ...] | None) -> GeneratedWorld:
     from fuzzynav.world.model import DEFAULT_FOOTPRINT_RADIUS_M, World
 

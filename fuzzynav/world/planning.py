@@ -22,6 +22,7 @@ Difficulty figures of a world (`difficulty`), all about its shortest route:
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass
 
@@ -34,8 +35,8 @@ from shapely.geometry.base import BaseGeometry
 from fuzzynav._types import FloatArray
 from fuzzynav.world.model import World
 
-__all__ = ["CLUTTER_BAND_M", "PASSAGE_CAP_M", "Difficulty", "Route", "difficulty", "reachable_piece",
-           "shortest_route"]
+__all__ = ["CLUTTER_BAND_M", "PASSAGE_CAP_M", "Difficulty", "Route", "difficulty",
+           "reachable_piece", "shortest_route"]
 
 CLUTTER_BAND_M = 1.0  # [m] half-width of the band around the route that `clutter` measures
 PASSAGE_CAP_M = 6.0   # [m] a wider narrowest passage is reported as this
@@ -115,12 +116,12 @@ def _grid_path(piece: BaseGeometry, start: tuple[float, float], goal: tuple[floa
     """Cell centres from near start to near goal through cells inside ``piece``."""
     xmin, ymin, xmax, ymax = piece.bounds
     res = max(res, math.sqrt((xmax - xmin) * (ymax - ymin) / _MAX_CELLS))
-    nx = max(int(math.ceil((xmax - xmin) / res)), 1)
-    ny = max(int(math.ceil((ymax - ymin) / res)), 1)
+    nx = max(math.ceil((xmax - xmin) / res), 1)
+    ny = max(math.ceil((ymax - ymin) / res), 1)
     xs = xmin + (np.arange(nx) + 0.5) * res
     ys = ymin + (np.arange(ny) + 0.5) * res
     gx, gy = np.meshgrid(xs, ys)                      # (ny, nx)
-    free = shapely.contains_xy(piece, gx, gy)
+    free = np.asarray(shapely.contains_xy(piece, gx, gy), dtype=bool)
     index = np.full(free.shape, -1, dtype=np.int64)
     index[free] = np.arange(int(free.sum()))
     n = int(free.sum())
@@ -227,14 +228,14 @@ def _relax(piece: BaseGeometry, points: list[tuple[float, float]]
 
 def _resample(points: list[tuple[float, float]], res: float) -> list[tuple[float, float]]:
     out = [points[0]]
-    for (x0, y0), (x1, y1) in zip(points, points[1:], strict=False):
+    for (x0, y0), (x1, y1) in itertools.pairwise(points):
         k = max(math.ceil(math.hypot(x1 - x0, y1 - y0) / res), 1)
         out += [(x0 + (x1 - x0) * i / k, y0 + (y1 - y0) * i / k) for i in range(1, k + 1)]
     return out
 
 
 def _length(points: list[tuple[float, float]]) -> float:
-    return sum(math.dist(p, q) for p, q in zip(points, points[1:], strict=False))
+    return sum(math.dist(p, q) for p, q in itertools.pairwise(points))
 
 
 def _sees(piece: BaseGeometry, a: tuple[float, float], b: tuple[float, float]) -> bool:
@@ -272,7 +273,7 @@ def _narrowest(world: World, route: Route) -> float:
     reach = PASSAGE_CAP_M / 2.0
     angles = np.arange(2 * _DIRECTIONS) * (math.pi / _DIRECTIONS)
     ux, uy = np.cos(angles), np.sin(angles)                     # (2K,) both ways
-    tree = shapely.STRtree(shapely.linestrings(edges.reshape(-1, 2, 2)))
+    tree = shapely.STRtree(list(np.asarray(shapely.linestrings(edges.reshape(-1, 2, 2)))))
     best = PASSAGE_CAP_M
     for lo in range(0, len(centres), _CHUNK):
         part = centres[lo:lo + _CHUNK]
@@ -300,7 +301,7 @@ def _narrowest(world: World, route: Route) -> float:
 def _samples(route: Route) -> FloatArray:
     """Points every `_SAMPLE_M` or less along each segment of the route, shape (N, 2)."""
     centres = []
-    for (x0, y0), (x1, y1) in zip(route.points, route.points[1:], strict=False):
+    for (x0, y0), (x1, y1) in itertools.pairwise(route.points):
         length = math.hypot(x1 - x0, y1 - y0)
         if length == 0.0:
             continue

@@ -94,7 +94,7 @@ def test_parameters_that_cannot_be_solved_are_refused_with_the_reason(
 def test_a_field_too_full_to_cross_is_given_up_with_the_reason() -> None:
     with pytest.raises(ParameterError, match=r"field': none of 25 layouts drawn from seed 0 has "
                                              r"a way .* \(lower fill, or raise birth"):
-        generate_world("field", 0, size_m=(6.5, 6.0),
+        generate_world("field", 0, size_m=(9.0, 6.0),
                        options={"fill": 0.9, "steps": 0, "radius": 0.5})
 
 

@@ -12,8 +12,8 @@ Families: forest, rooms, maze, field, trap, clutter (``random`` is its alias). A
 
 from __future__ import annotations
 
-from collections.abc import Mapping
 import dataclasses
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -106,8 +106,9 @@ def generate_world(family_name: str, seed: int, *, size_m: tuple[float, float] |
         route = shortest_route(world.free_space, layout.start[:2], layout.goal, r)
         figures = None if route is None else difficulty(world, r, route)
         if route is not None and figures is not None:
-            return GeneratedWorld(_text(fam, int(seed), size, opts, layout, figures, attempt,
-                                        name or f"{fam.name}-{seed}"),
+            text = _text(fam, layout, seed=int(seed), size=size, opts=opts, figures=figures,
+                         attempts=attempt, name=name or f"{fam.name}-{seed}")
+            return GeneratedWorld(text,
                                   fam.name, int(seed), size, opts, figures, route, attempt)
     hint = f" ({fam.hint})" if fam.hint else ""
     raise ParameterError(f"world family '{fam.name}': none of {MAX_ATTEMPTS} layouts drawn "
@@ -135,8 +136,8 @@ def _world(layout: Layout, name: str) -> World:
                  layout.goal)
 
 
-def _text(fam: Family, seed: int, size: tuple[float, float], opts: dict[str, Any],
-          layout: Layout, figures: Difficulty, attempts: int, name: str) -> str:
+def _text(fam: Family, layout: Layout, *, seed: int, size: tuple[float, float],
+          opts: dict[str, Any], figures: Difficulty, attempts: int, name: str) -> str:
     changed = [f" --set {k}={v}" for k, v in opts.items() if v != fam.option(k).default]
     command = (f"fuzzynav world generate {fam.name} --seed {seed}"
                + ("" if size == fam.default_size_m else f" --size {size[0]:g},{size[1]:g}")

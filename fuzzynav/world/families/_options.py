@@ -26,10 +26,8 @@ class Option:
 
     def describe(self) -> str:
         """``name`` (default, range): help: for --help and README."""
-        if self.choices:
-            allowed = "|".join(self.choices)
-        else:
-            allowed = f"{_fmt(self.low)}..{_fmt(self.high)}"
+        allowed = ("|".join(self.choices) if self.choices
+                   else f"{_fmt(self.low)}..{_fmt(self.high)}")
         return f"{self.name}={_fmt(self.default)} ({allowed}): {self.help}"
 
     def check(self, value: Any) -> tuple[Any, str]:

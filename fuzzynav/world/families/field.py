@@ -16,8 +16,8 @@ from typing import Any
 import numpy as np
 from scipy.ndimage import convolve
 
-from fuzzynav.world.families._base import Family
 from fuzzynav.world._layout import Layout, box_at, circle
+from fuzzynav.world.families._base import Family
 from fuzzynav.world.families._options import Option
 
 __all__ = ["FIELD"]
@@ -42,7 +42,7 @@ def _automaton(rng: np.random.Generator, nx: int, ny: int,
         filled = np.where(filled, around >= opt["survive"], around >= opt["birth"])
     filled[0, :] = filled[-1, :] = True   # the U: bottom, top
     filled[:, 0] = True                    # and left
-    return filled
+    return np.asarray(filled, dtype=bool)
 
 
 def _draw(rng: np.random.Generator, size_m: tuple[float, float], opt: Mapping[str, Any],

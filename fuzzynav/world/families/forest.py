@@ -10,10 +10,10 @@ import numpy as np
 import shapely
 from shapely.geometry.base import BaseGeometry
 
-from fuzzynav.world.families._base import Family, keeps_clear
 from fuzzynav.world._layout import Layout, box_at, circle
-from fuzzynav.world.families._options import Option
+from fuzzynav.world.families._base import Family, keeps_clear
 from fuzzynav.world.families._ends import left_to_right
+from fuzzynav.world.families._options import Option
 
 __all__ = ["FOREST"]
 

@@ -7,9 +7,9 @@ from typing import Any
 
 import numpy as np
 
+from fuzzynav.world._layout import Layout, wall
 from fuzzynav.world.families._base import Family
 from fuzzynav.world.families._grid import grid_edges, random_tree
-from fuzzynav.world._layout import Layout, wall
 from fuzzynav.world.families._options import Option
 
 __all__ = ["MAZE", "cells_of"]
@@ -32,11 +32,11 @@ def _draw(rng: np.random.Generator, size_m: tuple[float, float], opt: Mapping[st
     start = (0.5 * cw, (js[0] + 0.5) * ch, float(rng.uniform(-180.0, 180.0)))
     goal = ((nx - 0.5) * cw, (js[1] + 0.5) * ch)
     layout = Layout(size_m, start, goal)
-    layout.obstacles += _walls(walled, nx, cw, ch, size_m, float(opt["wall"]))
+    layout.obstacles += _walls(walled, nx, cw, ch, size_m=size_m, t=float(opt["wall"]))
     return layout
 
 
-def _walls(walled: list[tuple[int, int]], nx: int, cw: float, ch: float,
+def _walls(walled: list[tuple[int, int]], nx: int, cw: float, ch: float, *,
            size_m: tuple[float, float], t: float) -> list[tuple[str, Any]]:
     """The walls between the cell pairs, collinear neighbours merged into one wall each,
     lengthened by half the thickness at each end (closed corners), inside the room."""

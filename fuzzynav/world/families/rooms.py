@@ -12,9 +12,9 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import shortest_path
 from shapely.geometry.base import BaseGeometry
 
+from fuzzynav.world._layout import Layout, box_at, wall
 from fuzzynav.world.families._base import Family, connected, keeps_clear
 from fuzzynav.world.families._grid import grid_edges, random_tree
-from fuzzynav.world._layout import Layout, box_at, wall
 from fuzzynav.world.families._options import Option
 from fuzzynav.world.families.maze import cells_of
 
@@ -41,10 +41,11 @@ def _draw(rng: np.random.Generator, size_m: tuple[float, float], opt: Mapping[st
     t, door = float(opt["wall"]), float(opt["door"])
     openings: list[tuple[float, float]] = []
     for a, b in edges:
-        opening = _partition(layout, rng, a, b, nx, cw, ch, t, door if (a, b) in doors else 0)
+        opening = _partition(layout, rng, (a, b), (nx, cw, ch), t=t,
+                             door=door if (a, b) in doors else 0)
         if opening is not None:
             openings.append(opening)
-    _furnish(layout, rng, nx * ny, nx, cw, ch, openings, opt, r)
+    _furnish(layout, rng, (nx * ny, nx, cw, ch), openings, opt=opt, r=r)
     return layout
 
 
@@ -59,19 +60,21 @@ def _farthest(rng: np.random.Generator, first: int, doors: list[tuple[int, int]]
     return int(far[rng.integers(0, len(far))])
 
 
-def _partition(layout: Layout, rng: np.random.Generator, a: int, b: int, nx: int, cw: float,
-               ch: float, t: float, door: float) -> tuple[float, float] | None:
-    """The wall between rooms a and b, with a door of width ``door`` (0: none) at a random
-    place along it; the door's centre, if any."""
+def _partition(layout: Layout, rng: np.random.Generator, edge: tuple[int, int],
+               cells: tuple[int, float, float], *, t: float,
+               door: float) -> tuple[float, float] | None:
+    """The wall between rooms a and b (``edge``), with a door of width ``door`` (0: none)
+    at a random place along it; the door's centre, if any. ``cells``: columns, width,
+    height."""
+    (a, b), (nx, cw, ch) = edge, cells
     i, j = a % nx, a // nx
-    if b == a + 1:     # a vertical wall at x = (i + 1) cw, from j ch to (j + 1) ch
-        x = (i + 1) * cw
-        lo, hi = j * ch, (j + 1) * ch
-        segment = lambda u, v: wall(x, u, x, v, t)  # noqa: E731
-    else:              # a horizontal wall at y = (j + 1) ch
-        y = (j + 1) * ch
-        lo, hi = i * cw, (i + 1) * cw
-        segment = lambda u, v: wall(u, y, v, y, t)  # noqa: E731
+    vertical = b == a + 1   # a wall at x = (i + 1) cw from j ch up, or at y = (j + 1) ch
+    x, y = (i + 1) * cw, (j + 1) * ch
+    lo, hi = (j * ch, (j + 1) * ch) if vertical else (i * cw, (i + 1) * cw)
+
+    def segment(u: float, v: float) -> tuple[str, BaseGeometry]:
+        return wall(x, u, x, v, t) if vertical else wall(u, y, v, y, t)
+
     if door <= 0:
         layout.obstacles.append(segment(lo - t / 2, hi + t / 2))
         return None
@@ -81,13 +84,15 @@ def _partition(layout: Layout, rng: np.random.Generator, a: int, b: int, nx: int
         layout.obstacles.append(segment(lo - t / 2, mid - door / 2))
     if mid + door / 2 < hi:
         layout.obstacles.append(segment(mid + door / 2, hi + t / 2))
-    return (x, mid) if b == a + 1 else (mid, y)
+    return (x, mid) if vertical else (mid, y)
 
 
-def _furnish(layout: Layout, rng: np.random.Generator, n_rooms: int, nx: int, cw: float,
-             ch: float, openings: list[tuple[float, float]], opt: Mapping[str, Any],
+def _furnish(layout: Layout, rng: np.random.Generator, rooms: tuple[int, int, float, float],
+             openings: list[tuple[float, float]], *, opt: Mapping[str, Any],
              r: float) -> None:
-    """Tables and shelves, each kept only if start and goal stay connected for the robot."""
+    """Tables and shelves, each kept only if start and goal stay connected for the robot.
+    ``rooms``: how many, columns, width, height."""
+    n_rooms, nx, cw, ch = rooms
     kept: list[BaseGeometry] = [g for _, g in layout.obstacles]
     doorways = shapely.MultiPoint(openings) if openings else None
     door_clear = float(opt["door"]) / 2 + r + 0.2
@@ -109,7 +114,7 @@ def _furnish(layout: Layout, rng: np.random.Generator, n_rooms: int, nx: int, cw
 
 
 def _refusals(size_m: tuple[float, float], opt: Mapping[str, Any], r: float) -> list[str]:
-    nx, ny, cw, ch = cells_of(size_m, float(opt["room"]))
+    _, _, cw, ch = cells_of(size_m, float(opt["room"]))
     problems = []
     if float(opt["door"]) <= 2.0 * r:
         problems.append(f"doors {opt['door']:g} m wide do not let the footprint "

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Mapping
 from typing import Any
@@ -9,8 +10,8 @@ from typing import Any
 import numpy as np
 from shapely.geometry.base import BaseGeometry
 
-from fuzzynav.world.families._base import Family, connected, keeps_clear
 from fuzzynav.world._layout import Layout, circle, wall
+from fuzzynav.world.families._base import Family, connected, keeps_clear
 from fuzzynav.world.families._options import Option
 
 __all__ = ["TRAP"]
@@ -29,7 +30,7 @@ def _shape(kind: str, width: float, depth: float) -> list[tuple[tuple[float, flo
         return [((-d, h), (d, 0.0)), ((d, 0.0), (-d, -h))]
     angles = np.linspace(math.pi / 2, -math.pi / 2, _ARC_SEGMENTS + 1)  # "c": a half circle
     pts = [(float(h * math.cos(a)), float(h * math.sin(a))) for a in angles]
-    return list(zip(pts, pts[1:], strict=False))
+    return list(itertools.pairwise(pts))
 
 
 def _draw(rng: np.random.Generator, size_m: tuple[float, float], opt: Mapping[str, Any],
