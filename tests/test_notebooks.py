@@ -26,7 +26,8 @@ ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
 BUDGET_S = 60  # per notebook (issue 7)
 PUBLIC = {*fuzzynav.__all__, "__file__"}
-EXPECTED = {"01-kinematics", "02-trajectory-tracking", "03-rulebases", "04-navigation-sweep"}
+EXPECTED = {"01-kinematics", "02-trajectory-tracking", "03-rulebases", "04-navigation-sweep",
+            "05-bench"}
 
 
 def _ids(path: Path) -> str:

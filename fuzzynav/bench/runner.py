@@ -12,13 +12,15 @@ from __future__ import annotations
 import functools
 import json
 import math
+import multiprocessing
 import os
 from collections.abc import Callable
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from fuzzynav.batch.executors import Executor
+from fuzzynav.batch.executors import Executor, available_cpus
 from fuzzynav.batch.grid import RunSpec
 from fuzzynav.batch.runner import Progress, SweepReport, run_specs
 from fuzzynav.batch.sweepfile import InputFile
@@ -30,12 +32,13 @@ from fuzzynav.fuzzy.model import Mode
 from fuzzynav.sim.runconfig import RunConfig
 from fuzzynav.sim.shipped import shipped_rulebase
 from fuzzynav.world import world_from_document
-from fuzzynav.world.families import generate_world
+from fuzzynav.world.families import GeneratedWorld, generate_world
 from fuzzynav.world.planning import difficulty
 
 __all__ = ["BenchReport", "run_bench", "suite_worlds"]
 
 _MIN_DURATION_S = 120.0
+_POOL_FROM = 24      # worlds to generate before a process pool pays for its start
 _PATH_FACTOR = 4.0   # default budget: this many times the shortest path at v_max
 
 
@@ -66,18 +69,18 @@ class BenchWorld:
     figures: dict[str, float]
 
 
-def suite_worlds(suite: Suite, out_dir: Path) -> list[BenchWorld]:
-    """Every world of ``suite``, written to ``out_dir/worlds/`` (generated ones made anew:
-    the same seed gives the same bytes, so a rerun finds the same run ids)."""
+def suite_worlds(suite: Suite, out_dir: Path, *, workers: int = 1) -> list[BenchWorld]:
+    """Every world of ``suite``, written to ``out_dir/worlds/`` (generated ones made anew,
+    on ``workers`` local processes: the same seed gives the same bytes, so a rerun finds the
+    same run ids)."""
     folder = out_dir / "worlds"
     folder.mkdir(parents=True, exist_ok=True)
+    jobs = [(plan.family, seed, plan.size_m, plan.options)
+            for plan in suite.families for seed in plan.seeds]
     out = []
-    for plan in suite.families:
-        for seed in plan.seeds:
-            made = generate_world(plan.family, seed, size_m=plan.size_m, options=plan.options,
-                                  name=f"{plan.family}-{seed}")
-            item = _written(folder / f"{plan.family}-{seed}.yaml", made.text)
-            out.append(BenchWorld(item, plan.family, seed, made.difficulty.as_dict()))
+    for (family, seed, _, _), made in zip(jobs, _generated(jobs, workers), strict=True):
+        item = _written(folder / f"{family}-{seed}.yaml", made.text)
+        out.append(BenchWorld(item, family, seed, made.difficulty.as_dict()))
     for given in suite.worlds:
         world = world_from_document(given.document())
         figures = difficulty(world, RunConfig().footprint_radius_m)
@@ -87,6 +90,25 @@ def suite_worlds(suite: Suite, out_dir: Path) -> list[BenchWorld]:
         item = _written(folder / Path(given.label).name, given.text)
         out.append(BenchWorld(item, "file", None, figures.as_dict()))
     return out
+
+
+_Job = tuple[str, int, tuple[float, float] | None, dict[str, Any]]
+
+
+def _generate(job: _Job) -> GeneratedWorld:
+    family, seed, size, options = job
+    return generate_world(family, seed, size_m=size, options=options,
+                          name=f"{family}-{seed}")
+
+
+def _generated(jobs: list[_Job], workers: int) -> list[GeneratedWorld]:
+    """The worlds of ``jobs``, in order; on a spawned local pool when ``workers`` > 1 and
+    there are enough of them to repay starting it."""
+    if workers <= 1 or len(jobs) < _POOL_FROM:
+        return [_generate(job) for job in jobs]
+    context = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
+        return list(pool.map(_generate, jobs, chunksize=4))
 
 
 def _written(path: Path, text: str) -> InputFile:
@@ -116,7 +138,9 @@ def run_bench(suite: Suite | str | Path, out_dir: str | Path, *,
     except OSError as exc:
         raise ParameterError(f"rulebase: cannot read {rb_path}: {exc}") from None
     run_mode = Mode(mode) if isinstance(mode, str) else mode
-    worlds = suite_worlds(plan, out)
+    local = workers if workers is not None else available_cpus()
+    worlds = suite_worlds(plan, out, workers=local if executor is None and scheduler is None
+                          else 1)
     specs = [_spec(w, rb_item, mode=run_mode, seed=seed, suite=plan, map_aided=map_aided)
              for w in worlds for seed in range(plan.seeds)]
     leading = ["family", "world_seed", "world", "seed", "map", "rulebase", "mode"]

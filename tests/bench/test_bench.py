@@ -110,3 +110,15 @@ def test_sub_goals_move_on_near_each_via_point_but_never_past_the_goal() -> None
     assert fake.seen == [(1.0, 0.0), (2.0, 0.0), (3.0, 0.0), (3.0, 0.0)]
     nav.reset()
     assert fake.goal_xy == (1.0, 0.0) and nav.current == 0
+
+
+def test_worlds_generated_on_a_pool_are_the_same_bytes(
+        tiny: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    from fuzzynav.bench import runner
+
+    suite = load_suite(tiny)
+    serial = runner.suite_worlds(suite, tmp_path / "a")
+    monkeypatch.setattr(runner, "_POOL_FROM", 1)
+    pooled = runner.suite_worlds(suite, tmp_path / "b", workers=2)
+    assert [w.item.text for w in pooled] == [w.item.text for w in serial]
+    assert [w.item.sha256 for w in pooled] == [w.item.sha256 for w in serial]

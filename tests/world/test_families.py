@@ -106,3 +106,14 @@ def test_size_and_seed_are_checked() -> None:
     small = generate_world("maze", 2, size_m=(6.0, 4.5))
     assert "bounds: [0, 0, 6, 4.5]" in small.text
     assert math.isclose(small.size_m[0], 6.0)
+
+
+def test_the_world_schema_checks_the_difficulty_keys(tmp_path: Path) -> None:
+    from fuzzynav.errors import WorldError
+
+    text = generate_world("trap", 0).text.replace("shortest_path_m:", "shortest_pth_m:")
+    file = tmp_path / "t.yaml"
+    file.write_text(text)
+    with pytest.raises(WorldError, match=r"difficulty.shortest_pth_m: unknown key "
+                                         r"'shortest_pth_m'.*did you mean 'shortest_path_m'"):
+        read_world(file)
