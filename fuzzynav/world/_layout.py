@@ -81,17 +81,6 @@ class Layout:
         self.start = (mm(self.start[0]), mm(self.start[1]), mm(self.start[2]))
         self.goal = (mm(self.goal[0]), mm(self.goal[1]))
 
-    @property
-    def room(self) -> BaseGeometry:
-        x, y = self.origin_m
-        return shapely.box(x, y, x + self.size_m[0], y + self.size_m[1])
-
-    def free_space(self) -> BaseGeometry:
-        """The room minus the obstacles (as `World` derives it)."""
-        if not self.obstacles:
-            return self.room
-        return self.room.difference(shapely.union_all([g for _, g in self.obstacles]))
-
 
 def emit_yaml(layout: Layout, *, name: str, header: Sequence[str],
               difficulty: Mapping[str, float] | None,

@@ -118,7 +118,8 @@ class _Spec:
                 return img.copy()
         except FileNotFoundError:
             return self._fail(f"no such image: '{label}' (looked for {file})")
-        except (UnidentifiedImageError, OSError, ValueError) as exc:
+        except (UnidentifiedImageError, Image.DecompressionBombError, OSError,
+                ValueError) as exc:
             return self._fail(f"cannot read image '{label}' as PGM or PNG: {exc}")
 
     def _fail(self, message: str) -> None:
@@ -135,9 +136,8 @@ class _Spec:
             rgba = np.asarray(img.convert("RGBA"), dtype=np.float64)
             alpha = rgba[..., 3]
             value = rgba[..., :3].mean(axis=2)
-        elif img.mode in ("I", "I;16", "F"):
-            value = np.asarray(img, dtype=np.float64)
-            value = value * (255.0 / max(float(value.max()), 255.0))
+        elif img.mode in ("I", "I;16", "I;16B", "F"):  # 16-bit grey: maxval 65535
+            value = np.asarray(img, dtype=np.float64) * (255.0 / 65535.0)
         else:
             value = np.asarray(img.convert("L"), dtype=np.float64)
         if self.mode == "raw":

@@ -85,6 +85,15 @@ def test_transparent_pixels_are_unknown(tmp_path: Path) -> None:
     assert world.obstacles.area == pytest.approx(0.5 * 1.0)
 
 
+def test_sixteen_bit_grey_reads_like_eight_bit(tmp_path: Path) -> None:
+    deep = (_room().astype(np.float64) * (65535 / 255)).astype(np.uint16)
+    Image.fromarray(deep).save(tmp_path / "d.png")
+    (tmp_path / "d.yaml").write_text("image: d.png\nresolution: 0.1\norigin: [-1, -2, 0]\n")
+    eight = _load(world_from_map(_map(tmp_path, _room())).text, tmp_path)
+    sixteen = _load(world_from_map(tmp_path / "d.yaml").text, tmp_path)
+    assert sixteen.obstacles.symmetric_difference(eight.obstacles).area == pytest.approx(0)
+
+
 def test_a_bad_map_file_gets_every_problem_located(tmp_path: Path) -> None:
     bad = tmp_path / "bad.yaml"
     bad.write_text("image: nope.pgm\nresolution: -1\norigin: [0, 0]\nmode: trinry\n"
