@@ -2,10 +2,11 @@
 
 A YAML file is told by its keys (a rule base has ``inputs``/``outputs``/``rules``, a world
 ``bounds``/``obstacles`` or is GeoJSON, a via-point list ``via_points``, a bench suite
-``families`` (or ``worlds`` without ``rulebases``), a sweep ``worlds``/``rulebases``), a CSV file by its header (a joystick script has ``vx``/``vy``/a
-``psidot`` column, a sonar log ``time_s``/``sonar_NN_m``, a via-point or pose list
-``x, y, psi_deg``). `fuzzynav check` checks each file as what it is; every loader given a file
-of another known kind refuses it with one problem that says what the file is and where it
+``families`` (or ``worlds`` without ``rulebases``), a sweep ``worlds``/``rulebases``), a
+CSV file by its header (a joystick script has ``vx``/``vy``/a ``psidot`` column, a sonar
+log ``time_s``/``sonar_NN_m``, a via-point or pose list ``x, y, psi_deg``). `fuzzynav
+check` checks each file as what it is; every loader given a file of another known kind
+refuses it with one problem that says what the file is and where it
 goes (`kind_problem`), instead of its own schema's errors.
 """
 

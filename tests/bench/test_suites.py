@@ -65,3 +65,17 @@ def test_check_and_schema_know_suites(tmp_path: Path) -> None:
     assert f"{bad}:2:9: families.maze: missing required key 'seed_start'" in result.stderr
     printed = CliRunner().invoke(main, ["schema", "suite"])
     assert printed.exit_code == 0 and json.loads(printed.stdout) == SUITE_SCHEMA
+
+
+def test_a_suite_is_told_from_a_sweep_and_refused_by_its_loader(tmp_path: Path) -> None:
+    from fuzzynav.batch import load_sweep
+    from fuzzynav.filekind import FileKind, yaml_kind
+
+    assert yaml_kind("s.yaml", {"families": {}}) is FileKind.SUITE
+    assert yaml_kind("s.yaml", {"worlds": ["a.yaml"]}) is FileKind.SUITE
+    assert yaml_kind("s.yaml", {"worlds": ["a.yaml"], "rulebases": ["r.yaml"]}) \
+        is FileKind.SWEEP
+    with pytest.raises(InputFileError, match=r"ci.yaml:\d+:1: families: this is a bench suite "
+                                             r"\(keys families\), not a sweep; give it to "
+                                             r"fuzzynav bench"):
+        load_sweep(SUITES / "ci.yaml")
