@@ -12,7 +12,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle
 
-from fuzzynav.viz.navigation import _draw_world
+from fuzzynav.viz.navigation import draw_world
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -68,7 +68,7 @@ def _rates(ax: Axes, frame: Any, title: str) -> None:
 
 
 def _thumbnail(ax: Axes, run: Any, world: World) -> None:
-    _draw_world(ax, world)
+    draw_world(ax, world)
     path = np.asarray([p for p in (run.get("path_xy_m") if run.get("path_xy_m") is not None
                                    else [])], dtype=float).reshape(-1, 2)
     if len(path):
