@@ -100,8 +100,8 @@ def _check_loader(file: str, kind: FileKind) -> tuple[list[Problem], list[Proble
     from collections.abc import Callable
 
     from fuzzynav.batch import load_sweep
-    from fuzzynav.calibfile import load_calibration
     from fuzzynav.bench import load_suite
+    from fuzzynav.calibfile import load_calibration
     from fuzzynav.control.joystick import read_joystick_csv
     from fuzzynav.control.paths import load_via_points
     from fuzzynav.errors import InputFileError, Problem

@@ -14,7 +14,7 @@ from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
-from scipy.ndimage import convolve
+from scipy.ndimage import convolve  # type: ignore[import-untyped]
 
 from fuzzynav.world._layout import Layout, box_at, circle
 from fuzzynav.world.families._base import Family

@@ -8,8 +8,8 @@ from typing import Any
 
 import numpy as np
 import shapely
-from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import shortest_path
+from scipy.sparse import coo_matrix  # type: ignore[import-untyped]
+from scipy.sparse.csgraph import shortest_path  # type: ignore[import-untyped]
 from shapely.geometry.base import BaseGeometry
 
 from fuzzynav.world._layout import Layout, box_at, wall
