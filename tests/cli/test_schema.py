@@ -26,8 +26,8 @@ def test_cli_prints_the_schema() -> None:
 def test_cli_unknown_kind_is_a_usage_error() -> None:
     result = CliRunner().invoke(main, ["schema", "rulebas"])
     assert result.exit_code == 2
-    assert ("'rulebas' is not one of 'rulebase', 'world', 'viapoints', 'sweep', 'suite'"
-            in result.stderr)
+    assert ("'rulebas' is not one of 'rulebase', 'world', 'viapoints', 'sweep', "
+            "'calibration', 'suite'" in result.stderr)
 
 
 def test_shipped_schema_file_is_in_sync() -> None:
