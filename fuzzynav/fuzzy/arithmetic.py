@@ -27,7 +27,7 @@ from fuzzynav._types import FloatArray, IntArray
 from fuzzynav.errors import ParameterError
 from fuzzynav.fuzzy.compile import CompiledRuleBase
 from fuzzynav.fuzzy.defuzzify import FloatCentroid
-from fuzzynav.fuzzy.membership import Gaussian, MembershipFunction, Points, Trapezoid, Triangle
+from fuzzynav.fuzzy.membership import MembershipFunction, Trapezoid, Triangle
 from fuzzynav.fuzzy.model import Mode, RuleBase
 from fuzzynav.fuzzy.rules import RulePlan
 
@@ -75,13 +75,7 @@ def _alive(all_chips: int, lit_masks: Sequence[int], zero_literals: Sequence[int
 
 def _breakpoints(mf: MembershipFunction) -> tuple[float, ...]:
     """Where a literal can change between zero and nonzero (for ``not``: between 1 and < 1)."""
-    if isinstance(mf, Gaussian):
-        return (mf.mean,)
-    if isinstance(mf, Points):
-        return mf.xs
-    if isinstance(mf, Triangle):
-        return (mf.a, mf.b, mf.c)
-    return (mf.a, mf.b, mf.c, mf.d)
+    return mf.breakpoints()
 
 
 def _class_points(breaks: list[float]) -> list[float | None]:
@@ -93,6 +87,23 @@ def _class_points(breaks: list[float]) -> list[float | None]:
         mid = 0.5 * (b + nxt)
         reps.append(mid if b < mid < nxt else None)
     return reps
+
+
+def _class_value(mf: MembershipFunction, rep: float | None, at_break: bool, lo: float,
+                 hi: float) -> float | None:
+    """The grade of ``mf`` on a whole class when provably one value there, else None: at a
+    break point its value; a piecewise-linear term on an open interval between its break
+    points is linear there, so a grade of 0 or 1 at one inner point (its extremes) holds on
+    the whole interval; a curve only where its formula is constant (``constant_on``).
+    Never judged from one sample of a curve (``not gaussian(0, 1e9)`` rounds to 0 at 1 but
+    is 5e-11 at 1e4)."""
+    if rep is None:
+        return None
+    if at_break:
+        return mf.scalar(rep)
+    if mf.linear:
+        return mf.scalar(rep)
+    return mf.constant_on(lo, hi)
 
 
 _RISE, _FALL, _CONST, _CALL = range(4)      # + 4: negated (a constant is stored negated)
@@ -147,16 +158,21 @@ class FloatArithmetic:
         that may fire and the literals to evaluate (the others are exactly 0 there)."""
         breaks = sorted({b for lit in lits for b in _breakpoints(mfs[lit])})
         classes = []
-        for k, rep in enumerate(_class_points(breaks)):
+        points = _class_points(breaks)
+        for k, rep in enumerate(points):
             evals, zero = [], []
+            # The class's open interval (breaks[j - 1], breaks[j]) for k = 2j.
+            lo = breaks[k // 2 - 1] if k % 2 == 0 and k > 0 else -np.inf
+            hi = breaks[k // 2] if k % 2 == 0 and k // 2 < len(breaks) else np.inf
             for lit in lits:
                 mf, negated = mfs[lit], compiled.literal_negated[lit]
-                mu = mf.scalar(rep) if rep is not None else 0.5
-                value = 1.0 - mu if negated else mu
-                if value == 0.0 and not (isinstance(mf, Gaussian) and not negated):
+                value = _class_value(mf, rep, k % 2 == 1, lo, hi)
+                if value is not None:
+                    value = 1.0 - value if negated else value
+                if value == 0.0:
                     zero.append(lit)
                     continue
-                if rep is None or k % 2 == 1:               # a breakpoint itself
+                if rep is None or k % 2 == 1 or value is None:   # a breakpoint, or a curve
                     kind, p, q = _CALL, mf.scalar, 0.0
                 else:
                     kind, p, q = _piece(mf, rep, value)

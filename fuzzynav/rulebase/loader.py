@@ -20,7 +20,17 @@ import numpy as np
 
 from fuzzynav.errors import ParameterError, Problem, RuleBaseError, did_you_mean
 from fuzzynav.filekind import FileKind, other_kind
-from fuzzynav.fuzzy.membership import Gaussian, MembershipFunction, Points, Trapezoid, Triangle
+from fuzzynav.fuzzy.membership import (
+    TERM_KINDS,
+    Constant,
+    Function,
+    Linear,
+    MembershipFunction,
+    OutputTerm,
+    Points,
+    Trapezoid,
+    Triangle,
+)
 from fuzzynav.fuzzy.model import (
     BoardConfig,
     InputVariable,
@@ -234,11 +244,13 @@ class _Builder:
                               float(spec["default"]), relative_to)
 
     def terms(self, path: KeyPath, spec: dict[str, Any],
-              universe: tuple[float, float] | None) -> dict[str, MembershipFunction] | None:
+              universe: tuple[float, float] | None) -> dict[str, Any] | None:
         specs = spec.get("terms")
         if not isinstance(specs, dict):
             return None
-        terms: dict[str, MembershipFunction] = {}
+        inputs = self.data.get("inputs")
+        names = [str(n) for n in inputs] if isinstance(inputs, dict) else []
+        terms: dict[str, Any] = {}
         for term, term_spec in specs.items():
             where = (*path, "terms", term)
             self.check_name(where, "a term")
@@ -246,11 +258,13 @@ class _Builder:
                 continue
             kind, params = next(iter(term_spec.items()))
             try:
-                mf = _membership(kind, params)
+                mf = _membership(kind, params, names)
+                sugeno = _check_role(mf, path[0] == "outputs", names)
             except ParameterError as exc:
                 self.add((*where, kind), str(exc).removeprefix(f"{kind}: "))
                 continue
-            if universe is None or self.reaches_universe(where, mf, universe):
+            if (sugeno or universe is None or isinstance(mf, Constant | Linear)
+                    or self.reaches_universe(where, mf, universe)):
                 terms[term] = mf
         return terms if len(terms) == len(specs) else None
 
@@ -292,19 +306,55 @@ class _Builder:
                     or f"; expected one of: {', '.join(sorted(outputs))}"))
 
 
-def _membership(kind: str, params: Any) -> MembershipFunction:
-    """Build one membership function from its (schema-checked) parameters."""
-    if kind == "triangle":
-        return Triangle(*(float(v) for v in params))
-    if kind == "trapezoid":
-        return Trapezoid(*(float(v) for v in params))
-    if kind == "gaussian":
-        if isinstance(params, dict):
-            return Gaussian(float(params["mean"]), float(params["sigma"]))
-        return Gaussian(float(params[0]), float(params[1]))
-    xs = tuple(float(p[0]) for p in params)
-    mus = tuple(float(p[1]) for p in params)
-    return Points(xs, mus)
+def _membership(kind: str, params: Any, inputs: list[str]) -> OutputTerm:
+    """Build one term from its (schema-checked) parameters; ``inputs`` name the rule base's
+    inputs in order (a ``linear`` list gives one coefficient each, then the constant)."""
+    cls, names = TERM_KINDS[kind]
+    if kind == "points":
+        return Points(tuple(float(p[0]) for p in params), tuple(float(p[1]) for p in params))
+    if kind == "constant":
+        return Constant(float(params))
+    if kind == "function":
+        return Function(str(params))
+    if kind == "linear":
+        return _linear(params, inputs)
+    values = [params[n] for n in names] if isinstance(params, dict) else list(params)
+    return cls(*(float(v) for v in values))  # type: ignore[return-value]
+
+
+def _check_role(term: OutputTerm, on_output: bool, inputs: list[str]) -> bool:
+    """Is ``term`` a Takagi-Sugeno consequent? Refuses one on an input, and a function that
+    reads names it cannot (an input's reads only x; an output's reads the inputs)."""
+    sugeno = isinstance(term, Constant | Linear) or (on_output and isinstance(term, Function))
+    if sugeno and not on_output:
+        raise ParameterError(f"{term.kind}: a Takagi-Sugeno consequent belongs to an output; "
+                             "an input's terms are membership functions")
+    if isinstance(term, Function):
+        allowed = set(inputs) if on_output else {"x"}
+        extra = sorted(term.names - allowed)
+        if extra:
+            what = (f"the inputs ({', '.join(inputs)})" if on_output else "x (the input value)")
+            raise ParameterError(f"function: unknown variable '{extra[0]}'"
+                                 f"{did_you_mean(extra[0], allowed)}; it may read {what}")
+    return sugeno
+
+
+def _linear(params: Any, inputs: list[str]) -> Linear:
+    if isinstance(params, dict):
+        coefficients = params.get("coefficients", {})
+        unknown = [n for n in coefficients if n not in inputs]
+        if unknown:
+            raise ParameterError(f"linear: unknown input '{unknown[0]}'"
+                                 f"{did_you_mean(unknown[0], inputs)}; expected inputs of "
+                                 f"this rule base: {', '.join(inputs)}")
+        return Linear(tuple((str(n), float(c)) for n, c in coefficients.items()),
+                      float(params.get("constant", 0.0)))
+    if len(params) not in (len(inputs), len(inputs) + 1):
+        raise ParameterError(f"linear: expected {len(inputs) + 1} numbers (a coefficient for "
+                             f"each input: {', '.join(inputs)}; then the constant), but got "
+                             f"{len(params)}")
+    constant = float(params[len(inputs)]) if len(params) > len(inputs) else 0.0
+    return Linear(tuple((n, float(c)) for n, c in zip(inputs, params, strict=False)), constant)
 
 
 def _source(spec: Any) -> Source:

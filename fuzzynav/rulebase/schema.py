@@ -18,9 +18,10 @@ import copy
 import json
 from typing import Any
 
+from fuzzynav.fuzzy.membership import TERM_KINDS
 from fuzzynav.rulebase.grammar import NAME_PATTERN
 
-__all__ = ["SONAR_COUNT", "SOURCE_NAMES", "rulebase_schema", "rulebase_schema_json"]
+__all__ = ["SONAR_COUNT", "SOURCE_NAMES", "TERM_DOCS", "rulebase_schema", "rulebase_schema_json"]
 
 SONAR_COUNT = 24  # transducers on the ring (SPEC section 8)
 
@@ -32,32 +33,88 @@ def _numbers(n: int, what: str) -> dict[str, Any]:
             "description": what}
 
 
-_GAUSSIAN: dict[str, Any] = {
-    "description": "exp(-(x - mean)^2 / (2 sigma^2)): [mean, sigma] or {mean: .., sigma: ..}",
-    "type": ["array", "object"],
-    "if": {"type": "array"},
-    "then": {"items": _NUMBER, "minItems": 2, "maxItems": 2},
-    "else": {
-        "properties": {"mean": _NUMBER, "sigma": {"type": "number", "exclusiveMinimum": 0}},
-        "required": ["mean", "sigma"],
-        "additionalProperties": False,
-    },
+#: YAML key -> what the term is, in fuzzylite's words (parameters in file order).
+TERM_DOCS: dict[str, str] = {
+    "triangle": "[a, b, c]: 0 at a, 1 at b, 0 at c (a <= b <= c)",
+    "trapezoid": "[a, b, c, d]: rises a..b, 1 on b..c, falls c..d; a shoulder repeats a "
+                 "point: [0, 0, 0.4, 1]",
+    "gaussian": "exp(-(x - mean)^2 / (2 sigma^2)): [mean, sigma]",
+    "rectangle": "[start, end]: 1 on start..end, else 0",
+    "ramp": "[start, end]: 0 at start, linearly to 1 at end (falling when end < start)",
+    "binary": "[start, direction]: 1 from start toward direction (+inf or -inf), else 0",
+    "bell": "generalized bell 1 / (1 + |(x - center) / width|^(2 slope)): "
+            "[center, width, slope]",
+    "sigmoid": "1 / (1 + exp(-slope (x - inflection))): [inflection, slope]",
+    "sigmoid_difference": "|sigmoid(left, rising) - sigmoid(right, falling)|: "
+                          "[left, rising, falling, right]",
+    "sigmoid_product": "sigmoid(left, rising) * sigmoid(right, falling): "
+                       "[left, rising, falling, right]",
+    "s_shape": "[start, end]: 0 up to start, smooth rise, 1 from end",
+    "z_shape": "[start, end]: 1 up to start, smooth fall, 0 from end",
+    "pi_shape": "s_shape(bottom_left, top_left) * z_shape(top_right, bottom_right): "
+                "[bottom_left, top_left, top_right, bottom_right]",
+    "cosine": "0.5 (1 + cos(2 pi (x - center) / width)) within center +- width/2: "
+              "[center, width]",
+    "concave": "[inflection, end]: 0.5 at inflection, 1 from end on",
+    "spike": "exp(-|10 (x - center) / width|): [center, width]",
+    "gaussian_product": "gaussian (mean_a, sigma_a) left of mean_a, 1 between, gaussian "
+                        "(mean_b, sigma_b) right of mean_b: [mean_a, sigma_a, mean_b, sigma_b]",
 }
 
+
+_POSITIVE: dict[str, Any] = {"type": "number", "exclusiveMinimum": 0}
+_POSITIVE_NAMES = frozenset({"sigma", "sigma_a", "sigma_b", "width"})
+
+
+def _shape(kind: str, names: tuple[str, ...]) -> dict[str, Any]:
+    """A shape as a list of its parameters or a mapping by their names."""
+    return {
+        "description": TERM_DOCS[kind] + f" (or {{{', '.join(f'{n}: ..' for n in names)}}})",
+        "type": ["array", "object"],
+        "if": {"type": "array"},
+        "then": {"items": _NUMBER, "minItems": len(names), "maxItems": len(names)},
+        "else": {"properties": {n: _POSITIVE if n in _POSITIVE_NAMES else _NUMBER
+                                for n in names}, "required": list(names),
+                 "additionalProperties": False},
+    }
+
+
+def _term_properties() -> dict[str, Any]:
+    props = {kind: _shape(kind, names) for kind, (_, names) in TERM_KINDS.items()
+             if kind in TERM_DOCS}
+    props["points"] = {
+        "description": "[[x, mu], ...]: piecewise linear, constant beyond the end points "
+                       "(fuzzylite's Discrete)",
+        "type": "array", "minItems": 1,
+        "items": {"type": "array", "items": _NUMBER, "minItems": 2, "maxItems": 2},
+    }
+    props["constant"] = {"description": "Takagi-Sugeno: a constant consequent",
+                         "type": "number"}
+    props["linear"] = {
+        "description": "Takagi-Sugeno: c_1 x_1 + ... + c_n x_n + k over the inputs: "
+                       "{coefficients: {input: c, ...}, constant: k} or [c_1, ..., c_n, k] "
+                       "in input order",
+        "type": ["array", "object"],
+        "if": {"type": "array"},
+        "then": {"items": _NUMBER, "minItems": 1},
+        "else": {"properties": {"coefficients": {"type": "object",
+                                                 "additionalProperties": _NUMBER},
+                                "constant": _NUMBER},
+                 "additionalProperties": False},
+    }
+    props["function"] = {
+        "description": "an arithmetic expression: of x on an input (a membership "
+                       "function), of the input names on a Takagi-Sugeno output; + - * / "
+                       "^ %, comparisons, and/or/not, sin cos exp log sqrt abs min max ...",
+        "type": "string", "minLength": 1, "maxLength": 10_000,
+    }
+    return props
+
+
 _MEMBERSHIP: dict[str, Any] = {
-    "description": "A membership function: exactly one of triangle, trapezoid, gaussian, points",
+    "description": "A term: exactly one of " + ", ".join(TERM_KINDS),
     "type": "object",
-    "properties": {
-        "triangle": _numbers(3, "[a, b, c]: 0 at a, 1 at b, 0 at c (a <= b <= c)"),
-        "trapezoid": _numbers(4, "[a, b, c, d]: rises a..b, 1 on b..c, falls c..d; "
-                                 "a shoulder repeats a point: [0, 0, 0.4, 1]"),
-        "gaussian": _GAUSSIAN,
-        "points": {
-            "description": "[[x, mu], ...]: piecewise linear, constant beyond the end points",
-            "type": "array", "minItems": 1,
-            "items": {"type": "array", "items": _NUMBER, "minItems": 2, "maxItems": 2},
-        },
-    },
+    "properties": _term_properties(),
     "additionalProperties": False,
     "minProperties": 1,
     "maxProperties": 1,

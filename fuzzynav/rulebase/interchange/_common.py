@@ -208,8 +208,9 @@ def as_points(mf: MembershipFunction, lo: float, hi: float) -> tuple[list[tuple[
         return [], "a gaussian is not piecewise linear"
     if isinstance(mf, Points):
         return list(zip(mf.xs, mf.mus, strict=True)), ""
+    if not isinstance(mf, Triangle | Trapezoid):
+        return [], f"a {mf.kind.replace('_', ' ')} term is not a point list here"
     corners = [mf.a, mf.b, mf.b, mf.c] if isinstance(mf, Triangle) else [mf.a, mf.b, mf.c, mf.d]
-    assert isinstance(mf, Triangle | Trapezoid)
     pts = list(zip(corners, [0.0, 1.0, 1.0, 0.0], strict=True))
     if pts[0][0] == pts[1][0]:                      # vertical rising edge
         if pts[0][0] > lo:

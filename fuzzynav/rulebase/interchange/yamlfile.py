@@ -10,7 +10,7 @@ from typing import Any
 
 from ruamel.yaml.comments import CommentedMap, CommentedSeq
 
-from fuzzynav.fuzzy.membership import Gaussian, MembershipFunction, Points, Trapezoid, Triangle
+from fuzzynav.fuzzy.membership import Gaussian, Linear, OutputTerm, Points
 from fuzzynav.fuzzy.model import BoardConfig, InputVariable, RuleBase, SourceKind
 from fuzzynav.rulebase.fmt import dump_canonical, format_text, rule_text
 
@@ -33,16 +33,19 @@ def _map(**items: Any) -> CommentedMap:
     return out
 
 
-def _term(mf: MembershipFunction) -> CommentedMap:
-    if isinstance(mf, Triangle):
-        return _map(triangle=_flow([_number(v) for v in (mf.a, mf.b, mf.c)]))
-    if isinstance(mf, Trapezoid):
-        return _map(trapezoid=_flow([_number(v) for v in (mf.a, mf.b, mf.c, mf.d)]))
+def _term(mf: OutputTerm) -> CommentedMap:
     if isinstance(mf, Gaussian):
         return _map(gaussian=_map(mean=_number(mf.mean), sigma=_number(mf.sigma)))
-    assert isinstance(mf, Points)
-    return _map(points=_flow([_flow([_number(x), _number(m)])
-                              for x, m in zip(mf.xs, mf.mus, strict=True)]))
+    if isinstance(mf, Points):
+        return _map(points=_flow([_flow([_number(x), _number(m)])
+                                  for x, m in zip(mf.xs, mf.mus, strict=True)]))
+    if isinstance(mf, Linear):
+        return _map(linear=_map(coefficients=_map(**{n: _number(c) for n, c in mf.coefficients}),
+                                constant=_number(mf.constant)))
+    params = mf.params()
+    if isinstance(params, list):
+        return _map(**{mf.kind: _flow([_number(v) for v in params])})
+    return _map(**{mf.kind: _number(params) if isinstance(params, float) else params})
 
 
 def _source(v: InputVariable) -> Any:

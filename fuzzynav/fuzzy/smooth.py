@@ -1,0 +1,418 @@
+"""Smooth membership shapes (fuzzylite 7's definitions; scikit-fuzzy's where they agree).
+
+Each is exact in its scalar form (``math``) and vectorised (numpy); the tests check both
+against scikit-fuzzy (``gbellmf``, ``sigmf``, ``psigmf``, ``dsigmf``, ``smf``, ``zmf``,
+``pimf``, ``gauss2mf``) and against fuzzylite's formulas written out independently. The
+engine never judges such a grade zero from a sample: only ``constant_on`` (a region where
+the formula itself is constant, such as an S shape below its start) lets it skip a rule.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
+
+from fuzzynav._types import ArrayLike, FloatArray
+from fuzzynav.errors import ParameterError
+from fuzzynav.fuzzy.membership import Term, _check_finite, _check_ordered
+
+__all__ = ["Bell", "Concave", "Cosine", "GaussianProduct", "PiShape", "SShape", "Sigmoid",
+           "SigmoidDifference", "SigmoidProduct", "Spike", "ZShape"]
+
+_EXP_MAX = 700.0      # exp() of more overflows: logistic grades saturate exactly there
+
+
+def _positive(kind: str, name: str, value: float) -> None:
+    if not value > 0.0:
+        raise ParameterError(f"{kind}: expected {name} > 0, but got {value}")
+
+
+def _logistic(z: float) -> float:
+    """1 / (1 + exp(-z)) without overflow."""
+    if z < -_EXP_MAX:
+        return 0.0
+    return 1.0 / (1.0 + math.exp(-z))
+
+
+def _logistic_v(z: FloatArray) -> FloatArray:
+    with np.errstate(over="ignore"):
+        return np.asarray(1.0 / (1.0 + np.exp(-np.clip(z, -_EXP_MAX - 1.0, None))))
+
+
+@dataclass(frozen=True)
+class Bell(Term):
+    """Generalized bell 1 / (1 + |(x - center) / width|^(2 slope)) (skfuzzy.gbellmf)."""
+
+    center: float
+    width: float
+    slope: float
+    kind: ClassVar[str] = "bell"
+
+    def __post_init__(self) -> None:
+        _check_finite("bell", (self.center, self.width, self.slope))
+        _positive("bell", "width", self.width)
+        _positive("bell", "slope", self.slope)
+
+    def __call__(self, x: ArrayLike) -> FloatArray:
+        xs = np.asarray(x, dtype=np.float64)
+        with np.errstate(over="ignore"):
+            mu = 1.0 / (1.0 + np.abs((xs - self.center) / self.width) ** (2.0 * self.slope))
+        return np.nan_to_num(np.asarray(mu), nan=0.0)
+
+    def scalar(self, x: float) -> float:
+        try:
+            return float(1.0 / (1.0 + abs((x - self.center) / self.width)
+                                ** (2.0 * self.slope)))
+        except OverflowError:
+            return 0.0
+
+    def breakpoints(self) -> tuple[float, ...]:
+        return (self.center,)
+
+
+@dataclass(frozen=True)
+class Sigmoid(Term):
+    """1 / (1 + exp(-slope (x - inflection))) (skfuzzy.sigmf(x, inflection, slope))."""
+
+    inflection: float
+    slope: float
+    kind: ClassVar[str] = "sigmoid"
+
+    def __post_init__(self) -> None:
+        _check_finite("sigmoid", (self.inflection, self.slope))
+        if self.slope == 0.0:
+            raise ParameterError("sigmoid: expected a slope other than 0")
+
+    def __call__(self, x: ArrayLike) -> FloatArray:
+        return _logistic_v(self.slope * (np.asarray(x, dtype=np.float64) - self.inflection))
+
+    def scalar(self, x: float) -> float:
+        return _logistic(self.slope * (x - self.inflection))
+
+    def inverse(self, level: float) -> float:
+        """The x where the grade is ``level`` (Tsukamoto), kept finite at 0 and 1."""
+        level = min(max(level, 1e-300), 1.0 - 1e-16)
+        return self.inflection + math.log(level / (1.0 - level)) / self.slope
+
+
+@dataclass(frozen=True)
+class SigmoidDifference(Term):
+    """|sigmoid(left, rising) - sigmoid(right, falling)| (skfuzzy.dsigmf where positive)."""
+
+    left: float
+    rising: float
+    falling: float
+    right: float
+    kind: ClassVar[str] = "sigmoid_difference"
+
+    def __post_init__(self) -> None:
+        _check_finite("sigmoid_difference", (self.left, self.rising, self.falling, self.right))
+
+    def __call__(self, x: ArrayLike) -> FloatArray:
+        xs = np.asarray(x, dtype=np.float64)
+        return np.abs(_logistic_v(self.rising * (xs - self.left))
+                      - _logistic_v(self.falling * (xs - self.right)))
+
+    def scalar(self, x: float) -> float:
+        return abs(_logistic(self.rising * (x - self.left))
+                   - _logistic(self.falling * (x - self.right)))
+
+
+@dataclass(frozen=True)
+class SigmoidProduct(Term):
+    """sigmoid(left, rising) * sigmoid(right, falling) (skfuzzy.psigmf)."""
+
+    left: float
+    rising: float
+    falling: float
+    right: float
+    kind: ClassVar[str] = "sigmoid_product"
+
+    def __post_init__(self) -> None:
+        _check_finite("sigmoid_product", (self.left, self.rising, self.falling, self.right))
+
+    def __call__(self, x: ArrayLike) -> FloatArray:
+        xs = np.asarray(x, dtype=np.float64)
+        return (_logistic_v(self.rising * (xs - self.left))
+                * _logistic_v(self.falling * (xs - self.right)))
+
+    def scalar(self, x: float) -> float:
+        return (_logistic(self.rising * (x - self.left))
+                * _logistic(self.falling * (x - self.right)))
+
+
+def _s_scalar(x: float, start: float, end: float) -> float:
+    if x <= start:
+        return 0.0
+    if x >= end:
+        return 1.0
+    if x <= 0.5 * (start + end):
+        return 2.0 * ((x - start) / (end - start)) ** 2
+    return 1.0 - 2.0 * ((x - end) / (end - start)) ** 2
+
+
+def _s_vector(xs: FloatArray, start: float, end: float) -> FloatArray:
+    width = end - start
+    rise = 2.0 * ((xs - start) / width) ** 2
+    top = 1.0 - 2.0 * ((xs - end) / width) ** 2
+    mu = np.where(xs <= 0.5 * (start + end), rise, top)
+    return np.asarray(np.where(xs <= start, 0.0, np.where(xs >= end, 1.0, mu)))
+
+
+def _check_span(kind: str, start: float, end: float) -> None:
+    _check_ordered(kind, (start, end))
+    if start == end:
+        raise ParameterError(f"{kind}: expected start < end, but got {start} twice")
+
+
+@dataclass(frozen=True)
+class SShape(Term):
+    """0 up to start, a smooth (two-parabola) rise, 1 from end on (skfuzzy.smf)."""
+
+    start: float
+    end: float
+    kind: ClassVar[str] = "s_shape"
+
+    def __post_init__(self) -> None:
+        _check_span("s_shape", self.start, self.end)
+
+    def __call__(self, x: ArrayLike) -> FloatArray:
+        return _s_vector(np.asarray(x, dtype=np.float64), self.start, self.end)
+
+    def scalar(self, x: float) -> float:
+        return _s_scalar(x, self.start, self.end)
+
+    def breakpoints(self) -> tuple[float, ...]:
+        return (self.start, 0.5 * (self.start + self.end), self.end)
+
+    def constant_on(self, lo: float, hi: float) -> float | None:
+        return 0.0 if hi <= self.start else 1.0 if lo >= self.end else None
+
+    def inverse(self, level: float) -> float:
+        width = self.end - self.start
+        if level <= 0.5:
+            return self.start + width * math.sqrt(level / 2.0)
+        return self.end - width * math.sqrt((1.0 - level) / 2.0)
+
+    @property
+    def support(self) -> tuple[float, float]:
+        return (self.start, math.inf)
+
+
+@dataclass(frozen=True)
+class ZShape(Term):
+    """1 up to start, a smooth fall, 0 from end on (skfuzzy.zmf)."""
+
+    start: float
+    end: float
+    kind: ClassVar[str] = "z_shape"
+
+    def __post_init__(self) -> None:
+        _check_span("z_shape", self.start, self.end)
+
+    def __call__(self, x: ArrayLike) -> FloatArray:
+        return 1.0 - _s_vector(np.asarray(x, dtype=np.float64), self.start, self.end)
+
+    def scalar(self, x: float) -> float:
+        return 1.0 - _s_scalar(x, self.start, self.end)
+
+    def breakpoints(self) -> tuple[float, ...]:
+        return (self.start, 0.5 * (self.start + self.end), self.end)
+
+    def constant_on(self, lo: float, hi: float) -> float | None:
+        return 1.0 if hi <= self.start else 0.0 if lo >= self.end else None
+
+    def inverse(self, level: float) -> float:
+        return SShape(self.start, self.end).inverse(1.0 - level)
+
+    @property
+    def support(self) -> tuple[float, float]:
+        return (-math.inf, self.end)
+
+
+@dataclass(frozen=True)
+class PiShape(Term):
+    """S shape (bottom_left..top_left) times Z shape (top_right..bottom_right) (skfuzzy.pimf)."""
+
+    bottom_left: float
+    top_left: float
+    top_right: float
+    bottom_right: float
+    kind: ClassVar[str] = "pi_shape"
+
+    def __post_init__(self) -> None:
+        _check_ordered("pi_shape", (self.bottom_left, self.top_left, self.top_right,
+                                    self.bottom_right))
+        if self.bottom_left == self.top_left or self.top_right == self.bottom_right:
+            raise ParameterError("pi_shape: expected bottom_left < top_left and top_right < "
+                                 "bottom_right")
+
+    def __call__(self, x: ArrayLike) -> FloatArray:
+        xs = np.asarray(x, dtype=np.float64)
+        return (_s_vector(xs, self.bottom_left, self.top_left)
+                * (1.0 - _s_vector(xs, self.top_right, self.bottom_right)))
+
+    def scalar(self, x: float) -> float:
+        return (_s_scalar(x, self.bottom_left, self.top_left)
+                * (1.0 - _s_scalar(x, self.top_right, self.bottom_right)))
+
+    def breakpoints(self) -> tuple[float, ...]:
+        return (self.bottom_left, 0.5 * (self.bottom_left + self.top_left), self.top_left,
+                self.top_right, 0.5 * (self.top_right + self.bottom_right), self.bottom_right)
+
+    def constant_on(self, lo: float, hi: float) -> float | None:
+        if hi <= self.bottom_left or lo >= self.bottom_right:
+            return 0.0
+        return 1.0 if self.top_left <= lo and hi <= self.top_right else None
+
+    @property
+    def support(self) -> tuple[float, float]:
+        return (self.bottom_left, self.bottom_right)
+
+
+@dataclass(frozen=True)
+class Cosine(Term):
+    """0.5 (1 + cos(2 pi (x - center) / width)) on center +- width / 2, else 0."""
+
+    center: float
+    width: float
+    kind: ClassVar[str] = "cosine"
+
+    def __post_init__(self) -> None:
+        _check_finite("cosine", (self.center, self.width))
+        _positive("cosine", "width", self.width)
+
+    def __call__(self, x: ArrayLike) -> FloatArray:
+        xs = np.asarray(x, dtype=np.float64)
+        inside = np.abs(xs - self.center) <= 0.5 * self.width
+        mu = 0.5 * (1.0 + np.cos(2.0 * math.pi * (xs - self.center) / self.width))
+        return np.asarray(np.where(inside, mu, 0.0))
+
+    def scalar(self, x: float) -> float:
+        if abs(x - self.center) > 0.5 * self.width:
+            return 0.0
+        return 0.5 * (1.0 + math.cos(2.0 * math.pi * (x - self.center) / self.width))
+
+    def breakpoints(self) -> tuple[float, ...]:
+        half = 0.5 * self.width
+        return (self.center - half, self.center, self.center + half)
+
+    def constant_on(self, lo: float, hi: float) -> float | None:
+        half = 0.5 * self.width
+        return 0.0 if hi <= self.center - half or lo >= self.center + half else None
+
+    @property
+    def support(self) -> tuple[float, float]:
+        return (self.center - 0.5 * self.width, self.center + 0.5 * self.width)
+
+
+@dataclass(frozen=True)
+class Concave(Term):
+    """fuzzylite's Concave: 0.5 at ``inflection``, 1 from ``end`` on (increasing when
+    inflection < end: (end - inflection) / (2 end - inflection - x); mirrored otherwise)."""
+
+    inflection: float
+    end: float
+    kind: ClassVar[str] = "concave"
+
+    def __post_init__(self) -> None:
+        _check_finite("concave", (self.inflection, self.end))
+        if self.inflection == self.end:
+            raise ParameterError("concave: expected an inflection other than the end")
+
+    def __call__(self, x: ArrayLike) -> FloatArray:
+        xs = np.asarray(x, dtype=np.float64)
+        i, e = self.inflection, self.end
+        with np.errstate(divide="ignore", invalid="ignore"):
+            if i < e:
+                mu = np.where(xs < e, (e - i) / (2.0 * e - i - xs), 1.0)
+            else:
+                mu = np.where(xs > e, (i - e) / (i - 2.0 * e + xs), 1.0)
+        out: FloatArray = np.clip(np.nan_to_num(np.asarray(mu), nan=0.0), 0.0, 1.0)
+        return out
+
+    def scalar(self, x: float) -> float:
+        i, e = self.inflection, self.end
+        if i < e:
+            return min((e - i) / (2.0 * e - i - x), 1.0) if x < e else 1.0
+        return min((i - e) / (i - 2.0 * e + x), 1.0) if x > e else 1.0
+
+    def breakpoints(self) -> tuple[float, ...]:
+        return (self.end,)
+
+    def constant_on(self, lo: float, hi: float) -> float | None:
+        if self.inflection < self.end:
+            return 1.0 if lo >= self.end else None
+        return 1.0 if hi <= self.end else None
+
+    def inverse(self, level: float) -> float:
+        i, e = self.inflection, self.end
+        level = max(level, 1e-300)
+        return 2.0 * e - i - (e - i) / level if i < e else (i - e) / level - i + 2.0 * e
+
+
+@dataclass(frozen=True)
+class Spike(Term):
+    """exp(-|10 (x - center) / width|) (fuzzylite's Spike)."""
+
+    center: float
+    width: float
+    kind: ClassVar[str] = "spike"
+
+    def __post_init__(self) -> None:
+        _check_finite("spike", (self.center, self.width))
+        _positive("spike", "width", self.width)
+
+    def __call__(self, x: ArrayLike) -> FloatArray:
+        xs = np.asarray(x, dtype=np.float64)
+        return np.asarray(np.exp(-np.abs(10.0 * (xs - self.center) / self.width)))
+
+    def scalar(self, x: float) -> float:
+        return math.exp(-abs(10.0 * (x - self.center) / self.width))
+
+    def breakpoints(self) -> tuple[float, ...]:
+        return (self.center,)
+
+
+@dataclass(frozen=True)
+class GaussianProduct(Term):
+    """Gaussian (mean_a, sigma_a) left of mean_a, 1 between, gaussian (mean_b, sigma_b) right
+    of mean_b (fuzzylite's GaussianProduct; skfuzzy.gauss2mf when mean_a <= mean_b)."""
+
+    mean_a: float
+    sigma_a: float
+    mean_b: float
+    sigma_b: float
+    kind: ClassVar[str] = "gaussian_product"
+
+    def __post_init__(self) -> None:
+        _check_finite("gaussian_product", (self.mean_a, self.sigma_a, self.mean_b, self.sigma_b))
+        for name, value in (("sigma_a", self.sigma_a), ("sigma_b", self.sigma_b)):
+            if not 1e-150 <= value <= 1e150:
+                raise ParameterError(f"gaussian_product: expected 1e-150 <= {name} <= 1e150, "
+                                     f"but got {value}")
+
+    def __call__(self, x: ArrayLike) -> FloatArray:
+        xs = np.asarray(x, dtype=np.float64)
+        a = np.where(xs < self.mean_a,
+                     np.exp(-((xs - self.mean_a) ** 2) / (2.0 * self.sigma_a**2)), 1.0)
+        b = np.where(xs > self.mean_b,
+                     np.exp(-((xs - self.mean_b) ** 2) / (2.0 * self.sigma_b**2)), 1.0)
+        out: FloatArray = np.asarray(a * b, dtype=np.float64)
+        return out
+
+    def scalar(self, x: float) -> float:
+        a = math.exp(-((x - self.mean_a) ** 2) / (2.0 * self.sigma_a**2)) \
+            if x < self.mean_a else 1.0
+        b = math.exp(-((x - self.mean_b) ** 2) / (2.0 * self.sigma_b**2)) \
+            if x > self.mean_b else 1.0
+        return a * b
+
+    def breakpoints(self) -> tuple[float, ...]:
+        return tuple(sorted((self.mean_a, self.mean_b)))
+
+    def constant_on(self, lo: float, hi: float) -> float | None:
+        return 1.0 if self.mean_a <= lo and hi <= self.mean_b else None
