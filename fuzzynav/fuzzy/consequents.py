@@ -1,10 +1,11 @@
 """Takagi-Sugeno consequents (``constant``, ``linear``) and ``function`` terms.
 
-A Sugeno output's terms give a crisp value per rule, not a shape: ``Constant(value)``,
-``Linear`` (a weighted sum of the crisp inputs plus a constant) or ``Function`` (an
-expression of the inputs); the weighted average / sum defuzzifiers combine them with the
-rules' activations. A ``Function`` on an input is a membership function of ``x`` (the input
-value), its grade clipped to [0, 1].
+A Sugeno output's terms give a crisp value per rule, not a shape (as membership functions
+``Constant`` and ``Linear`` are 0 everywhere; the engine never integrates them):
+``Constant(value)``, ``Linear`` (a weighted sum of the crisp inputs plus a constant) or
+``Function`` (an expression of the inputs); the weighted average / sum defuzzifiers combine
+them with the rules' activations. A ``Function`` on an input is a membership function of
+``x`` (the input value), its grade clipped to [0, 1].
 """
 
 from __future__ import annotations
@@ -37,6 +38,12 @@ class Constant(Term):
     def params(self) -> Any:
         return self.value
 
+    def __call__(self, x: ArrayLike) -> FloatArray:
+        return np.zeros_like(np.asarray(x, dtype=np.float64))
+
+    def scalar(self, x: float) -> float:
+        return 0.0
+
     def evaluate(self, inputs: Mapping[str, Any]) -> Any:
         return self.value
 
@@ -58,6 +65,12 @@ class Linear(Term):
     @property
     def names(self) -> frozenset[str]:
         return frozenset(n for n, _ in self.coefficients)
+
+    def __call__(self, x: ArrayLike) -> FloatArray:
+        return np.zeros_like(np.asarray(x, dtype=np.float64))
+
+    def scalar(self, x: float) -> float:
+        return 0.0
 
     def evaluate(self, inputs: Mapping[str, Any]) -> Any:
         total: Any = self.constant

@@ -322,10 +322,10 @@ from fuzzynav.fuzzy.smooth import (  # noqa: E402
 MembershipFunction: TypeAlias = (
     Triangle | Trapezoid | Gaussian | Points | Rectangle | Ramp | Binary | Bell | Sigmoid
     | SigmoidDifference | SigmoidProduct | SShape | ZShape | PiShape | Cosine | Concave
-    | Spike | GaussianProduct | Function)
+    | Spike | GaussianProduct | Function | Constant | Linear)
 #: A consequent term of a Takagi-Sugeno output (weighted average / sum defuzzifiers).
 SugenoTerm: TypeAlias = Constant | Linear | Function
-OutputTerm: TypeAlias = MembershipFunction | Constant | Linear
+OutputTerm: TypeAlias = MembershipFunction
 #: Terms that are monotonic, with ``inverse(level)``: Tsukamoto consequents.
 MONOTONIC = (Ramp, Sigmoid, SShape, ZShape, Concave)
 

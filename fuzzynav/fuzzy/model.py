@@ -13,7 +13,9 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import TYPE_CHECKING, TypeAlias
 
-from fuzzynav.fuzzy.membership import MembershipFunction
+from fuzzynav.errors import ParameterError
+from fuzzynav.fuzzy.membership import MembershipFunction, OutputTerm
+from fuzzynav.fuzzy.operators import Activation, Hedge, SNorm, TNorm
 
 if TYPE_CHECKING:
     from fuzzynav.fuzzy.engine import Engine
@@ -22,15 +24,19 @@ __all__ = [
     "And",
     "BoardConfig",
     "Consequent",
+    "Defuzzifier",
     "Expr",
     "InputVariable",
+    "Integration",
     "Is",
     "Mode",
+    "Operators",
     "Or",
     "OutputVariable",
     "Reduce",
     "Rule",
     "RuleBase",
+    "RuleBlock",
     "Source",
     "SourceKind",
 ]
@@ -41,6 +47,67 @@ class Mode(enum.Enum):
 
     BOARD = "board"
     FLOAT = "float"
+
+
+class Defuzzifier(enum.Enum):
+    """How an output's fuzzy set (or its rules' crisp consequents) becomes one value."""
+
+    CENTROID = "centroid"
+    BISECTOR = "bisector"
+    MEAN_OF_MAXIMUM = "mean_of_maximum"
+    SMALLEST_OF_MAXIMUM = "smallest_of_maximum"
+    LARGEST_OF_MAXIMUM = "largest_of_maximum"
+    WEIGHTED_AVERAGE = "weighted_average"      # Takagi-Sugeno / Tsukamoto
+    WEIGHTED_SUM = "weighted_sum"
+
+    @property
+    def weighted(self) -> bool:
+        return self in (Defuzzifier.WEIGHTED_AVERAGE, Defuzzifier.WEIGHTED_SUM)
+
+
+class Integration(enum.Enum):
+    """How float mode integrates an aggregate (centroid, bisector).
+
+    EXACT: the exact integral of the aggregate, every output term taken as piecewise linear
+    (exact for triangles, trapezoids, points...; a curve by its interpolant through
+    ``resolution`` samples plus its break points); used with min implication and max
+    aggregation, other operators sample at the midpoints. MIDPOINT: fuzzylite's rule,
+    ``resolution`` samples at lo + (k + 1/2) (hi - lo) / resolution.
+    """
+
+    EXACT = "exact"
+    MIDPOINT = "midpoint"
+
+
+@dataclass(frozen=True)
+class Operators:
+    """The operators of a rule block (or a rule base's defaults for its blocks).
+
+    A rule's activation is ``weight * antecedent`` (conjunction for ``and``, disjunction for
+    ``or``); it fires when above ``threshold`` (fuzzylite fires above 1e-6; ours default 0:
+    every nonzero strength fires, as on the chip, so outputs stay continuous); each
+    consequent term is cut by ``implication`` and the rules' sets joined by ``aggregation``.
+    """
+
+    conjunction: TNorm = TNorm.MINIMUM
+    disjunction: SNorm = SNorm.MAXIMUM
+    implication: TNorm = TNorm.MINIMUM
+    aggregation: SNorm = SNorm.MAXIMUM
+    activation: Activation = Activation.GENERAL
+    threshold: float = 0.0
+
+    def __post_init__(self) -> None:
+        if not 0.0 <= self.threshold < 1.0:
+            raise ParameterError(f"threshold: expected 0 <= threshold < 1, but got "
+                                 f"{self.threshold}")
+
+    @property
+    def is_max_min(self) -> bool:
+        """The chip's operators (min, max, min implication, max aggregation, no threshold)."""
+        return self == _MAX_MIN
+
+
+_MAX_MIN = Operators()
 
 
 class SourceKind(enum.Enum):
@@ -97,21 +164,33 @@ class InputVariable:
 
 @dataclass(frozen=True)
 class OutputVariable:
+    """An output; ``aggregation`` (None: the rule base's) joins its rule blocks' sets;
+    ``lock_previous``: when no rule fires it keeps its previous value (fuzzylite's
+    lock-previous; the default before the first); ``resolution`` None: the rule base's."""
+
     name: str
     lo: float
     hi: float
-    terms: Mapping[str, MembershipFunction]
+    terms: Mapping[str, OutputTerm]
     default: float
     relative_to: str | None = None   # final value = that input's crisp value + centroid
+    defuzzifier: Defuzzifier = Defuzzifier.CENTROID
+    resolution: int | None = None
+    aggregation: SNorm | None = None
+    lock_previous: bool = False
 
 
 @dataclass(frozen=True)
 class Is:
-    """``variable is term`` (``is not`` when negated)."""
+    """``variable is [not] [hedge ...] term``: ``negated`` is a leading ``not``, ``hedges``
+    the rest as written (outermost first; ``not`` may appear among them). ``any`` takes no
+    term (``term`` is ""). The variable may be an output of an earlier rule (a chained
+    engine): then the grade is that term's activation so far."""
 
     variable: str
     term: str
     negated: bool = False
+    hedges: tuple[Hedge, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -142,23 +221,53 @@ class Rule:
 
 
 @dataclass(frozen=True)
+class RuleBlock:
+    """A named group of rules with its own operators (a behaviour, in traces and reports)."""
+
+    name: str
+    rules: tuple[Rule, ...]
+    operators: Operators = field(default_factory=Operators)
+    description: str = ""
+
+
+@dataclass(frozen=True)
 class RuleBase:
-    """An immutable rule base. ``engine()`` compiles it into a runnable engine."""
+    """An immutable rule base. ``engine()`` compiles it into a runnable engine.
+
+    ``rules`` are all rules in order; ``blocks`` (when given) group them, in the order they
+    are evaluated, and ``rules`` is then their concatenation. ``operators`` are the defaults
+    of an undeclared single block, and its ``aggregation`` joins blocks' sets of an output.
+    """
 
     name: str
     inputs: Mapping[str, InputVariable]
     outputs: Mapping[str, OutputVariable]
-    rules: tuple[Rule, ...]
+    rules: tuple[Rule, ...] = ()
     description: str = ""
     mode: Mode = Mode.BOARD
     resolution: int = 101           # float-mode samples per universe
     board: BoardConfig = field(default_factory=BoardConfig)
     file: str | None = None         # where it was loaded from, for reports
+    operators: Operators = field(default_factory=Operators)
+    blocks: tuple[RuleBlock, ...] = ()
+    integration: Integration = Integration.EXACT
 
     def __post_init__(self) -> None:
         # Freeze the mappings so that a RuleBase can be shared between engines and threads.
         object.__setattr__(self, "inputs", MappingProxyType(dict(self.inputs)))
         object.__setattr__(self, "outputs", MappingProxyType(dict(self.outputs)))
+        if self.blocks:
+            flat = tuple(r for b in self.blocks for r in b.rules)
+            if self.rules and tuple(self.rules) != flat:
+                raise ParameterError("rules: expected the rules of the blocks in order "
+                                     "(or no rules beside blocks)")
+            object.__setattr__(self, "rules", flat)
+        object.__setattr__(self, "rules", tuple(self.rules))
+
+    @property
+    def rule_blocks(self) -> tuple[RuleBlock, ...]:
+        """The blocks, or one block "rules" holding every rule with ``operators``."""
+        return self.blocks or (RuleBlock("rules", self.rules, self.operators),)
 
     def engine(self, mode: Mode | str | None = None) -> Engine:
         """Compile an engine in ``mode`` (default: the rule base's own ``mode``)."""

@@ -58,8 +58,9 @@ def rule_text(rule: Rule, keywords: Mapping[str, str] | None = None) -> str:
 
 def _expr_text(expr: Expr, word: Any, *, top: bool = False) -> str:
     if isinstance(expr, Is):
-        neg = f" {word('not')}" if expr.negated else ""
-        return f"{expr.variable} {word('is')}{neg} {expr.term}"
+        words = [word("not")] * expr.negated + [word(h.value) for h in expr.hedges]
+        words += [expr.term] if expr.term else []
+        return f"{expr.variable} {word('is')} {' '.join(words)}"
     if isinstance(expr, And):
         return f" {word('and')} ".join(_expr_text(op, word) for op in expr.operands)
     assert isinstance(expr, Or)

@@ -5,14 +5,18 @@
     rule        := "if" or_expr "then" consequent ("and" consequent)* ["with" NUMBER] END
     or_expr     := and_expr ("or" and_expr)*
     and_expr    := atom ("and" atom)*
-    atom        := "(" or_expr ")" | NAME "is" ["not"] NAME
+    atom        := "(" or_expr ")" | NAME "is" ["not"] hedge* (NAME | "any")
+    hedge       := "very" | "somewhat" | "extremely" | "seldom" | "not"
     consequent  := NAME "is" NAME
 
-``and`` binds tighter than ``or``; chains flatten (``a and b and c`` is one `And` of
-three). Keywords are lower case and reserved; names are identifiers. Errors are
-`RuleSyntaxError` with the 1-based column of the offending token inside the rule text,
-so a loader can point at FILE:LINE:COL. Nothing here knows which names exist: the
-loader checks names against the rule base.
+Hedges (fuzzylite's) apply right to left: ``x is not very near`` is 1 - near(x)^2; ``any``
+stands for the whole universe (grade 1) and takes no term. A hedge word is a hedge when a
+term follows it, else it is the term itself (a variable may have a term named ``any``: the
+loader then reads ``x is any`` as that term). ``and`` binds tighter than ``or``; chains
+flatten (``a and b and c`` is one `And` of three). Keywords are lower case and reserved;
+names are identifiers. Errors are `RuleSyntaxError` with the 1-based column of the
+offending token inside the rule text, so a loader can point at FILE:LINE:COL. Nothing
+here knows which names exist: the loader checks names against the rule base.
 """
 
 from __future__ import annotations
@@ -23,8 +27,10 @@ from typing import NamedTuple
 
 from fuzzynav.errors import ParameterError
 from fuzzynav.fuzzy.model import And, Consequent, Expr, Is, Or, Rule
+from fuzzynav.fuzzy.operators import Hedge
 
 __all__ = [
+    "HEDGE_WORDS",
     "KEYWORDS",
     "NAME_PATTERN",
     "ParsedRule",
@@ -37,6 +43,9 @@ __all__ = [
 ]
 
 KEYWORDS = frozenset({"if", "then", "and", "or", "is", "not", "with"})
+#: Hedges written before a term (``not`` is one too, and a keyword).
+HEDGE_WORDS = frozenset(h.value for h in Hedge) - {"not"}
+_HEDGE_OR_NOT = frozenset(h.value for h in Hedge)
 #: What a variable or term name looks like (also used by the JSON Schema).
 NAME_PATTERN = r"^[A-Za-z_][A-Za-z0-9_]*$"
 
@@ -220,10 +229,22 @@ class _Parser:
         if self.peek.kind == "not":
             self.advance()
             negated = True
+        hedges: list[Hedge] = []
+        while self.peek.kind in ("name", "not") and self.peek.text in _HEDGE_OR_NOT:
+            following = self.tokens[self.pos + 1]
+            if self.peek.text == "any" and following.kind != "name":
+                self.advance()
+                hedges.append(Hedge.ANY)
+                self.references.append(Reference(variable.text, variable.col, "", 0,
+                                                 in_consequent=False))
+                return Is(variable.text, "", negated, tuple(hedges))
+            if following.kind not in ("name", "not"):
+                break           # the last word is the term (a term may be named 'very')
+            hedges.append(Hedge(self.advance().text))
         term = self.expect("name", "a name of a term")
         self.references.append(Reference(variable.text, variable.col, term.text, term.col,
                                          in_consequent=False))
-        return Is(variable.text, term.text, negated)
+        return Is(variable.text, term.text, negated, tuple(hedges))
 
     def consequent(self) -> Consequent:
         variable = self.expect("name", "a name of an output")

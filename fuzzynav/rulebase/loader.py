@@ -183,6 +183,7 @@ class _Builder:
         if name in KEYWORDS:
             self.add(path, f"'{name}' is a keyword of the rule grammar and cannot name {what}",
                      at_key=True)
+
         elif not _NAME.match(name):
             self.add(path, f"'{name}' is not a valid name for {what}: expected letters, "
                            "digits and _, not starting with a digit", at_key=True)

@@ -9,10 +9,12 @@ rule's start and the message gives the column inside the rule text.
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
+from dataclasses import replace
 from typing import Any
 
 from fuzzynav.errors import Problem, did_you_mean
-from fuzzynav.fuzzy.model import Rule
+from fuzzynav.fuzzy.model import And, Expr, Is, Or, Rule
+from fuzzynav.fuzzy.operators import Hedge
 from fuzzynav.rulebase.grammar import ParsedRule, Reference, RuleSyntaxError, parse_rule_located
 from fuzzynav.yamlsource import Document, KeyPath, dotted
 
@@ -49,7 +51,7 @@ class RuleChecker:
                 continue
             self.check_references(index, located)
             self.check_weight(index, located)
-            parsed.append(located.rule)
+            parsed.append(_any_terms(located.rule, {**self.outputs, **self.inputs}))
         return tuple(parsed)
 
     # ------------------------------------------------------------ checks
@@ -64,11 +66,11 @@ class RuleChecker:
 
     def check_antecedent(self, index: int, ref: Reference) -> None:
         if ref.variable in self.outputs and ref.variable not in self.inputs:
-            self.add(index, ref.variable_col,
-                     f"'{ref.variable}' is an output: an antecedent tests inputs "
-                     f"({_listing(self.inputs)})")
+            # A chained engine: the activation of an output's term by earlier rules.
+            self.check_term(index, ref, "output", self.outputs[ref.variable])
         elif ref.variable not in self.inputs:
-            self.add(index, ref.variable_col, _unknown("input", ref.variable, self.inputs))
+            self.add(index, ref.variable_col,
+                     _unknown("input", ref.variable, {**self.inputs, **self.outputs}))
         else:
             self.check_term(index, ref, "input", self.inputs[ref.variable])
 
@@ -87,7 +89,7 @@ class RuleChecker:
         seen.add(ref.variable)
 
     def check_term(self, index: int, ref: Reference, role: str, terms: frozenset[str]) -> None:
-        if terms and ref.term not in terms:
+        if terms and ref.term and ref.term not in terms:
             self.add(index, ref.term_col,
                      _unknown("term", ref.term, terms, f" for {role} '{ref.variable}'"))
 
@@ -120,6 +122,20 @@ class RuleChecker:
             if raw[offset:offset + len(text)] == text and (offset == 0 or raw[0] in "'\""):
                 return offset
         return None
+
+
+def _any_terms(rule: Rule, terms: Mapping[str, frozenset[str]]) -> Rule:
+    """``x is any`` means x's own term 'any' when it declares one, else the hedge."""
+    def visit(expr: Expr) -> Expr:
+        if isinstance(expr, Is):
+            if (not expr.term and expr.hedges[-1:] == (Hedge.ANY,)
+                    and "any" in terms.get(expr.variable, ())):
+                return Is(expr.variable, "any", expr.negated, expr.hedges[:-1])
+            return expr
+        ops = tuple(visit(op) for op in expr.operands)
+        return And(ops) if isinstance(expr, And) else Or(ops)
+    antecedent = visit(rule.antecedent)
+    return rule if antecedent == rule.antecedent else replace(rule, antecedent=antecedent)
 
 
 def _listing(names: Mapping[str, Any] | frozenset[str]) -> str:

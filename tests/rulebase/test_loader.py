@@ -176,7 +176,6 @@ def test_every_problem_of_a_file_at_once() -> None:
         "23:9: rules[1]: unknown input 'frnt'; did you mean 'front'?",
         "23:36: rules[1]: unknown term 'fast' for output 'speed'; expected one of: out, slow",
         "23:46: rules[1]: expected a weight in (0, 1], but got 1.5",
-        "24:8: rules[2]: 'speed' is an output: an antecedent tests inputs (and, front)",
         "24:27: rules[2]: 'front' is an input: a consequent sets outputs (speed)",
         "25:45: rules[3]: output 'speed' is set twice in one rule",
         "26:14: rules[4]: expected 'is' after 'front', but got 'near'",
