@@ -31,7 +31,7 @@ from fuzzynav.fuzzy.membership import MembershipFunction, Trapezoid, Triangle
 from fuzzynav.fuzzy.model import Mode, RuleBase
 from fuzzynav.fuzzy.rules import RulePlan
 
-__all__ = ["FloatArithmetic", "round_half_up"]
+__all__ = ["FloatArithmetic", "output_centroid", "round_half_up"]
 
 
 _Eval = tuple[int, int, Any, float]     # literal id, piece kind, p, q
@@ -41,6 +41,14 @@ _FloatState = tuple[list[float], list[float]]           # literal values, slot a
 def round_half_up(values: FloatArray) -> IntArray:
     """floor(v + 0.5) as int64: the rounding the board uses everywhere."""
     return np.floor(np.asarray(values, dtype=np.float64) + 0.5).astype(np.int64)
+
+
+def output_centroid(rb: RuleBase, output: int) -> FloatCentroid:
+    """The float centroid of output number ``output`` (its resolution and integration)."""
+    out = list(rb.outputs.values())[output]
+    xs = np.linspace(out.lo, out.hi, out.resolution or rb.resolution)
+    grades = np.stack([mf(xs) for mf in out.terms.values()])
+    return FloatCentroid(np.clip(grades, 0.0, 1.0), xs)
 
 
 def _literal_mfs(rb: RuleBase, compiled: CompiledRuleBase) -> list[MembershipFunction]:
@@ -143,11 +151,7 @@ class FloatArithmetic:
         lit_masks = _chip_masks(compiled)
         self._classes = [self._input_classes(lits, mfs, compiled, lit_masks)
                          for lits in _literals_by_input(compiled)]
-        self.centroids: list[FloatCentroid] = []
-        for out in rb.outputs.values():
-            xs = np.linspace(out.lo, out.hi, rb.resolution)
-            grades = np.stack([mf(xs) for mf in out.terms.values()])
-            self.centroids.append(FloatCentroid(np.clip(grades, 0.0, 1.0), xs))
+        self.centroids = [output_centroid(rb, o) for o in range(len(rb.outputs))]
         self._outs = [(c.scalar, lo, hi)
                       for c, (lo, hi) in zip(self.centroids, plan.output_slices, strict=True)]
 

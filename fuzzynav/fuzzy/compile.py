@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from fuzzynav.errors import ParameterError, did_you_mean
 from fuzzynav.fuzzy.model import And, Expr, Is, Or, RuleBase
 
-__all__ = ["CompiledRuleBase", "compile_rulebase"]
+__all__ = ["CompiledRuleBase", "compile_outline", "compile_rulebase"]
 
 #: Refuse a single rule whose DNF would exceed this many conjunctions (nested or-of-ands).
 MAX_DNF_TERMS = 4096
@@ -166,3 +166,22 @@ def compile_rulebase(rb: RuleBase) -> CompiledRuleBase:
                           else _resolve(comp.inputs, f"input (relative_to of '{o.name}')",
                                         o.relative_to)
                           for o in outputs))
+
+
+def compile_outline(rb: RuleBase) -> CompiledRuleBase:
+    """Names, terms, weights and consequents of ``rb`` without the max-min DNF tables (no
+    literals, no chip rules): what results report for the general float engine."""
+    _check_rulebase(rb)
+    comp = _Compiler(rb)
+    inputs = {n: k for k, n in enumerate(rb.inputs)}
+    return CompiledRuleBase(
+        input_names=tuple(rb.inputs), output_names=tuple(rb.outputs),
+        input_terms=tuple(tuple(v.terms) for v in rb.inputs.values()),
+        output_terms=tuple(tuple(v.terms) for v in rb.outputs.values()),
+        literal_input=(), literal_term=(), literal_negated=(), chip_rules=(),
+        chip_rule_owner=(), rule_chips=tuple(() for _ in rb.rules),
+        rule_weights=tuple(rule.weight for rule in rb.rules),
+        rule_consequents=tuple(comp.consequents(r) for r in range(len(rb.rules))),
+        rule_texts=tuple(rule.text for rule in rb.rules),
+        relative_to=tuple(None if o.relative_to is None else inputs[o.relative_to]
+                          for o in rb.outputs.values()))

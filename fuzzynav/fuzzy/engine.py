@@ -23,11 +23,13 @@ import numpy as np
 import numpy.typing as npt
 
 from fuzzynav._types import BoolArray, FloatArray
-from fuzzynav.errors import InferenceInputError, ParameterError, did_you_mean
-from fuzzynav.fuzzy.arithmetic import FloatArithmetic
+from fuzzynav.errors import BoardCapacityError, InferenceInputError, ParameterError, did_you_mean
+from fuzzynav.fuzzy.arithmetic import FloatArithmetic, output_centroid
 from fuzzynav.fuzzy.board import BoardArithmetic
-from fuzzynav.fuzzy.compile import CompiledRuleBase, compile_rulebase
+from fuzzynav.fuzzy.compile import CompiledRuleBase, compile_outline, compile_rulebase
 from fuzzynav.fuzzy.defuzzify import Centroid
+from fuzzynav.fuzzy.features import float_only
+from fuzzynav.fuzzy.general import GeneralArithmetic
 from fuzzynav.fuzzy.model import Mode, RuleBase
 from fuzzynav.fuzzy.placement import Placement, check_board_capacity, place_rules
 from fuzzynav.fuzzy.result import BatchResult, InferenceResult
@@ -35,9 +37,9 @@ from fuzzynav.fuzzy.rules import RulePlan
 
 __all__ = ["BatchResult", "Engine", "InferenceResult"]
 
-Arithmetic = FloatArithmetic | BoardArithmetic
+Arithmetic = FloatArithmetic | BoardArithmetic | GeneralArithmetic
 _NOTHING: frozenset[str] = frozenset()
-_OutPlan = tuple[str, tuple[int, int], Centroid, float, int | None]
+_OutPlan = tuple[str, tuple[int, int], Centroid | None, float, int | None]
 _CHUNK_ROWS = 4096      # batch rows per pass: keeps the (rules, rows) blocks in cache
 
 
@@ -51,6 +53,10 @@ class _NonFiniteError(Exception):
 
 def _non_finite() -> float:
     raise _NonFiniteError
+
+
+def _dotted(path: Sequence[str | int]) -> str:
+    return "".join(f"[{p}]" if isinstance(p, int) else f".{p}" for p in path).lstrip(".")
 
 
 def _parse_mode(mode: Mode | str) -> Mode:
@@ -91,16 +97,24 @@ class Engine:
     def __init__(self, rulebase: RuleBase, mode: Mode | str | None = None) -> None:
         self._rulebase = rulebase
         self._mode = _parse_mode(rulebase.mode if mode is None else mode)
-        self._compiled = compile_rulebase(rulebase)
+        general = float_only(rulebase)
+        if general and self._mode is Mode.BOARD:
+            where = f"{rulebase.file}: " if rulebase.file else ""
+            raise BoardCapacityError([f"{where}{_dotted(path)}: board mode cannot {why} "
+                                      "(it runs in float mode)" for path, why in general])
+        self._compiled = compile_outline(rulebase) if general else compile_rulebase(rulebase)
         self._plan = RulePlan(self._compiled)
         arith: Arithmetic
         self._placement: Placement | None = None
         if self._mode is Mode.BOARD:
             self._placement = check_board_capacity(self._compiled, rulebase.board)
             arith = BoardArithmetic(rulebase, self._compiled, self._plan)
+        elif general:
+            arith = GeneralArithmetic(rulebase, lambda o: output_centroid(rulebase, o))
         else:
             arith = FloatArithmetic(rulebase, self._compiled, self._plan)
         self._arith = arith
+        self._lock = [o.lock_previous for o in rulebase.outputs.values()]
         self._names = self._compiled.input_names
         self._lo = [v.lo for v in rulebase.inputs.values()]
         self._hi = [v.hi for v in rulebase.inputs.values()]
@@ -285,11 +299,19 @@ class Engine:
 
     def _batch_chunk(self, xs: Sequence[FloatArray], rows: slice, values: list[FloatArray],
                      empty: list[BoolArray], strongest: npt.NDArray[np.int64]) -> None:
+        if isinstance(self._arith, GeneralArithmetic):
+            sums, general_firing, _ = self._arith.batch(xs)
+            strongest[rows] = _strongest(general_firing)
+            for o, (gden, gnum) in enumerate(sums):
+                empty[o][rows] = ~(gden > 0)
+                values[o][rows] = self._arith.crisp_batch(o, gden, gnum)
+            return
         strengths = self._arith.strengths_batch(xs)
         acts = self._plan.activations_batch(strengths)
         firing = self._plan.rule_firing_batch(strengths)
         strongest[rows] = _strongest(firing)
         for o, (_, (lo, hi), centroid, _, _) in enumerate(self._out_plan):
+            assert centroid is not None
             den, num = centroid.batch(acts[lo:hi])
             none = ~(den > 0)
             empty[o][rows] = none

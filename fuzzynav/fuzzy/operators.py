@@ -32,12 +32,14 @@ Hedges: not 1 - x; very x^2; somewhat sqrt(x); extremely 2x^2 up to 0.5, else
 from __future__ import annotations
 
 import enum
+import math
 from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 
-__all__ = ["ALIASES", "Activation", "Hedge", "SNorm", "TNorm", "apply_hedge", "norm_function"]
+__all__ = ["ALIASES", "Activation", "Hedge", "SNorm", "TNorm", "apply_hedge", "hedge_float",
+           "norm_float", "norm_function"]
 
 Binary = Callable[[Any, Any], Any]
 
@@ -117,6 +119,54 @@ _S: dict[SNorm, Binary] = {
     SNorm.NILPOTENT_MAXIMUM: lambda a, b: np.where(a + b < 1.0, np.maximum(a, b), 1.0),
     SNorm.UNBOUNDED_SUM: np.add,
 }
+
+
+def _div(num: float, den: float, fallback: float) -> float:
+    return fallback if den == 0.0 else num / den
+
+
+#: The same operators on Python floats (a numpy call on two floats costs ~1 us; these
+#: ~0.1 us): the single-row path's twins, checked equal to `_T`/`_S` by the tests.
+_T_FLOAT: dict[TNorm, Binary] = {
+    TNorm.MINIMUM: min,
+    TNorm.ALGEBRAIC_PRODUCT: lambda a, b: a * b,
+    TNorm.BOUNDED_DIFFERENCE: lambda a, b: max(0.0, a + b - 1.0),
+    TNorm.DRASTIC_PRODUCT: lambda a, b: min(a, b) if max(a, b) == 1.0 else 0.0,
+    TNorm.EINSTEIN_PRODUCT: lambda a, b: (a * b) / (2.0 - (a + b - a * b)),
+    TNorm.HAMACHER_PRODUCT: lambda a, b: _div(a * b, a + b - a * b, 0.0),
+    TNorm.NILPOTENT_MINIMUM: lambda a, b: min(a, b) if a + b > 1.0 else 0.0,
+}
+_S_FLOAT: dict[SNorm, Binary] = {
+    SNorm.MAXIMUM: max,
+    SNorm.ALGEBRAIC_SUM: lambda a, b: a + b - a * b,
+    SNorm.BOUNDED_SUM: lambda a, b: min(1.0, a + b),
+    SNorm.DRASTIC_SUM: lambda a, b: max(a, b) if min(a, b) == 0.0 else 1.0,
+    SNorm.EINSTEIN_SUM: lambda a, b: (a + b) / (1.0 + a * b),
+    SNorm.HAMACHER_SUM: lambda a, b: _div(a + b - 2.0 * a * b, 1.0 - a * b, 1.0),
+    SNorm.NORMALIZED_SUM: lambda a, b: (a + b) / max(1.0, a, b),
+    SNorm.NILPOTENT_MAXIMUM: lambda a, b: max(a, b) if a + b < 1.0 else 1.0,
+    SNorm.UNBOUNDED_SUM: lambda a, b: a + b,
+}
+
+
+def norm_float(op: TNorm | SNorm) -> Binary:
+    """`norm_function` on two Python floats."""
+    return _T_FLOAT[op] if isinstance(op, TNorm) else _S_FLOAT[op]
+
+
+def hedge_float(hedge: Hedge, x: float) -> float:
+    """`apply_hedge` on a Python float."""
+    if hedge is Hedge.NOT:
+        return 1.0 - x
+    if hedge is Hedge.VERY:
+        return x * x
+    if hedge is Hedge.SOMEWHAT:
+        return math.sqrt(x)
+    if hedge is Hedge.EXTREMELY:
+        return 2.0 * x * x if x <= 0.5 else 1.0 - 2.0 * (1.0 - x) ** 2
+    if hedge is Hedge.SELDOM:
+        return math.sqrt(0.5 * x) if x <= 0.5 else 1.0 - math.sqrt(0.5 * (1.0 - x))
+    return 1.0
 
 
 def norm_function(op: TNorm | SNorm) -> Binary:

@@ -20,6 +20,7 @@ import numpy as np
 
 from fuzzynav.errors import ParameterError, Problem, RuleBaseError, did_you_mean
 from fuzzynav.filekind import FileKind, other_kind
+from fuzzynav.fuzzy.features import float_only
 from fuzzynav.fuzzy.membership import (
     TERM_KINDS,
     Constant,
@@ -34,12 +35,20 @@ from fuzzynav.fuzzy.membership import (
 from fuzzynav.fuzzy.model import (
     BoardConfig,
     InputVariable,
+    Integration,
     Mode,
+    Operators,
     OutputVariable,
     Reduce,
     RuleBase,
     Source,
     SourceKind,
+)
+from fuzzynav.rulebase.engine_keys import (
+    operators_from,
+    output_settings,
+    output_term_problems,
+    read_rules,
 )
 from fuzzynav.rulebase.grammar import KEYWORDS, NAME_PATTERN
 from fuzzynav.rulebase.rules import RuleChecker
@@ -56,7 +65,7 @@ def _loader_schema() -> dict[str, Any]:
     the key and in words ("not a valid name") rather than as a regular expression."""
     schema = rulebase_schema()
     for part in (schema["properties"]["inputs"], schema["properties"]["outputs"],
-                 schema["definitions"]["terms"]):
+                 schema["definitions"]["terms"], schema["definitions"]["rules"]["else"]):
         del part["propertyNames"]
     return schema
 
@@ -148,19 +157,28 @@ class _Builder:
         self.check_names(inputs, outputs)
         checker = RuleChecker(self.doc, self.lines, self.term_names("inputs"),
                               self.term_names("outputs"))
-        rules = checker.check(self.data.get("rules"), self.is_broken)
-        self.problems.extend(checker.problems)
         engine = self.data.get("engine", {})
-        if self.problems or self.is_broken(("engine",)) or self.is_broken(("board",)):
+        broken_engine = self.is_broken(("engine",)) or not isinstance(engine, dict)
+        defaults = Operators() if broken_engine else operators_from(engine, Operators())
+        rules, blocks = read_rules(self.data.get("rules"), checker, self.is_broken, defaults,
+                                   self.check_name)
+        self.problems.extend(checker.problems)
+        if self.problems or broken_engine or self.is_broken(("board",)):
             return None
         name = self.data.get("name") or Path(self.doc.file).stem or "rulebase"
-        return RuleBase(
+        rb = RuleBase(
             name=name, inputs=inputs, outputs=outputs, rules=rules,
             description=self.data.get("description", ""),
             mode=Mode(engine.get("mode", Mode.BOARD.value)),
             resolution=engine.get("resolution", RuleBase.resolution),
             board=BoardConfig(**{k: int(v) for k, v in self.data.get("board", {}).items()}),
-            file=self.doc.file)
+            file=self.doc.file, operators=defaults, blocks=blocks,
+            integration=Integration(engine.get("integration", Integration.EXACT.value)))
+        if rb.mode is Mode.BOARD:
+            for path, message in float_only(rb):
+                self.add(path, f"board mode (the file's engine.mode) cannot {message}; "
+                               "set engine.mode: float")
+        return None if self.problems else rb
 
     # ------------------------------------------------------------ variables
 
@@ -241,8 +259,11 @@ class _Builder:
                         or f"; expected one of: {', '.join(sorted(names))}"))
         if universe is None or terms is None or self.is_broken(path):
             return None
-        return OutputVariable(str(path[-1]), universe[0], universe[1], terms,
-                              float(spec["default"]), relative_to)
+        out = OutputVariable(str(path[-1]), universe[0], universe[1], terms,
+                             float(spec["default"]), relative_to, **output_settings(spec))
+        for where, message in output_term_problems(out):
+            self.add((*path, *where), message)
+        return out
 
     def terms(self, path: KeyPath, spec: dict[str, Any],
               universe: tuple[float, float] | None) -> dict[str, Any] | None:

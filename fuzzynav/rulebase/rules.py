@@ -32,17 +32,21 @@ class RuleChecker:
         self.inputs = inputs
         self.outputs = outputs
         self.problems: list[Problem] = []
+        self.base: KeyPath = ("rules",)
 
-    def check(self, rules: Any, broken: Callable[[KeyPath], bool]) -> tuple[Rule, ...]:
+    def check(self, rules: Any, broken: Callable[[KeyPath], bool],
+              base: KeyPath = ("rules",)) -> tuple[Rule, ...]:
         """Every rule that parses, in order; problems go to ``self.problems``.
 
-        ``broken(path)`` says whether the schema already reported ``path``.
+        ``broken(path)`` says whether the schema already reported ``path``; ``base`` is
+        where the list stands in the file (``rules``, or ``rules.BLOCK.rules``).
         """
+        self.base = base
         if not isinstance(rules, list):
             return ()
         parsed = []
         for index, text in enumerate(rules):
-            if not isinstance(text, str) or broken(("rules", index)):
+            if not isinstance(text, str) or broken((*base, index)):
                 continue
             try:
                 located = parse_rule_located(text)
@@ -102,7 +106,7 @@ class RuleChecker:
     # ------------------------------------------------------------ positions
 
     def add(self, index: int, col: int, message: str) -> None:
-        path = ("rules", index)
+        path = (*self.base, index)
         line, start = self.doc.where(path)
         offset = self.offset_in_file(index)
         if start is not None and offset is not None:
@@ -113,11 +117,14 @@ class RuleChecker:
 
     def offset_in_file(self, index: int) -> int | None:
         """Columns between the YAML scalar's start and the rule text (1 for a quote)."""
-        line, start = self.doc.where(("rules", index))
+        line, start = self.doc.where((*self.base, index))
         if line is None or start is None or not 0 < line <= len(self.lines):
             return None
         raw = self.lines[line - 1][start - 1:]
-        text = self.doc.data["rules"][index]
+        node: Any = self.doc.data
+        for key in self.base:
+            node = node[key]
+        text = node[index]
         for offset in (0, 1):
             if raw[offset:offset + len(text)] == text and (offset == 0 or raw[0] in "'\""):
                 return offset

@@ -19,9 +19,12 @@ import json
 from typing import Any
 
 from fuzzynav.fuzzy.membership import TERM_KINDS
+from fuzzynav.fuzzy.model import Defuzzifier, Integration
+from fuzzynav.fuzzy.operators import Activation, SNorm, TNorm
 from fuzzynav.rulebase.grammar import NAME_PATTERN
 
-__all__ = ["SONAR_COUNT", "SOURCE_NAMES", "TERM_DOCS", "rulebase_schema", "rulebase_schema_json"]
+__all__ = ["OPERATOR_PROPERTIES", "SONAR_COUNT", "SOURCE_NAMES", "TERM_DOCS", "rulebase_schema",
+           "rulebase_schema_json"]
 
 SONAR_COUNT = 24  # transducers on the ring (SPEC section 8)
 
@@ -177,6 +180,13 @@ _SOURCE: dict[str, Any] = {
     },
 }
 
+def _choice(names: list[str], what: str) -> dict[str, Any]:
+    return {"description": what, "enum": names}
+
+
+_TNORMS = [t.value for t in TNorm] + ["min", "product", "prod"]
+_SNORMS = [s.value for s in SNorm] + ["max", "probabilistic_sum", "probor", "sum"]
+
 _INPUT: dict[str, Any] = {
     "type": "object",
     "properties": {
@@ -197,22 +207,79 @@ _OUTPUT: dict[str, Any] = {
         "relative_to": {"description": "an input added to the centroid: final value = "
                                        "input + output (for angles across +-180 deg)",
                         "type": "string"},
+        "defuzzifier": _choice([d.value for d in Defuzzifier],
+                               "how the output becomes one value (default centroid; the "
+                               "weighted ones take Takagi-Sugeno or monotonic terms)"),
+        "resolution": {"description": "float-mode samples of this output (default: "
+                                      "engine.resolution)",
+                       "type": "integer", "minimum": 2, "maximum": 100_000},
+        "aggregation": _choice(_SNORMS, "s-norm joining the rule blocks' sets of this "
+                                        "output (default: engine.aggregation)"),
+        "lock_previous": {"description": "when no rule fires, keep the previous value "
+                                         "(fuzzylite's lock-previous; default false)",
+                          "type": "boolean"},
         "terms": {"$ref": "#/definitions/terms"},
     },
     "required": ["range", "default", "terms"],
     "additionalProperties": False,
 }
 
+#: The operator keys of a rule block (and the rule base's defaults in ``engine``).
+OPERATOR_PROPERTIES: dict[str, Any] = {
+    "conjunction": _choice(_TNORMS, "t-norm for 'and' (default minimum; float mode)"),
+    "disjunction": _choice(_SNORMS, "s-norm for 'or' (default maximum; float mode)"),
+    "implication": _choice(_TNORMS, "t-norm cutting a consequent term by its rule's "
+                                    "activation (default minimum; float mode)"),
+    "aggregation": _choice(_SNORMS, "s-norm joining the rules' sets of an output "
+                                    "(default maximum; float mode)"),
+    "activation": _choice([a.value for a in Activation],
+                          "which rules fire: general (all rules, above the threshold)"),
+    "threshold": {"description": "a rule fires when its activation exceeds this (default "
+                                 "0: every nonzero activation, as on the chip; fuzzylite "
+                                 "uses 1e-6)",
+                  "type": "number", "minimum": 0, "exclusiveMaximum": 1},
+}
+
 _ENGINE: dict[str, Any] = {
-    "description": "Default arithmetic and float-mode sampling",
+    "description": "Default arithmetic, float-mode sampling and the default operators",
     "type": "object",
     "properties": {
         "mode": {"description": "board: the chip's fixed point; float: floating point",
                  "enum": ["board", "float"]},
         "resolution": {"description": "float-mode samples per universe (default 101)",
                        "type": "integer", "minimum": 2, "maximum": 100_000},
+        "integration": _choice([i.value for i in Integration],
+                               "float centroid and bisector: exact (default; terms taken "
+                               "piecewise linear) or midpoint (fuzzylite's rule)"),
+        **OPERATOR_PROPERTIES,
     },
     "additionalProperties": False,
+}
+
+_RULE_LIST: dict[str, Any] = {
+    "description": "if <antecedent> then <consequent>[ and <consequent>]* [with <weight>]",
+    "type": "array", "minItems": 1,
+    "items": {"type": "string", "minLength": 1},
+}
+
+_BLOCK: dict[str, Any] = {
+    "description": "A named rule block (a behaviour) with its own operators",
+    "type": "object",
+    "properties": {"description": {"type": "string"}, "rules": _RULE_LIST,
+                   **OPERATOR_PROPERTIES},
+    "required": ["rules"],
+    "additionalProperties": False,
+}
+
+_RULES: dict[str, Any] = {
+    "description": "The rules: a list (one block), or named blocks evaluated in order "
+                   "(block name -> {rules: [...], operators...}); a later rule may test an "
+                   "output that earlier rules set (a chained engine)",
+    "type": ["array", "object"],
+    "if": {"type": "array"},
+    "then": _RULE_LIST,
+    "else": {"minProperties": 1, "propertyNames": {"pattern": NAME_PATTERN},
+             "additionalProperties": {"$ref": "#/definitions/block"}},
 }
 
 
@@ -250,7 +317,8 @@ def _variables(ref: str, what: str) -> dict[str, Any]:
 _SCHEMA: dict[str, Any] = {
     "$schema": "http://json-schema.org/draft-07/schema#",
     "title": "fuzzynav rule base",
-    "description": "A Mamdani max-min rule base for the emulated ORNL fuzzy board",
+    "description": "A fuzzy rule base: Mamdani max-min for the emulated ORNL fuzzy board, "
+                   "or any of fuzzylite's operators in float mode",
     "type": "object",
     "properties": {
         "name": {"type": "string", "minLength": 1},
@@ -259,18 +327,15 @@ _SCHEMA: dict[str, Any] = {
         "board": {"$ref": "#/definitions/board"},
         "inputs": _variables("#/definitions/input", "Input variables by name"),
         "outputs": _variables("#/definitions/output", "Output variables by name"),
-        "rules": {
-            "description": "if <antecedent> then <consequent>[ and <consequent>]* "
-                           "[with <weight>]",
-            "type": "array", "minItems": 1,
-            "items": {"type": "string", "minLength": 1},
-        },
+        "rules": {"$ref": "#/definitions/rules"},
     },
     "required": ["inputs", "outputs", "rules"],
     "additionalProperties": False,
     "definitions": {
         "engine": _ENGINE,
         "board": _BOARD,
+        "rules": _RULES,
+        "block": _BLOCK,
         "range": _RANGE,
         "source": _SOURCE,
         "membership": _MEMBERSHIP,
