@@ -55,6 +55,14 @@ def _non_finite() -> float:
     raise _NonFiniteError
 
 
+def _forward_fill(values: FloatArray, empty: BoolArray, first: float) -> None:
+    """values[k] = the last value where not empty before k (``first`` before any)."""
+    index = np.where(empty, -1, np.arange(values.shape[0]))
+    last = np.maximum.accumulate(index)
+    filled = np.where(last >= 0, values[np.maximum(last, 0)], first)
+    values[:] = np.where(empty, filled, values)
+
+
 def _dotted(path: Sequence[str | int]) -> str:
     return "".join(f"[{p}]" if isinstance(p, int) else f".{p}" for p in path).lstrip(".")
 
@@ -175,8 +183,10 @@ class Engine:
                 f"outputs={len(rb.outputs)}, rules={len(rb.rules)})")
 
     # ---- one row ----
-    def infer(self, inputs: Mapping[str, float]) -> InferenceResult:
-        """Infer one row; see the module docstring for the policy."""
+    def infer(self, inputs: Mapping[str, float],
+              previous: Mapping[str, float] | None = None) -> InferenceResult:
+        """Infer one row; see the module docstring for the policy. ``previous``: the last
+        outputs, kept by a ``lock_previous`` output when no rule fires."""
         try:
             raw = [float(inputs[n]) for n in self._names]
         except (KeyError, TypeError, ValueError):
@@ -184,7 +194,8 @@ class Engine:
             raise self._not_numbers(inputs) from None
         if len(inputs) != len(raw):
             self._check_names(inputs)
-        return self._infer_raw(raw)
+        result = self._infer_raw(raw)
+        return result if previous is None else self._locked(result, previous)
 
     def infer_row(self, values: Sequence[float]) -> InferenceResult:
         """Infer one row given positionally, in `input_names` order (no name look-ups:
@@ -198,6 +209,14 @@ class Engine:
         except (TypeError, ValueError):
             raise self._not_numbers(dict(zip(self._names, values, strict=True))) from None
         return self._infer_raw(raw)
+
+    def _locked(self, result: InferenceResult, previous: Mapping[str, float]
+                ) -> InferenceResult:
+        """Outputs that lock their previous value take it where no rule fired."""
+        for (name, *_), lock in zip(self._out_plan, self._lock, strict=True):
+            if lock and name in result.no_rule_fired and name in previous:
+                result.outputs[name] = float(previous[name])
+        return result
 
     def _infer_raw(self, raw: list[float]) -> InferenceResult:
         # Clipping costs what the in-range path costs: one pass of comparisons, NaN and the
@@ -257,8 +276,12 @@ class Engine:
         return InferenceInputError("inputs: expected numbers")   # pragma: no cover
 
     # ---- many rows ----
-    def infer_batch(self, inputs: Mapping[str, npt.ArrayLike]) -> BatchResult:
-        """Infer every row of equally long input columns (scalars broadcast)."""
+    def infer_batch(self, inputs: Mapping[str, npt.ArrayLike],
+                    previous: Mapping[str, float] | None = None) -> BatchResult:
+        """Infer every row of equally long input columns (scalars broadcast). An output
+        that locks its previous value reads the rows as consecutive calls: where no rule
+        fired it keeps the last row's value (``previous``, else its default, before the
+        first)."""
         self._check_names(inputs)
         raw = self._columns(inputs)
         n_rows = raw[0].shape[0] if raw else 1
@@ -278,6 +301,9 @@ class Engine:
             values[o][empty[o]] = default
             if rel is not None:
                 values[o] += raw[rel]
+            if self._lock[o] and empty[o].any():
+                _forward_fill(values[o], empty[o],
+                              (previous or {}).get(self._out_plan[o][0], default))
         names = self._compiled.output_names
         return BatchResult(dict(zip(names, values, strict=True)),
                            dict(zip(names, empty, strict=True)), clipped_flags, strongest,
