@@ -27,8 +27,9 @@ from fuzzynav._types import FloatArray, IntArray
 from fuzzynav.errors import ParameterError
 from fuzzynav.fuzzy.compile import CompiledRuleBase
 from fuzzynav.fuzzy.defuzzify import FloatCentroid
+from fuzzynav.fuzzy.exact import ExactCentroid
 from fuzzynav.fuzzy.membership import MembershipFunction, Trapezoid, Triangle
-from fuzzynav.fuzzy.model import Mode, RuleBase
+from fuzzynav.fuzzy.model import Integration, Mode, RuleBase
 from fuzzynav.fuzzy.rules import RulePlan
 
 __all__ = ["FloatArithmetic", "output_centroid", "round_half_up"]
@@ -43,12 +44,24 @@ def round_half_up(values: FloatArray) -> IntArray:
     return np.floor(np.asarray(values, dtype=np.float64) + 0.5).astype(np.int64)
 
 
-def output_centroid(rb: RuleBase, output: int) -> FloatCentroid:
-    """The float centroid of output number ``output`` (its resolution and integration)."""
+def output_centroid(rb: RuleBase, output: int) -> FloatCentroid | ExactCentroid:
+    """The float centroid of output number ``output``: exact integration (the default),
+    the midpoint rule at the output's resolution (fuzzylite's), or MATLAB's sums over
+    points that include both ends (see `Integration`)."""
     out = list(rb.outputs.values())[output]
-    xs = np.linspace(out.lo, out.hi, out.resolution or rb.resolution)
-    grades = np.stack([mf(xs) for mf in out.terms.values()])
-    return FloatCentroid(np.clip(grades, 0.0, 1.0), xs)
+    n = out.resolution or rb.resolution
+    terms = list(out.terms.values())
+    if rb.integration is Integration.EXACT:
+        return ExactCentroid(terms, out.lo, out.hi, n)
+    if rb.integration is Integration.SAMPLES:
+        xs = np.linspace(out.lo, out.hi, n)
+    else:
+        xs = np.asarray(out.lo + (np.arange(n) + 0.5) * ((out.hi - out.lo) / n),
+                        dtype=np.float64)
+    grades = np.stack([mf(xs) for mf in terms])
+    centroid = FloatCentroid(np.clip(grades, 0.0, 1.0), xs)
+    centroid.lo, centroid.hi = out.lo, out.hi
+    return centroid
 
 
 def _literal_mfs(rb: RuleBase, compiled: CompiledRuleBase) -> list[MembershipFunction]:
@@ -152,6 +165,7 @@ class FloatArithmetic:
         self._classes = [self._input_classes(lits, mfs, compiled, lit_masks)
                          for lits in _literals_by_input(compiled)]
         self.centroids = [output_centroid(rb, o) for o in range(len(rb.outputs))]
+        self._bounds = [(o.lo, o.hi) for o in rb.outputs.values()]
         self._outs = [(c.scalar, lo, hi)
                       for c, (lo, hi) in zip(self.centroids, plan.output_slices, strict=True)]
 
@@ -252,11 +266,11 @@ class FloatArithmetic:
     def crisp_map(self, output: int) -> tuple[float, float, float, float]:
         """(base, step, vmin, vmax): centroid = base + step * num / den kept in [vmin, vmax]
         (here num / den itself, kept inside the universe against rounding)."""
-        c = self.centroids[output].xs
-        return 0.0, 1.0, float(c[0]), float(c[-1])
+        lo, hi = self._bounds[output]
+        return 0.0, 1.0, lo, hi
 
     def crisp_batch(self, output: int, den: npt.NDArray[Any], num: npt.NDArray[Any]
                     ) -> FloatArray:
-        c = self.centroids[output].xs
+        lo, hi = self._bounds[output]
         with np.errstate(invalid="ignore", divide="ignore"):
-            return np.clip(np.asarray(num / den, dtype=np.float64), c[0], c[-1])
+            return np.clip(np.asarray(num / den, dtype=np.float64), lo, hi)

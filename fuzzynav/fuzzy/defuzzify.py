@@ -23,12 +23,15 @@ from __future__ import annotations
 from bisect import bisect_left
 from collections.abc import Callable, Sequence
 from operator import itemgetter
-from typing import Any, TypeAlias
+from typing import TYPE_CHECKING, Any, TypeAlias
 
 import numpy as np
 import numpy.typing as npt
 
 from fuzzynav._types import FloatArray, IntArray
+
+if TYPE_CHECKING:
+    from fuzzynav.fuzzy.exact import ExactCentroid
 
 _Array: TypeAlias = npt.NDArray[Any]
 
@@ -70,6 +73,7 @@ class FloatCentroid:
     def __init__(self, grades: FloatArray, xs: FloatArray) -> None:
         self.grades = np.ascontiguousarray(grades, dtype=np.float64)
         self.xs = np.ascontiguousarray(xs, dtype=np.float64)
+        self.lo, self.hi = float(self.xs[0]), float(self.xs[-1])     # the output's range
         n_terms, n_samples = self.grades.shape
         breaks = np.unique(np.concatenate([self.grades.ravel(), [0.0, 1.0]]))
         self.tabulated = (1 << n_terms) * (breaks.size + 1) <= MAX_LEVEL_TABLE
@@ -262,7 +266,7 @@ class BoardCentroid:
         return centroid_direct(acts.astype(np.int64), self.grades, elements)
 
 
-Centroid: TypeAlias = FloatCentroid | BoardCentroid
+Centroid: TypeAlias = "FloatCentroid | BoardCentroid | ExactCentroid | None"
 
 
 def _support_groups(grades: IntArray, merge_terms: int, single_terms: int

@@ -39,7 +39,7 @@ __all__ = ["BatchResult", "Engine", "InferenceResult"]
 
 Arithmetic = FloatArithmetic | BoardArithmetic | GeneralArithmetic
 _NOTHING: frozenset[str] = frozenset()
-_OutPlan = tuple[str, tuple[int, int], Centroid | None, float, int | None]
+_OutPlan = tuple[str, tuple[int, int], Centroid, float, int | None]
 _CHUNK_ROWS = 4096      # batch rows per pass: keeps the (rules, rows) blocks in cache
 
 

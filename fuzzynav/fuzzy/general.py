@@ -31,6 +31,7 @@ import numpy as np
 
 from fuzzynav._types import FloatArray
 from fuzzynav.fuzzy.defuzzify import FloatCentroid
+from fuzzynav.fuzzy.exact import ExactCentroid
 from fuzzynav.fuzzy.membership import MONOTONIC, Constant, Function, Linear, MembershipFunction
 from fuzzynav.fuzzy.model import And, Defuzzifier, Expr, Is, Mode, Or, RuleBase
 from fuzzynav.fuzzy.operators import (
@@ -73,7 +74,8 @@ class GeneralArithmetic:
     full_scale = 1.0
     zero = 0.0
 
-    def __init__(self, rb: RuleBase, centroid: Callable[[int], FloatCentroid]) -> None:
+    def __init__(self, rb: RuleBase, centroid: Callable[[int], FloatCentroid | ExactCentroid]
+                 ) -> None:
         self._inputs = {n: k for k, n in enumerate(rb.inputs)}
         self._in_names = list(rb.inputs)
         outs = list(rb.outputs.values())
@@ -132,7 +134,8 @@ class GeneralArithmetic:
         return ("lit", self._lit_ids[key])
 
     def _output_plan(self, rb: RuleBase, out: Any, k: int,
-                     centroid: Callable[[int], FloatCentroid]) -> tuple[Any, ...]:
+                     centroid: Callable[[int], FloatCentroid | ExactCentroid]
+                     ) -> tuple[Any, ...]:
         d = out.defuzzifier
         if d.weighted:
             return ("weighted", list(out.terms.values()), d is Defuzzifier.WEIGHTED_SUM)

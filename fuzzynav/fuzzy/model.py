@@ -72,11 +72,14 @@ class Integration(enum.Enum):
     (exact for triangles, trapezoids, points...; a curve by its interpolant through
     ``resolution`` samples plus its break points); used with min implication and max
     aggregation, other operators sample at the midpoints. MIDPOINT: fuzzylite's rule,
-    ``resolution`` samples at lo + (k + 1/2) (hi - lo) / resolution.
+    ``resolution`` samples at lo + (k + 1/2) (hi - lo) / resolution. SAMPLES: MATLAB's,
+    sums over ``resolution`` points from lo to hi, both ends included (biased where a term
+    is nonzero at an end: the reading of sessions 1-2).
     """
 
     EXACT = "exact"
     MIDPOINT = "midpoint"
+    SAMPLES = "samples"
 
 
 @dataclass(frozen=True)

@@ -18,8 +18,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from fuzzynav._types import BoolArray, FloatArray, IntArray
+from fuzzynav.fuzzy.arithmetic import output_centroid
 from fuzzynav.fuzzy.compile import compile_rulebase
-from fuzzynav.fuzzy.defuzzify import FloatCentroid
 from fuzzynav.fuzzy.engine import Engine
 from fuzzynav.fuzzy.model import Mode, RuleBase
 from fuzzynav.fuzzy.rules import RulePlan
@@ -75,10 +75,9 @@ class FloatGrid:
         self._weights = [(np.asarray(cs, dtype=np.intp), w) for w, cs in weights.items()]
         self._values = values
         self._outputs = []
-        for out, rel in zip(rb.outputs.values(), compiled.relative_to, strict=True):
-            xs = np.linspace(out.lo, out.hi, rb.resolution)
-            grades = np.clip(np.stack([mf(xs) for mf in out.terms.values()]), 0.0, 1.0)
-            self._outputs.append((FloatCentroid(grades, xs), out.default, rel))
+        for k, (out, rel) in enumerate(zip(rb.outputs.values(), compiled.relative_to,
+                                           strict=True)):
+            self._outputs.append((output_centroid(rb, k), out.default, rel))
 
     @property
     def outer_size(self) -> int:
@@ -114,7 +113,7 @@ class FloatGrid:
             den, num = centroid.batch(acts[lo:hi])
             none = ~(den > 0)
             with np.errstate(invalid="ignore", divide="ignore"):
-                value = np.clip(num / den, centroid.xs[0], centroid.xs[-1])
+                value = np.clip(num / den, centroid.lo, centroid.hi)
             value[none] = default
             if rel is not None:
                 value += self._values[rel][index[rel]]

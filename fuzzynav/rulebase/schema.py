@@ -249,8 +249,9 @@ _ENGINE: dict[str, Any] = {
         "resolution": {"description": "float-mode samples per universe (default 101)",
                        "type": "integer", "minimum": 2, "maximum": 100_000},
         "integration": _choice([i.value for i in Integration],
-                               "float centroid and bisector: exact (default; terms taken "
-                               "piecewise linear) or midpoint (fuzzylite's rule)"),
+                               "float centroid: exact (default; terms taken piecewise "
+                               "linear), midpoint (fuzzylite's rule) or samples (MATLAB's: "
+                               "resolution points, both ends included)"),
         **OPERATOR_PROPERTIES,
     },
     "additionalProperties": False,

@@ -32,10 +32,10 @@ def test_every_problem_is_listed_and_exit_is_1() -> None:
     result = _run(DATA / "many_errors.yaml", SHIPPED[0])
     assert result.exit_code == 1
     lines = result.stderr.splitlines()
-    assert len(lines) == 21
+    assert len(lines) == 20
     assert f"{DATA / 'many_errors.yaml'}:22:17: rules[0]: unknown term 'nera' for input " \
            "'front'; did you mean 'near'?" in lines
-    assert lines[-1] == "Error: 20 problems in 1 of 2 files"
+    assert lines[-1] == "Error: 19 problems in 1 of 2 files"
     assert result.stdout == f"{SHIPPED[0]}: ok\n"
 
 

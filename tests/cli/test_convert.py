@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+import pytest
 from click.testing import CliRunner, Result
 
 from fuzzynav.cli import main
@@ -47,9 +48,11 @@ def test_every_pair_of_formats(tmp_path: Path) -> None:
     for ext in ("fll", "yaml", "fis"):
         dst = tmp_path / f"t.{ext}"
         assert _run(src, dst).exit_code == 0
+        # Each format keeps its own centroid rule (FIS: MATLAB's samples, FLL: fuzzylite's
+        # midpoints), so values move by that difference only: within 1e-3 of the range.
         assert read_any(dst)[0].engine("float").infer({"service": 1, "food": 2}).outputs[
-            "tip"] == read_any(src)[0].engine("float").infer({"service": 1, "food": 2}).outputs[
-            "tip"]
+            "tip"] == pytest.approx(read_any(src)[0].engine("float").infer(
+                {"service": 1, "food": 2}).outputs["tip"], abs=1e-3 * 30)
         src = dst
     fcl = _run(DATA / "tipper.fis", tmp_path / "t.fcl")     # gaussians: no FCL counterpart
     assert fcl.exit_code == 1

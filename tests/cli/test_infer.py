@@ -73,7 +73,7 @@ def test_bad_rulebase_lists_its_problems() -> None:
     result = _run(ROOT / "tests" / "data" / "rulebases" / "many_errors.yaml",
                   "--set", "front=1")
     assert result.exit_code == 1
-    assert "Error: 20 problems in" in result.stderr
+    assert "Error: 19 problems in" in result.stderr
 
 
 def test_board_misfit_is_exit_1() -> None:

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from fuzzynav.fuzzy.membership import MembershipFunction
 from fuzzynav.fuzzy.model import And, Expr, Is, RuleBase
 
 
@@ -54,8 +55,24 @@ def _finish(rb: RuleBase, raw: dict[str, float], firing: list[float], *,
     return RefResult(outputs, empty, [f / top for f in firing], means)
 
 
+FINE = 100_000     # midpoints of the fine grid standing in for the exact integral
+
+
+def _curve(mf: MembershipFunction, lo: float, hi: float, n: int) -> np.ndarray:
+    """The output term as float mode defines it, on the fine grid: exact where piecewise
+    linear, else its interpolant through n even samples and its break points."""
+    x = lo + (np.arange(FINE) + 0.5) * (hi - lo) / FINE
+    if mf.linear:
+        return np.clip(mf(x), 0.0, 1.0)
+    own = np.array(sorted({lo, hi, *np.linspace(lo, hi, n).tolist(),
+                           *(b for b in mf.breakpoints() if lo < b < hi)}))
+    return np.interp(x, own, np.clip(mf(own), 0.0, 1.0))
+
+
 def float_reference(rb: RuleBase, raw: dict[str, float], resolution: int | None = None
                     ) -> RefResult:
+    """Float mode by the definition: the centroid as the integral of the aggregate (a fine
+    midpoint grid, good to ~1e-9 of the span), not the engine's level-set tables."""
     mu = {}
     for name, var in rb.inputs.items():
         x = min(max(raw[name], var.lo), var.hi)
@@ -63,8 +80,8 @@ def float_reference(rb: RuleBase, raw: dict[str, float], resolution: int | None 
             mu[(name, term)] = float(mf(np.array([x]))[0])
     firing = [_tree(r.antecedent, mu, 1.0) * r.weight for r in rb.rules]
     n = resolution or rb.resolution
-    grades = {name: (np.linspace(o.lo, o.hi, n),
-                     {t: mf(np.linspace(o.lo, o.hi, n)) for t, mf in o.terms.items()})
+    grades = {name: (o.lo + (np.arange(FINE) + 0.5) * (o.hi - o.lo) / FINE,
+                     {t: _curve(mf, o.lo, o.hi, n) for t, mf in o.terms.items()})
               for name, o in rb.outputs.items()}
     return _finish(rb, raw, firing, out_grades=grades, top=1.0, integer=False)
 

@@ -72,20 +72,19 @@ def test_fll_tipper_agrees_with_fuzzylites_centroid() -> None:
     assert warnings == [f"{DATA / 'tipper.fll'}:27: output 'tip': default nan (fuzzylite's "
                         "no-rule value) has no counterpart; using the middle of the range, 15"]
     assert rb.resolution == 100
-    # fuzzylite's Centroid(100) integrates at 100 midpoints; we sample 100 points with both
-    # ends: the same system, outputs within 1e-3 of the output span.
+    # fuzzylite's Centroid(100) integrates at 100 midpoints, and so does the converted file
+    # (engine.integration: midpoint): fuzzylite's numbers.
+    assert rb.integration.value == "midpoint"
     midpoints = (np.arange(100) + 0.5) * 0.3
     _compare(DATA / "tipper.fll", lambda s, f: _tipper(s, f, midpoints), ("service", "food"),
-             atol=1e-3 * 30)
-    _compare(DATA / "tipper.fll", lambda s, f: _tipper(s, f, np.linspace(0, 30, 100)),
-             ("service", "food"), atol=1e-12)
+             atol=1e-12)
 
 
 def test_fll_obstacle_avoidance_with_min_implication() -> None:
     rb, _ = read_any(DATA / "obstacle_avoidance_min.fll")
     xs = np.linspace(0, 1, 41)
     got = rb.engine("float").infer_batch({"obstacle": xs}).outputs["mSteer"]
-    ys = np.linspace(0, 1, 100)
+    ys = (np.arange(100) + 0.5) / 100          # fuzzylite's midpoints
     # Ramp 1 0 (left) is 1 - x, Ramp 0 1 (right) is x; left -> steer right and vice versa.
     want = [_centroid(ys, [(1 - x, ys), (x, 1 - ys)]) for x in xs]
     np.testing.assert_allclose(got, want, rtol=0, atol=1e-12)
@@ -113,12 +112,12 @@ def test_fcl_tipper_points_not_and_weight() -> None:
         good = float(_pl(s, [(1, 0), (4, 1), (6, 1), (9, 0)]))
         exc = float(_pl(s, [(6, 0), (9, 1)]))
         rancid = float(_pl(f, [(0, 1), (1, 1), (3, 0)]))
-        ys = np.linspace(0, 30, 101)
+        ys = (np.arange(60_000) + 0.5) / 2000      # ~ the exact integral (fine midpoints)
         strong = 0.8 * min(1 - max(poor, rancid), exc)
         return _centroid(ys, [(max(poor, rancid), _tri(ys, 0, 5, 10)),
                               (good, _tri(ys, 10, 15, 20)), (strong, _tri(ys, 20, 25, 30))])
 
-    _compare(DATA / "tipper.fcl", reference, ("service", "food"), atol=1e-12)
+    _compare(DATA / "tipper.fcl", reference, ("service", "food"), atol=1e-7 * 30)
 
 
 def test_sugeno_fis_is_refused_with_every_reason() -> None:

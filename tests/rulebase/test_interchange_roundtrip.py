@@ -79,6 +79,9 @@ def _rows(rb: RuleBase, n: int = 2000) -> dict[str, np.ndarray]:
 def _same_meaning(a: RuleBase, b: RuleBase, modes: tuple[str, ...] = ("float", "board"),
                   atol: float = 0.0) -> None:
     rows = _rows(a)
+    # Each format fixes its own integration rule (FLL: fuzzylite's midpoints; FIS: MATLAB's
+    # samples); the meaning compared here is everything else.
+    b = dataclasses.replace(b, integration=a.integration)
     for mode in modes:
         ra, rb_ = a.engine(mode).infer_batch(rows), b.engine(mode).infer_batch(rows)
         for out in a.outputs:

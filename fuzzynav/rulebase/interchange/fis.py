@@ -254,7 +254,8 @@ def read_fis(text: str, file: str = "<fis>") -> tuple[RuleBase, list[str]]:
     data = draft.data
     name = reader.system.get("Name", ("fis",))[0]
     data.update(name=name if isinstance(name, str) and name else "fis",
-                engine={"mode": "float", "resolution": MATLAB_POINTS})
+                engine={"mode": "float", "resolution": MATLAB_POINTS,
+                        "integration": "samples"})
     declared: dict[str, list[tuple[str, list[str]]]] = {"Input": [], "Output": []}
     for (kind, _), spec in sorted(reader.vars.items()):
         declared[kind].append(_variable(reader, kind, spec, data))

@@ -171,7 +171,7 @@ class _Reader:
                             "rule fires the output takes its default")
 
     def resolution(self, no: int, resolution: int) -> None:
-        engine = self.data.setdefault("engine", {"mode": "float"})
+        engine = self.data.setdefault("engine", {"mode": "float", "integration": "midpoint"})
         if engine.get("resolution", resolution) != resolution:
             self.d.warn(no, f"outputs have different centroid resolutions; using the "
                             f"largest, {max(resolution, engine['resolution'])}")
@@ -248,7 +248,7 @@ def read_fll(text: str, file: str = "<fll>") -> tuple[RuleBase, list[str]]:
     lines = feed(text, reader.line)
     draft.data["rules"] = reader.rules
     draft.data.setdefault("name", "fll")
-    draft.data.setdefault("engine", {"mode": "float"})
+    draft.data.setdefault("engine", {"mode": "float", "integration": "midpoint"})
     for name, spec in draft.data.get("outputs", {}).items():
         line = spec.pop("_default_line", None)
         if spec.get("default") == "nan" and "range" in spec:

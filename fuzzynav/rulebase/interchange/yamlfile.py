@@ -11,7 +11,16 @@ from typing import Any
 from ruamel.yaml.comments import CommentedMap, CommentedSeq
 
 from fuzzynav.fuzzy.membership import Gaussian, Linear, OutputTerm, Points
-from fuzzynav.fuzzy.model import BoardConfig, InputVariable, RuleBase, SourceKind
+from fuzzynav.fuzzy.model import (
+    BoardConfig,
+    Defuzzifier,
+    InputVariable,
+    Integration,
+    Operators,
+    OutputVariable,
+    RuleBase,
+    SourceKind,
+)
 from fuzzynav.rulebase.fmt import dump_canonical, format_text, rule_text
 
 __all__ = ["write_yaml"]
@@ -65,13 +74,45 @@ def _variable(v: Any, extra: dict[str, Any]) -> CommentedMap:
     return out
 
 
+def _operators(ops: Operators, base: Operators) -> dict[str, Any]:
+    """The operator keys where ``ops`` differs from ``base``."""
+    out: dict[str, Any] = {}
+    for key in ("conjunction", "disjunction", "implication", "aggregation", "activation",
+                "threshold"):
+        value = getattr(ops, key)
+        if value != getattr(base, key):
+            out[key] = value if isinstance(value, float) else value.value
+    return out
+
+
+def _engine_extra(rb: RuleBase) -> dict[str, Any]:
+    extra = _operators(rb.operators, Operators())
+    if rb.integration is not Integration.EXACT:
+        extra["integration"] = rb.integration.value
+    return extra
+
+
+def _output_extra(o: OutputVariable) -> dict[str, Any]:
+    extra: dict[str, Any] = {}
+    if o.defuzzifier is not Defuzzifier.CENTROID:
+        extra["defuzzifier"] = o.defuzzifier.value
+    if o.resolution is not None:
+        extra["resolution"] = o.resolution
+    if o.aggregation is not None:
+        extra["aggregation"] = o.aggregation.value
+    if o.lock_previous:
+        extra["lock_previous"] = True
+    return extra
+
+
 def write_yaml(rb: RuleBase, header: str = "") -> str:
     """The rule base as a YAML file (canonical form), ``header`` as comments on top."""
     data = CommentedMap()
     data["name"] = rb.name
     if rb.description:
         data["description"] = rb.description
-    data["engine"] = _map(mode=rb.mode.value, resolution=rb.resolution)
+    data["engine"] = _map(mode=rb.mode.value, resolution=rb.resolution,
+                          **_engine_extra(rb))
     if rb.board != BoardConfig():
         b = rb.board
         data["board"] = _map(elements=b.elements, grade_bits=b.grade_bits,
@@ -82,9 +123,18 @@ def write_yaml(rb: RuleBase, header: str = "") -> str:
         for n, v in rb.inputs.items())
     data["outputs"] = CommentedMap(
         (n, _variable(o, {"default": _number(o.default),
-                          **({"relative_to": o.relative_to} if o.relative_to else {})}))
+                          **({"relative_to": o.relative_to} if o.relative_to else {}),
+                          **_output_extra(o)}))
         for n, o in rb.outputs.items())
-    data["rules"] = CommentedSeq(rule_text(r) for r in rb.rules)
+    if rb.blocks:
+        data["rules"] = CommentedMap(
+            (b.name, CommentedMap([*(("description", b.description) for _ in [0]
+                                     if b.description),
+                                   *_operators(b.operators, rb.operators).items(),
+                                   ("rules", CommentedSeq(rule_text(r) for r in b.rules))]))
+            for b in rb.blocks)
+    else:
+        data["rules"] = CommentedSeq(rule_text(r) for r in rb.rules)
     comments = "".join(f"# {line}".rstrip() + "\n" for line in header.splitlines())
     text = comments + dump_canonical(data)
     return format_text(text, f"<{rb.name}>")

@@ -1,0 +1,232 @@
+"""The exact float centroid of a max-min aggregate of piecewise-linear terms.
+
+The aggregate is ``agg(x) = max_t min(a_t, mu_t(x))``. As in `defuzzify.FloatCentroid`
+(level sets), with the activations sorted a(1) >= a(2) >= ... and S_j the top j terms,
+
+    integral agg = sum_j G_{S_j}(a(j)) - G_{S_j}(a(j+1)),  G_S(a) = integral min(a, M_S(x)) dx
+
+(likewise H_S for the x-moment), M_S = max over S of mu. Here the integrals are exact: the
+terms are taken piecewise linear between *knots* (their break points, both range ends, the
+crossings of every pair of terms, and for a curve ``resolution`` samples: the one
+approximation), so every envelope M_S is linear between knots and, on each interval between
+consecutive grade values, G_S is a quadratic and H_S a cubic in a. Those polynomials are
+tabulated per subset S at compile time (from exact values at 4 levels of each interval), so
+one row costs what the sampled centroid costs. A vertical edge (a trapezoid's a == b, a
+rectangle, points with one x twice) is a zero-width step between its two limits.
+"""
+
+from __future__ import annotations
+
+from bisect import bisect_left
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from fuzzynav._types import FloatArray, IntArray
+from fuzzynav.fuzzy.defuzzify import MAX_LEVEL_TABLE, _envelopes
+
+__all__ = ["ExactCentroid", "curve_knots", "knots", "level_integrals"]
+
+# Fit a cubic in t in [0, 1] through its values at t = 0, 1/3, 2/3, 1.
+_NODES = np.array([0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0])
+_FIT = np.linalg.inv(np.vander(_NODES, 4, increasing=True))
+
+
+def curve_knots(mf: Any, lo: float, hi: float, resolution: int) -> FloatArray:
+    """Where a term is taken linear in between: its break points inside [lo, hi] and the
+    ends, and for a curve also ``resolution`` even samples (its interpolant's points)."""
+    pts = {lo, hi, *(b for b in mf.breakpoints() if lo < b < hi)}
+    if not mf.linear:
+        pts.update(np.linspace(lo, hi, resolution).tolist())
+    return np.array(sorted(pts))
+
+
+def _values(mf: Any, xs: FloatArray, own: FloatArray) -> FloatArray:
+    """Grades at ``xs``: exact for a piecewise-linear term, else its interpolant through
+    its own knots ``own`` (so a curve's shape never depends on the other terms)."""
+    if mf.linear:
+        return np.asarray(np.clip(mf(xs), 0.0, 1.0), dtype=np.float64)
+    return np.asarray(np.interp(xs, own, np.clip(mf(own), 0.0, 1.0)), dtype=np.float64)
+
+
+def knots(terms: Sequence[Any], lo: float, hi: float, resolution: int
+          ) -> tuple[FloatArray, FloatArray]:
+    """(xs, grades[t, k]): knots over [lo, hi] between which every term is linear."""
+    own = [curve_knots(mf, lo, hi, resolution) for mf in terms]
+    xs = np.unique(np.concatenate(own))
+    left = np.nextafter(xs, -np.inf)
+    right = np.nextafter(xs, np.inf)
+    rows_l = np.stack([_values(mf, left, k) for mf, k in zip(terms, own, strict=True)])
+    rows_r = np.stack([_values(mf, right, k) for mf, k in zip(terms, own, strict=True)])
+    rows_c = np.stack([_values(mf, xs, k) for mf, k in zip(terms, own, strict=True)])
+    # A jump (left and right limits apart) becomes two knots at one x.
+    jump = np.asarray((np.abs(rows_l - rows_r) > 1e-9).any(axis=0), dtype=bool)
+    jump[[0, -1]] = False
+    out_x, out_g = [], []
+    for k, x in enumerate(xs):
+        if jump[k]:
+            out_x += [x, x]
+            out_g += [np.where(np.abs(rows_l[:, k] - rows_c[:, k]) < 1e-9, rows_c[:, k],
+                               rows_l[:, k]),
+                      np.where(np.abs(rows_r[:, k] - rows_c[:, k]) < 1e-9, rows_c[:, k],
+                               rows_r[:, k])]
+        else:
+            out_x.append(x)
+            out_g.append(rows_c[:, k])
+    return _with_crossings(np.array(out_x), np.array(out_g).T)
+
+
+def _with_crossings(xs: FloatArray, grades: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Add a knot wherever two terms cross between knots (values by linear interpolation,
+    exact there since both are linear)."""
+    new_x: list[float] = []
+    n_terms = grades.shape[0]
+    for i in range(n_terms):
+        for j in range(i + 1, n_terms):
+            d = grades[i] - grades[j]
+            cross = np.flatnonzero(d[:-1] * d[1:] < 0.0)
+            frac = d[cross] / (d[cross] - d[cross + 1])
+            new_x += (xs[cross] + frac * (xs[cross + 1] - xs[cross])).tolist()
+    if not new_x:
+        return xs, grades
+    seg = np.searchsorted(xs, new_x, side="right") - 1
+    seg = np.clip(seg, 0, xs.size - 2)
+    width = xs[seg + 1] - xs[seg]
+    frac = np.where(width > 0, (np.asarray(new_x) - xs[seg]) / np.where(width > 0, width, 1),
+                    0.0)
+    extra = grades[:, seg] + frac * (grades[:, seg + 1] - grades[:, seg])
+    all_x = np.concatenate([xs, new_x])
+    all_g = np.concatenate([grades, extra], axis=1)
+    order = np.argsort(all_x, kind="stable")
+    return all_x[order], np.clip(all_g[:, order], 0.0, 1.0)
+
+
+def level_integrals(env: FloatArray, xs: FloatArray, a: FloatArray
+                    ) -> tuple[FloatArray, FloatArray]:
+    """Exact (integral min(a, M), integral x min(a, M)) for a piecewise-linear M given by
+    ``env`` at knots ``xs``, for every level in ``a`` (A,): two (A,) arrays. ``env`` may
+    also be (A, K): one envelope per level."""
+    rows = np.atleast_2d(env)
+    p, q = rows[:, :-1], rows[:, 1:]
+    u, v = xs[:-1][None, :], xs[1:][None, :]
+    w = v - u
+    lvl = a[:, None]
+    low, high = np.minimum(p, q), np.maximum(p, q)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s = np.where(high > low, w / np.where(high > low, high - low, 1.0), 0.0)
+    below, above = lvl <= low, lvl >= high
+    g_mid = -0.5 * s * lvl**2 + (w + s * low) * lvl - 0.5 * s * low**2
+    g = np.where(below, lvl * w, np.where(above, 0.5 * w * (p + q), g_mid))
+    h_below = 0.5 * lvl * (v**2 - u**2)
+    h_above = w / 6.0 * (u * (2 * p + q) + v * (p + 2 * q))
+    xa_up = u + s * (lvl - p)                     # rising: M < a on [u, xa]
+    h_up = (xa_up - u) / 6.0 * (u * (2 * p + lvl) + xa_up * (p + 2 * lvl)) \
+        + 0.5 * lvl * (v**2 - xa_up**2)
+    xa_dn = v - s * (lvl - q)                     # falling: M < a on [xa, v]
+    h_dn = 0.5 * lvl * (xa_dn**2 - u**2) \
+        + (v - xa_dn) / 6.0 * (xa_dn * (2 * lvl + q) + v * (lvl + 2 * q))
+    h = np.where(below, h_below, np.where(above, h_above, np.where(p < q, h_up, h_dn)))
+    return g.sum(axis=1), h.sum(axis=1)
+
+
+class ExactCentroid:
+    """(sum agg, sum x agg) as exact integrals; the interface of `FloatCentroid`."""
+
+    def __init__(self, terms: Sequence[Any], lo: float, hi: float, resolution: int) -> None:
+        self.xs, self.grades = knots(terms, lo, hi, resolution)
+        self.lo, self.hi = lo, hi
+        n_terms = self.grades.shape[0]
+        breaks = np.unique(np.concatenate([self.grades.ravel(), [0.0, 1.0]]))
+        self.tabulated = (1 << n_terms) * breaks.size * 8 <= MAX_LEVEL_TABLE * 4
+        self._n_terms = n_terms
+        if not self.tabulated:      # `_direct` computes the same integrals row by row
+            return
+        self._breaks = breaks.tolist()
+        width = np.diff(breaks)
+        levels = (breaks[:-1, None] + width[:, None] * _NODES[None, :]).ravel()
+        env = _envelopes(self.grades)
+        # coef[S, i, 0:4] of G, [4:8] of H, cubic in t = (a - breaks[i-1]) / width.
+        coef = np.zeros((env.shape[0], breaks.size, 8))
+        for s in range(1, env.shape[0]):
+            g, h = level_integrals(env[s], self.xs, levels)
+            coef[s, 1:, :4] = g.reshape(-1, 4) @ _FIT.T
+            coef[s, 1:, 4:] = h.reshape(-1, 4) @ _FIT.T
+        self._coef = coef
+        self._lower = np.concatenate([[0.0], breaks[:-1]])
+        self._inv = np.concatenate([[1.0], np.where(width > 0, 1.0 / width, 0.0)])
+        self._rows: dict[int, list[tuple[float, ...]]] = {}
+
+    def _row(self, subset: int, term: int) -> list[tuple[float, ...]]:
+        """Per break interval: (lower, 1/width, G and H coefficients of S + t minus S)."""
+        diff = self._coef[subset | 1 << term] - self._coef[subset]
+        row = [(lo, inv, *c) for lo, inv, c in zip(self._lower.tolist(), self._inv.tolist(),
+                                                   diff.tolist(), strict=True)]
+        self._rows[subset * self._n_terms + term] = row
+        return row
+
+    def scalar(self, acts: Sequence[float]) -> tuple[float, float]:
+        """(integral agg, integral x agg) for one row of activations."""
+        if not self.tabulated:
+            den_a, num_a = self._direct(np.asarray([acts], dtype=np.float64))
+            return float(den_a[0]), float(num_a[0])
+        active = [(a, t) for t, a in enumerate(acts) if a > 0.0]
+        if not active:
+            return 0.0, 0.0
+        active.sort(reverse=True)
+        breaks, rows, n_terms = self._breaks, self._rows, self._n_terms
+        den = num = 0.0
+        subset = 0
+        for act, t in active:
+            a = min(act, 1.0)
+            key = subset * n_terms + t
+            lo, inv, g0, g1, g2, g3, h0, h1, h2, h3 = (
+                rows.get(key) or self._row(subset, t))[bisect_left(breaks, a)]
+            x = (a - lo) * inv
+            den += g0 + x * (g1 + x * (g2 + x * g3))
+            num += h0 + x * (h1 + x * (h2 + x * h3))
+            subset |= 1 << t
+        return den, num
+
+    def batch(self, acts_tn: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """(integral agg, integral x agg) per column of ``acts_tn`` (T terms, N rows)."""
+        acts = np.minimum(np.ascontiguousarray(acts_tn.T), 1.0)
+        order = np.argsort(-acts, axis=1, kind="stable")
+        n_active = int((acts > 0.0).sum(axis=1).max(initial=0))
+        order = order[:, :max(n_active, 1)]
+        a_cur = np.take_along_axis(acts, order, axis=1)
+        a_nxt = np.zeros_like(a_cur)
+        a_nxt[:, :-1] = a_cur[:, 1:]
+        if not self.tabulated:
+            return self._direct(acts)
+        subset = np.cumsum(np.left_shift(1, order), axis=1)
+        den = self._poly(subset, a_cur, 0) - self._poly(subset, a_nxt, 0)
+        num = self._poly(subset, a_cur, 4) - self._poly(subset, a_nxt, 4)
+        return den.sum(axis=1), num.sum(axis=1)
+
+    def _direct(self, acts: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """The telescoped level sums without tables: the envelope of the top j terms grows
+        row by row (for outputs with too many terms to tabulate every subset)."""
+        acts = np.minimum(acts, 1.0)
+        order = np.argsort(-acts, axis=1, kind="stable")
+        a_sorted = np.take_along_axis(acts, order, axis=1)
+        env = np.zeros((acts.shape[0], self.xs.size))
+        den, num = np.zeros(acts.shape[0]), np.zeros(acts.shape[0])
+        for j in range(acts.shape[1]):
+            if not (a_sorted[:, j] > 0.0).any():
+                break
+            env = np.maximum(env, self.grades[order[:, j]])
+            nxt = a_sorted[:, j + 1] if j + 1 < acts.shape[1] else np.zeros(acts.shape[0])
+            g1, h1 = level_integrals(env, self.xs, a_sorted[:, j])
+            g0, h0 = level_integrals(env, self.xs, nxt)
+            den += g1 - g0
+            num += h1 - h0
+        return den, num
+
+    def _poly(self, subset: IntArray, a: FloatArray, first: int) -> FloatArray:
+        i = np.searchsorted(np.asarray(self._breaks), a, side="left")
+        x = (a - self._lower[i]) * self._inv[i]
+        c = self._coef[subset, i]
+        out: FloatArray = c[..., first] + x * (c[..., first + 1] + x * (
+            c[..., first + 2] + x * c[..., first + 3]))
+        return np.where(a > 0.0, out, 0.0)
