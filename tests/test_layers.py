@@ -1,7 +1,7 @@
 """Keep the import layers of STYLE.md true: imports point down only.
 
 L0 errors, _types, geometry | L1 fuzzy, robot | L2 rulebase, world, sensors, yamlsource,
-yamlbounds, csvsource, filekind
+yamlbounds, csvsource, filekind, interop
 L3 control | L4 sim, batch | L5 cli, viz. Extra rules: fuzzy and robot are numpy-level
 (no shapely, matplotlib, YAML, pandas); control never sees a World; only cli and viz print
 or draw.
@@ -20,7 +20,7 @@ LAYERS: dict[str, int] = {
     "errors": 0, "_types": 0, "geometry": 0,
     "fuzzy": 1, "robot": 1,
     "yamlbounds": 2, "yamlsource": 2, "csvsource": 2, "filekind": 2, "calibfile": 2,
-    "rulebase": 2, "world": 2, "sensors": 2,
+    "rulebase": 2, "world": 2, "sensors": 2, "interop": 2,
     "control": 3,
     "sim": 4, "batch": 4,
     "cli": 5, "viz": 5, "__main__": 5,
