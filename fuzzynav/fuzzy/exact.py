@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 
 from fuzzynav._types import FloatArray, IntArray
-from fuzzynav.fuzzy.defuzzify import MAX_LEVEL_TABLE, _envelopes
+from fuzzynav.fuzzy.defuzzify import MAX_LEVEL_TABLE, _BucketSearch, _envelopes
 
 __all__ = ["ExactCentroid", "curve_knots", "knots", "level_integrals"]
 
@@ -153,6 +153,8 @@ class ExactCentroid:
             coef[s, 1:, :4] = g.reshape(-1, 4) @ _FIT.T
             coef[s, 1:, 4:] = h.reshape(-1, 4) @ _FIT.T
         self._coef = coef
+        self._tables = list(np.ascontiguousarray(coef.reshape(-1, 8).T))   # flat, per coef
+        self._search = _BucketSearch(breaks)
         self._lower = np.concatenate([[0.0], breaks[:-1]])
         self._inv = np.concatenate([[1.0], np.where(width > 0, 1.0 / width, 0.0)])
         self._rows: dict[int, list[tuple[float, ...]]] = {}
@@ -191,18 +193,29 @@ class ExactCentroid:
     def batch(self, acts_tn: FloatArray) -> tuple[FloatArray, FloatArray]:
         """(integral agg, integral x agg) per column of ``acts_tn`` (T terms, N rows)."""
         acts = np.minimum(np.ascontiguousarray(acts_tn.T), 1.0)
+        if not self.tabulated:
+            return self._direct(acts)
         order = np.argsort(-acts, axis=1, kind="stable")
         n_active = int((acts > 0.0).sum(axis=1).max(initial=0))
         order = order[:, :max(n_active, 1)]
         a_cur = np.take_along_axis(acts, order, axis=1)
         a_nxt = np.zeros_like(a_cur)
         a_nxt[:, :-1] = a_cur[:, 1:]
-        if not self.tabulated:
-            return self._direct(acts)
-        subset = np.cumsum(np.left_shift(1, order), axis=1)
-        den = self._poly(subset, a_cur, 0) - self._poly(subset, a_nxt, 0)
-        num = self._poly(subset, a_cur, 4) - self._poly(subset, a_nxt, 4)
-        return den.sum(axis=1), num.sum(axis=1)
+        base = np.cumsum(np.left_shift(1, order), axis=1) * len(self._breaks)
+        den_c, num_c = self._levels(base, a_cur)
+        den_n, num_n = self._levels(base, a_nxt)
+        return (den_c - den_n).sum(axis=1), (num_c - num_n).sum(axis=1)
+
+    def _levels(self, base: IntArray, a: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """G and H of the subsets ``base // breaks`` at levels ``a`` (a = 0 gives 0: the
+        coefficients of interval 0 are zero)."""
+        i = self._search.left(a)
+        x = (a - np.take(self._lower, i)) * np.take(self._inv, i)
+        flat = base + i
+        t = [np.take(table, flat) for table in self._tables]
+        g = t[0] + x * (t[1] + x * (t[2] + x * t[3]))
+        h = t[4] + x * (t[5] + x * (t[6] + x * t[7]))
+        return g, h
 
     def _direct(self, acts: FloatArray) -> tuple[FloatArray, FloatArray]:
         """The telescoped level sums without tables: the envelope of the top j terms grows
@@ -222,11 +235,3 @@ class ExactCentroid:
             den += g1 - g0
             num += h1 - h0
         return den, num
-
-    def _poly(self, subset: IntArray, a: FloatArray, first: int) -> FloatArray:
-        i = np.searchsorted(np.asarray(self._breaks), a, side="left")
-        x = (a - self._lower[i]) * self._inv[i]
-        c = self._coef[subset, i]
-        out: FloatArray = c[..., first] + x * (c[..., first + 1] + x * (
-            c[..., first + 2] + x * c[..., first + 3]))
-        return np.where(a > 0.0, out, 0.0)
