@@ -23,6 +23,7 @@ import numpy as np
 from fuzzynav._types import FloatArray
 from fuzzynav.errors import BoardCapacityError, ParameterError, did_you_mean
 from fuzzynav.fuzzy.compile import compile_rulebase
+from fuzzynav.fuzzy.features import float_only
 from fuzzynav.fuzzy.model import Mode, RuleBase
 from fuzzynav.rulebase.analysis_grid import CHUNK_ROWS, GridStats, grid_values, run_grid
 from fuzzynav.rulebase.analysis_rules import (
@@ -146,6 +147,12 @@ def analyze(rb: RuleBase, *, mode: Mode | str | None = None, grid: int | None = 
     ``grid``: points per input (default `default_grid`). ``pairs``: input pairs for
     coverage maps (default none; ``"all"`` pairs are the caller's to list).
     """
+    features = float_only(rb)
+    if features:       # coverage, conflicts and redundancy are max-min notions here
+        raise ParameterError(
+            "analyze covers max-min rule bases (the chip's operators); this one uses "
+            + "; ".join(f"{'.'.join(map(str, p))}: {why.split(' (')[0].removeprefix('use ')}"
+                        for p, why in features))
     run_mode = _mode(mode if mode is not None else rb.mode)
     n = default_grid(len(rb.inputs)) if grid is None else grid
     _check_grid(n, len(rb.inputs))

@@ -12,6 +12,7 @@ import re
 from collections.abc import Iterator
 
 from fuzzynav.errors import BoardCapacityError, Problem
+from fuzzynav.fuzzy.features import float_only
 from fuzzynav.fuzzy.model import And, Expr, Is, Mode, Or, OutputVariable, RuleBase
 from fuzzynav.yamlsource import Document, KeyPath, dotted
 
@@ -24,7 +25,13 @@ _RULE_NUMBER = re.compile(r"^rule (\d+) ")   # how the engine names a rule in a 
 
 def board_problems(rb: RuleBase, doc: Document | None = None) -> list[Problem]:
     """Why ``rb`` does not fit its board, one problem per violation, at the rule when one
-    is named: errors when the rule base runs in board mode, warnings in float mode."""
+    is named: errors when the rule base runs in board mode, warnings in float mode. A rule
+    base using float-only features gets one warning at each (the loader has refused them
+    already where the file's mode is board)."""
+    features = float_only(rb)
+    if features:
+        return [_problem(rb, doc, path, f"{WARNING}float mode only: board mode cannot {why}")
+                for path, why in features]
     try:
         rb.engine(Mode.BOARD)
     except BoardCapacityError as exc:
