@@ -148,10 +148,15 @@ class ExactCentroid:
         env = _envelopes(self.grades)
         # coef[S, i, 0:4] of G, [4:8] of H, cubic in t = (a - breaks[i-1]) / width.
         coef = np.zeros((env.shape[0], breaks.size, 8))
-        for s in range(1, env.shape[0]):
-            g, h = level_integrals(env[s], self.xs, levels)
-            coef[s, 1:, :4] = g.reshape(-1, 4) @ _FIT.T
-            coef[s, 1:, 4:] = h.reshape(-1, 4) @ _FIT.T
+        # Every subset at every level in one call, in chunks of ~1e6 segment values.
+        per = max(1, 1_000_000 // max(1, levels.size * self.xs.size))
+        for first in range(1, env.shape[0], per):
+            chunk = env[first:first + per]
+            g, h = level_integrals(np.repeat(chunk, levels.size, axis=0), self.xs,
+                                   np.tile(levels, chunk.shape[0]))
+            shape = (chunk.shape[0], breaks.size - 1, 4)
+            coef[first:first + per, 1:, :4] = g.reshape(shape) @ _FIT.T
+            coef[first:first + per, 1:, 4:] = h.reshape(shape) @ _FIT.T
         self._coef = coef
         self._tables = list(np.ascontiguousarray(coef.reshape(-1, 8).T))   # flat, per coef
         self._search = _BucketSearch(breaks)
