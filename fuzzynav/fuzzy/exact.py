@@ -158,6 +158,7 @@ class ExactCentroid:
             coef[first:first + per, 1:, :4] = g.reshape(shape) @ _FIT.T
             coef[first:first + per, 1:, 4:] = h.reshape(shape) @ _FIT.T
         self._coef = coef
+        coef[..., 3] = 0.0      # G is quadratic on each interval: drop the cubic's fit noise
         self._tables = list(np.ascontiguousarray(coef.reshape(-1, 8).T))   # flat, per coef
         self._search = _BucketSearch(breaks)
         self._lower = np.concatenate([[0.0], breaks[:-1]])
@@ -167,8 +168,10 @@ class ExactCentroid:
     def _row(self, subset: int, term: int) -> list[tuple[float, ...]]:
         """Per break interval: (lower, 1/width, G and H coefficients of S + t minus S)."""
         diff = self._coef[subset | 1 << term] - self._coef[subset]
-        row = [(lo, inv, *c) for lo, inv, c in zip(self._lower.tolist(), self._inv.tolist(),
-                                                   diff.tolist(), strict=True)]
+        # G is a quadratic in a (its cubic coefficient is fit noise): 3 coefficients.
+        row = [(lo, inv, c[0], c[1], c[2], *c[4:])
+               for lo, inv, c in zip(self._lower.tolist(), self._inv.tolist(), diff.tolist(),
+                                     strict=True)]
         self._rows[subset * self._n_terms + term] = row
         return row
 
@@ -187,10 +190,10 @@ class ExactCentroid:
         for act, t in active:
             a = min(act, 1.0)
             key = subset * n_terms + t
-            lo, inv, g0, g1, g2, g3, h0, h1, h2, h3 = (
+            lo, inv, g0, g1, g2, h0, h1, h2, h3 = (
                 rows.get(key) or self._row(subset, t))[bisect_left(breaks, a)]
             x = (a - lo) * inv
-            den += g0 + x * (g1 + x * (g2 + x * g3))
+            den += g0 + x * (g1 + x * g2)
             num += h0 + x * (h1 + x * (h2 + x * h3))
             subset |= 1 << t
         return den, num
@@ -218,7 +221,7 @@ class ExactCentroid:
         x = (a - np.take(self._lower, i)) * np.take(self._inv, i)
         flat = base + i
         t = [np.take(table, flat) for table in self._tables]
-        g = t[0] + x * (t[1] + x * (t[2] + x * t[3]))
+        g = t[0] + x * (t[1] + x * t[2])
         h = t[4] + x * (t[5] + x * (t[6] + x * t[7]))
         return g, h
 
