@@ -319,6 +319,9 @@ class Engine:
         out = np.empty((n_rows, len(self._rulebase.rules)))
         for start in range(0, n_rows, _CHUNK_ROWS):
             rows = slice(start, min(start + _CHUNK_ROWS, n_rows))
+            if isinstance(self._arith, GeneralArithmetic):
+                out[rows] = self._arith.batch([x[rows] for x in xs])[1].T
+                continue
             strengths = self._arith.strengths_batch([x[rows] for x in xs])
             out[rows] = self._plan.rule_firing_batch(strengths).T / self._arith.full_scale
         return out

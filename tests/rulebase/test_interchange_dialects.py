@@ -3,6 +3,8 @@ parse-stage and build-stage problems in one pass."""
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -132,6 +134,8 @@ def test_fcl_in_fuzzylites_dialect_reads_as_its_fll() -> None:
     assert [r.text for r in rb.rules] == [r.text for r in same.rules]
     xs = np.linspace(0, 1, 41)
     a = rb.engine("float").infer_batch({"light": xs})
+    # The FLL reader keeps fuzzylite's midpoint centroid; FCL has none: compare the systems.
+    same = dataclasses.replace(same, integration=rb.integration)
     b = same.engine("float").infer_batch({"light": xs})
     np.testing.assert_array_equal(a.outputs["power"], b.outputs["power"])
 
