@@ -27,11 +27,12 @@ from fuzzynav._types import FloatArray, IntArray
 from fuzzynav.errors import ParameterError
 from fuzzynav.fuzzy.compile import CompiledRuleBase
 from fuzzynav.fuzzy.defuzzify import FloatCentroid
-from fuzzynav.fuzzy.membership import Gaussian, MembershipFunction, Points, Trapezoid, Triangle
-from fuzzynav.fuzzy.model import Mode, RuleBase
+from fuzzynav.fuzzy.exact import ExactCentroid
+from fuzzynav.fuzzy.membership import MembershipFunction, Trapezoid, Triangle
+from fuzzynav.fuzzy.model import Integration, Mode, RuleBase
 from fuzzynav.fuzzy.rules import RulePlan
 
-__all__ = ["FloatArithmetic", "round_half_up"]
+__all__ = ["FloatArithmetic", "output_centroid", "round_half_up"]
 
 
 _Eval = tuple[int, int, Any, float]     # literal id, piece kind, p, q
@@ -41,6 +42,26 @@ _FloatState = tuple[list[float], list[float]]           # literal values, slot a
 def round_half_up(values: FloatArray) -> IntArray:
     """floor(v + 0.5) as int64: the rounding the board uses everywhere."""
     return np.floor(np.asarray(values, dtype=np.float64) + 0.5).astype(np.int64)
+
+
+def output_centroid(rb: RuleBase, output: int) -> FloatCentroid | ExactCentroid:
+    """The float centroid of output number ``output``: exact integration (the default),
+    the midpoint rule at the output's resolution (fuzzylite's), or MATLAB's sums over
+    points that include both ends (see `Integration`)."""
+    out = list(rb.outputs.values())[output]
+    n = out.resolution or rb.resolution
+    terms = list(out.terms.values())
+    if rb.integration is Integration.EXACT:
+        return ExactCentroid(terms, out.lo, out.hi, n)
+    if rb.integration is Integration.SAMPLES:
+        xs = np.linspace(out.lo, out.hi, n)
+    else:
+        xs = np.asarray(out.lo + (np.arange(n) + 0.5) * ((out.hi - out.lo) / n),
+                        dtype=np.float64)
+    grades = np.stack([mf(xs) for mf in terms])
+    centroid = FloatCentroid(np.clip(grades, 0.0, 1.0), xs)
+    centroid.lo, centroid.hi = out.lo, out.hi
+    return centroid
 
 
 def _literal_mfs(rb: RuleBase, compiled: CompiledRuleBase) -> list[MembershipFunction]:
@@ -75,13 +96,7 @@ def _alive(all_chips: int, lit_masks: Sequence[int], zero_literals: Sequence[int
 
 def _breakpoints(mf: MembershipFunction) -> tuple[float, ...]:
     """Where a literal can change between zero and nonzero (for ``not``: between 1 and < 1)."""
-    if isinstance(mf, Gaussian):
-        return (mf.mean,)
-    if isinstance(mf, Points):
-        return mf.xs
-    if isinstance(mf, Triangle):
-        return (mf.a, mf.b, mf.c)
-    return (mf.a, mf.b, mf.c, mf.d)
+    return mf.breakpoints()
 
 
 def _class_points(breaks: list[float]) -> list[float | None]:
@@ -93,6 +108,23 @@ def _class_points(breaks: list[float]) -> list[float | None]:
         mid = 0.5 * (b + nxt)
         reps.append(mid if b < mid < nxt else None)
     return reps
+
+
+def _class_value(mf: MembershipFunction, rep: float | None, at_break: bool, lo: float,
+                 hi: float) -> float | None:
+    """The grade of ``mf`` on a whole class when provably one value there, else None: at a
+    break point its value; a piecewise-linear term on an open interval between its break
+    points is linear there, so a grade of 0 or 1 at one inner point (its extremes) holds on
+    the whole interval; a curve only where its formula is constant (``constant_on``).
+    Never judged from one sample of a curve (``not gaussian(0, 1e9)`` rounds to 0 at 1 but
+    is 5e-11 at 1e4)."""
+    if rep is None:
+        return None
+    if at_break:
+        return mf.scalar(rep)
+    if mf.linear:
+        return mf.scalar(rep)
+    return mf.constant_on(lo, hi)
 
 
 _RISE, _FALL, _CONST, _CALL = range(4)      # + 4: negated (a constant is stored negated)
@@ -132,11 +164,8 @@ class FloatArithmetic:
         lit_masks = _chip_masks(compiled)
         self._classes = [self._input_classes(lits, mfs, compiled, lit_masks)
                          for lits in _literals_by_input(compiled)]
-        self.centroids: list[FloatCentroid] = []
-        for out in rb.outputs.values():
-            xs = np.linspace(out.lo, out.hi, rb.resolution)
-            grades = np.stack([mf(xs) for mf in out.terms.values()])
-            self.centroids.append(FloatCentroid(np.clip(grades, 0.0, 1.0), xs))
+        self.centroids = [output_centroid(rb, o) for o in range(len(rb.outputs))]
+        self._bounds = [(o.lo, o.hi) for o in rb.outputs.values()]
         self._outs = [(c.scalar, lo, hi)
                       for c, (lo, hi) in zip(self.centroids, plan.output_slices, strict=True)]
 
@@ -147,16 +176,21 @@ class FloatArithmetic:
         that may fire and the literals to evaluate (the others are exactly 0 there)."""
         breaks = sorted({b for lit in lits for b in _breakpoints(mfs[lit])})
         classes = []
-        for k, rep in enumerate(_class_points(breaks)):
+        points = _class_points(breaks)
+        for k, rep in enumerate(points):
             evals, zero = [], []
+            # The class's open interval (breaks[j - 1], breaks[j]) for k = 2j.
+            lo = breaks[k // 2 - 1] if k % 2 == 0 and k > 0 else -np.inf
+            hi = breaks[k // 2] if k % 2 == 0 and k // 2 < len(breaks) else np.inf
             for lit in lits:
                 mf, negated = mfs[lit], compiled.literal_negated[lit]
-                mu = mf.scalar(rep) if rep is not None else 0.5
-                value = 1.0 - mu if negated else mu
-                if value == 0.0 and not (isinstance(mf, Gaussian) and not negated):
+                value = _class_value(mf, rep, k % 2 == 1, lo, hi)
+                if value is not None:
+                    value = 1.0 - value if negated else value
+                if value == 0.0:
                     zero.append(lit)
                     continue
-                if rep is None or k % 2 == 1:               # a breakpoint itself
+                if rep is None or k % 2 == 1 or value is None:   # a breakpoint, or a curve
                     kind, p, q = _CALL, mf.scalar, 0.0
                 else:
                     kind, p, q = _piece(mf, rep, value)
@@ -232,11 +266,11 @@ class FloatArithmetic:
     def crisp_map(self, output: int) -> tuple[float, float, float, float]:
         """(base, step, vmin, vmax): centroid = base + step * num / den kept in [vmin, vmax]
         (here num / den itself, kept inside the universe against rounding)."""
-        c = self.centroids[output].xs
-        return 0.0, 1.0, float(c[0]), float(c[-1])
+        lo, hi = self._bounds[output]
+        return 0.0, 1.0, lo, hi
 
     def crisp_batch(self, output: int, den: npt.NDArray[Any], num: npt.NDArray[Any]
                     ) -> FloatArray:
-        c = self.centroids[output].xs
+        lo, hi = self._bounds[output]
         with np.errstate(invalid="ignore", divide="ignore"):
-            return np.clip(np.asarray(num / den, dtype=np.float64), c[0], c[-1])
+            return np.clip(np.asarray(num / den, dtype=np.float64), lo, hi)

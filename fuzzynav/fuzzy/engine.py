@@ -23,11 +23,13 @@ import numpy as np
 import numpy.typing as npt
 
 from fuzzynav._types import BoolArray, FloatArray
-from fuzzynav.errors import InferenceInputError, ParameterError, did_you_mean
-from fuzzynav.fuzzy.arithmetic import FloatArithmetic
+from fuzzynav.errors import BoardCapacityError, InferenceInputError, ParameterError, did_you_mean
+from fuzzynav.fuzzy.arithmetic import FloatArithmetic, output_centroid
 from fuzzynav.fuzzy.board import BoardArithmetic
-from fuzzynav.fuzzy.compile import CompiledRuleBase, compile_rulebase
+from fuzzynav.fuzzy.compile import CompiledRuleBase, compile_outline, compile_rulebase
 from fuzzynav.fuzzy.defuzzify import Centroid
+from fuzzynav.fuzzy.features import float_only
+from fuzzynav.fuzzy.general import GeneralArithmetic
 from fuzzynav.fuzzy.model import Mode, RuleBase
 from fuzzynav.fuzzy.placement import Placement, check_board_capacity, place_rules
 from fuzzynav.fuzzy.result import BatchResult, InferenceResult
@@ -35,7 +37,7 @@ from fuzzynav.fuzzy.rules import RulePlan
 
 __all__ = ["BatchResult", "Engine", "InferenceResult"]
 
-Arithmetic = FloatArithmetic | BoardArithmetic
+Arithmetic = FloatArithmetic | BoardArithmetic | GeneralArithmetic
 _NOTHING: frozenset[str] = frozenset()
 _OutPlan = tuple[str, tuple[int, int], Centroid, float, int | None]
 _CHUNK_ROWS = 4096      # batch rows per pass: keeps the (rules, rows) blocks in cache
@@ -51,6 +53,18 @@ class _NonFiniteError(Exception):
 
 def _non_finite() -> float:
     raise _NonFiniteError
+
+
+def _forward_fill(values: FloatArray, empty: BoolArray, first: float) -> None:
+    """values[k] = the last value where not empty before k (``first`` before any)."""
+    index = np.where(empty, -1, np.arange(values.shape[0]))
+    last = np.maximum.accumulate(index)
+    filled = np.where(last >= 0, values[np.maximum(last, 0)], first)
+    values[:] = np.where(empty, filled, values)
+
+
+def _dotted(path: Sequence[str | int]) -> str:
+    return "".join(f"[{p}]" if isinstance(p, int) else f".{p}" for p in path).lstrip(".")
 
 
 def _parse_mode(mode: Mode | str) -> Mode:
@@ -91,16 +105,24 @@ class Engine:
     def __init__(self, rulebase: RuleBase, mode: Mode | str | None = None) -> None:
         self._rulebase = rulebase
         self._mode = _parse_mode(rulebase.mode if mode is None else mode)
-        self._compiled = compile_rulebase(rulebase)
+        general = float_only(rulebase)
+        if general and self._mode is Mode.BOARD:
+            where = f"{rulebase.file}: " if rulebase.file else ""
+            raise BoardCapacityError([f"{where}{_dotted(path)}: board mode cannot {why} "
+                                      "(it runs in float mode)" for path, why in general])
+        self._compiled = compile_outline(rulebase) if general else compile_rulebase(rulebase)
         self._plan = RulePlan(self._compiled)
         arith: Arithmetic
         self._placement: Placement | None = None
         if self._mode is Mode.BOARD:
             self._placement = check_board_capacity(self._compiled, rulebase.board)
             arith = BoardArithmetic(rulebase, self._compiled, self._plan)
+        elif general:
+            arith = GeneralArithmetic(rulebase, lambda o: output_centroid(rulebase, o))
         else:
             arith = FloatArithmetic(rulebase, self._compiled, self._plan)
         self._arith = arith
+        self._lock = [o.lock_previous for o in rulebase.outputs.values()]
         self._names = self._compiled.input_names
         self._lo = [v.lo for v in rulebase.inputs.values()]
         self._hi = [v.hi for v in rulebase.inputs.values()]
@@ -161,8 +183,10 @@ class Engine:
                 f"outputs={len(rb.outputs)}, rules={len(rb.rules)})")
 
     # ---- one row ----
-    def infer(self, inputs: Mapping[str, float]) -> InferenceResult:
-        """Infer one row; see the module docstring for the policy."""
+    def infer(self, inputs: Mapping[str, float],
+              previous: Mapping[str, float] | None = None) -> InferenceResult:
+        """Infer one row; see the module docstring for the policy. ``previous``: the last
+        outputs, kept by a ``lock_previous`` output when no rule fires."""
         try:
             raw = [float(inputs[n]) for n in self._names]
         except (KeyError, TypeError, ValueError):
@@ -170,7 +194,8 @@ class Engine:
             raise self._not_numbers(inputs) from None
         if len(inputs) != len(raw):
             self._check_names(inputs)
-        return self._infer_raw(raw)
+        result = self._infer_raw(raw)
+        return result if previous is None else self._locked(result, previous)
 
     def infer_row(self, values: Sequence[float]) -> InferenceResult:
         """Infer one row given positionally, in `input_names` order (no name look-ups:
@@ -184,6 +209,14 @@ class Engine:
         except (TypeError, ValueError):
             raise self._not_numbers(dict(zip(self._names, values, strict=True))) from None
         return self._infer_raw(raw)
+
+    def _locked(self, result: InferenceResult, previous: Mapping[str, float]
+                ) -> InferenceResult:
+        """Outputs that lock their previous value take it where no rule fired."""
+        for (name, *_), lock in zip(self._out_plan, self._lock, strict=True):
+            if lock and name in result.no_rule_fired and name in previous:
+                result.outputs[name] = float(previous[name])
+        return result
 
     def _infer_raw(self, raw: list[float]) -> InferenceResult:
         # Clipping costs what the in-range path costs: one pass of comparisons, NaN and the
@@ -243,8 +276,12 @@ class Engine:
         return InferenceInputError("inputs: expected numbers")   # pragma: no cover
 
     # ---- many rows ----
-    def infer_batch(self, inputs: Mapping[str, npt.ArrayLike]) -> BatchResult:
-        """Infer every row of equally long input columns (scalars broadcast)."""
+    def infer_batch(self, inputs: Mapping[str, npt.ArrayLike],
+                    previous: Mapping[str, float] | None = None) -> BatchResult:
+        """Infer every row of equally long input columns (scalars broadcast). An output
+        that locks its previous value reads the rows as consecutive calls: where no rule
+        fired it keeps the last row's value (``previous``, else its default, before the
+        first)."""
         self._check_names(inputs)
         raw = self._columns(inputs)
         n_rows = raw[0].shape[0] if raw else 1
@@ -264,6 +301,9 @@ class Engine:
             values[o][empty[o]] = default
             if rel is not None:
                 values[o] += raw[rel]
+            if self._lock[o] and empty[o].any():
+                _forward_fill(values[o], empty[o],
+                              (previous or {}).get(self._out_plan[o][0], default))
         names = self._compiled.output_names
         return BatchResult(dict(zip(names, values, strict=True)),
                            dict(zip(names, empty, strict=True)), clipped_flags, strongest,
@@ -279,17 +319,28 @@ class Engine:
         out = np.empty((n_rows, len(self._rulebase.rules)))
         for start in range(0, n_rows, _CHUNK_ROWS):
             rows = slice(start, min(start + _CHUNK_ROWS, n_rows))
+            if isinstance(self._arith, GeneralArithmetic):
+                out[rows] = self._arith.batch([x[rows] for x in xs])[1].T
+                continue
             strengths = self._arith.strengths_batch([x[rows] for x in xs])
             out[rows] = self._plan.rule_firing_batch(strengths).T / self._arith.full_scale
         return out
 
     def _batch_chunk(self, xs: Sequence[FloatArray], rows: slice, values: list[FloatArray],
                      empty: list[BoolArray], strongest: npt.NDArray[np.int64]) -> None:
+        if isinstance(self._arith, GeneralArithmetic):
+            sums, general_firing, _ = self._arith.batch(xs)
+            strongest[rows] = _strongest(general_firing)
+            for o, (gden, gnum) in enumerate(sums):
+                empty[o][rows] = ~(gden > 0)
+                values[o][rows] = self._arith.crisp_batch(o, gden, gnum)
+            return
         strengths = self._arith.strengths_batch(xs)
         acts = self._plan.activations_batch(strengths)
         firing = self._plan.rule_firing_batch(strengths)
         strongest[rows] = _strongest(firing)
         for o, (_, (lo, hi), centroid, _, _) in enumerate(self._out_plan):
+            assert centroid is not None
             den, num = centroid.batch(acts[lo:hi])
             none = ~(den > 0)
             empty[o][rows] = none
