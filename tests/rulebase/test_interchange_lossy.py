@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import re
 from pathlib import Path
 
@@ -39,6 +40,8 @@ def test_sources_and_relative_to_become_plain_and_are_kept_as_text(tmp_path: Pat
     assert "description: relative_to: goal_bearing" in text
     back, _ = read_fll(text, "avoid.fll")
     assert back.outputs["heading"].relative_to is None
+    # the FLL reader takes fuzzylite's centroid rule (midpoint); compare like with like
+    back = dataclasses.replace(back, integration=rb.integration)
     # the relation as stated: the final heading is goal_bearing plus the plain output
     rng = np.random.default_rng(3)
     rows = {n: rng.uniform(v.lo, v.hi, 200) for n, v in rb.inputs.items()}
@@ -130,6 +133,7 @@ def test_a_nested_rule_becomes_one_fis_rule_per_or_term_with_the_same_outputs() 
     text, _ = write_fis(rb)
     assert "NumRules=7" in text                      # 2 + 4 + 1
     back, _ = read_fis(text, "n.fis")
+    back = dataclasses.replace(back, integration=rb.integration)  # FIS reads MATLAB's samples
     rng = np.random.default_rng(5)
     rows = {n: rng.uniform(0, 1, 500) for n in rb.inputs}
     np.testing.assert_allclose(back.engine("float").infer_batch(rows).outputs["z"],
