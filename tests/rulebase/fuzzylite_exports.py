@@ -3,10 +3,11 @@ Debian's fuzzylite 6 command line from the installed pyfuzzylite's FLL files), f
 
 ("refused", text): fuzzynav refuses it, and its reasons contain ``text`` (the feature it
 needs: Takagi-Sugeno ("Sugeno", singletons), other norms, more terms). ("mismatch", ""): it
-converts, but FIS and FCL carry no resolution, so fuzzynav samples 101 points with both ends
-where fuzzylite integrated 1000 midpoints: up to ~4e-3 of the range off (the float centroid's
-end-sample bias, issue 13 item 2). terms/arc and terms/semi_ellipse: fuzzylite 6 has no such
-terms and writes an empty file. The lists shrink as the engine's features land.
+converts, but FIS carries no resolution and MATLAB's centroid samples 101 points with both ends,
+which fuzzynav's FIS reader keeps (``integration: samples``), where fuzzylite integrated 1000
+midpoints: up to ~4e-3 of the range off. FCL files are read with exact centroids and agree.
+terms/arc and terms/semi_ellipse: fuzzylite 6 has no such terms and writes an empty file.
+The lists shrink as the engine's features land.
 """
 
 from __future__ import annotations
@@ -111,21 +112,15 @@ FCL: dict[str, tuple[str, str]] = {
     "terms/concave": ("refused", "Concave"),
     "terms/constant": ("refused", "singleton"),
     "terms/cosine": ("refused", "Cosine"),
-    "terms/discrete": ("mismatch", ""),
     "terms/function": ("refused", "Function"),
-    "terms/gaussian": ("mismatch", ""),
     "terms/gaussian_product": ("refused", "GaussianProduct"),
     "terms/linear": ("refused", "Linear"),
     "terms/pi_shape": ("refused", "PiShape"),
-    "terms/ramp": ("mismatch", ""),
-    "terms/rectangle": ("mismatch", ""),
     "terms/semi_ellipse": ("refused", "FUNCTION_BLOCK"),
     "terms/sigmoid": ("refused", "Sigmoid"),
     "terms/sigmoid_difference": ("refused", "SigmoidDifference"),
     "terms/sigmoid_product": ("refused", "SigmoidProduct"),
     "terms/spike": ("refused", "Spike"),
-    "terms/trapezoid": ("mismatch", ""),
-    "terms/triangle": ("mismatch", ""),
     "terms/zs_shape": ("refused", "ZShape"),
     "tsukamoto/tsukamoto": ("refused", "Bell"),
 }

@@ -138,8 +138,6 @@ def test_fuzzylite_and_fuzzynav_agree_on_fresh_inputs() -> None:
         _compare_on_fresh_inputs(path.read_text(encoding="utf-8"), f"{name}.fll", k)
 
 
-@pytest.mark.xfail(strict=True, reason="the float centroid's end-sample bias at resolution 101 "
-                   "(1 % of the range on tipping; issue 13 item 2, being fixed in the engine)")
 def test_fuzzylite_runs_what_fuzzynav_writes() -> None:
     text, _ = write_fll(load_rulebase(shipped_rulebase("tipping.yaml")))
     _compare_on_fresh_inputs(text, "tipping.fll", 13)
@@ -161,6 +159,7 @@ def test_fuzzylites_own_fis_and_fcl_exports_convert_or_are_expected(fmt: str) ->
                          f"{' for ' + repr(text) if text else ''}: update fuzzylite_exports.py")
     assert wrong == []
     passed = [o for o in outcomes if o.status == "pass"]
-    assert len(passed) == 4 and all(o.worst <= TOLERANCE for o in passed)
+    # FIS keeps MATLAB's sampled centroid (4 agree); FCL is read with exact centroids (10 agree).
+    assert len(passed) == {"fis": 4, "fcl": 10}[fmt] and all(o.worst <= TOLERANCE for o in passed)
     # the mismatches are the end-sample bias only: within 5e-3 of the range
     assert all(o.worst < 5e-3 for o in outcomes if o.status == "mismatch")
