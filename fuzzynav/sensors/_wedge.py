@@ -134,7 +134,8 @@ def cast_ring(walls: WedgeWalls, poses: FloatArray, p: WedgeParams, *,
     out = np.empty((pose.shape[0], members.size))
     if walls.native is None:
         for row, (x, y, psi) in zip(out, pose.tolist(), strict=True):
-            axes = np.exp(1j * (psi + members * (2.0 * math.pi / n_ring)))
+            axes = np.asarray(np.exp(1j * (psi + members * (2.0 * math.pi / n_ring))),
+                              dtype=np.complex128)
             row[:] = cast_wedges(walls, complex(x, y) + ring_radius_m * axes, axes, p)
         return out
     cwedge.cast(walls.native, pose, ring_radius_m, n_ring, members.astype(np.int64),
