@@ -7,8 +7,10 @@ trace.parquet), runs the run's rule base (or the one given) once on the recorded
 - each input: its value, whether it was clipped, its grade in every term (the float-mode
   definition; the board quantizes grades to its grade bits);
 - each rule that fired, with its strength (after its weight), strongest first;
-- each output: the activation of every term, the aggregate (max over terms of the
-  activation-clipped term, drawn on `AGGREGATE_SAMPLES` points of its universe), the crisp
+- each output: the activation of every term, the aggregate as the run's engine computes it
+  (`fuzzynav.fuzzy.aggregate.output_set`: the board's elements and integer grades in board
+  mode; the float engine's implication, aggregation and samples, `AGGREGATE_SAMPLES` points
+  where it integrates exactly; empty for a Takagi-Sugeno output), the crisp
   value (the engine's: ``heading`` after ``relative_to``) and whether it took its default;
 - the readings the navigator held and the estimate it saw (the row before), and
   ``matches_run``: whether the outputs equal the recorded ``out_*`` (false: the rule base
@@ -25,6 +27,7 @@ import numpy as np
 
 from fuzzynav._types import FloatArray
 from fuzzynav.errors import ParameterError
+from fuzzynav.fuzzy.aggregate import output_set
 from fuzzynav.sim.rundir import RunRecord, load_run, require_navigation, run_rulebase
 
 if TYPE_CHECKING:
@@ -115,8 +118,8 @@ def explain(run: str | Path, time_s: float, *, rulebase: str | Path | RuleBase |
         time_s=float(cols["time_s"][row]), row=row, rulebase=rb.name, mode=engine.mode,
         inputs=tuple(_input(rb, n, v) for n, v in zip(engine.input_names, values, strict=True)),
         fired=tuple((r, s, texts[r]) for r, s in result.fired_rules()),
-        outputs=tuple(_output(rb, n, result, dict(zip(engine.input_names, values,
-                                                               strict=True)))
+        outputs=tuple(_output(rb, engine.mode, n, result,
+                              dict(zip(engine.input_names, values, strict=True)))
                       for n in engine.output_names),
         readings_m=np.array([float(cols[n][seen]) for n in sonar]),
         estimate=(float(cols["est_x_m"][seen]), float(cols["est_y_m"][seen]),
@@ -142,15 +145,12 @@ def _input(rb: RuleBase, name: str, value: float) -> InputGrades:
     return InputGrades(name, value, x != value, var.lo, var.hi, grades)
 
 
-def _output(rb: RuleBase, name: str, result: InferenceResult,
+def _output(rb: RuleBase, mode: Mode, name: str, result: InferenceResult,
             values: dict[str, float]) -> OutputAggregate:
     var = rb.outputs[name]
     value, no_rule = result.outputs[name], name in result.no_rule_fired
     activation = result.activation[name]
     offset = values[var.relative_to] if var.relative_to else 0.0
-    x = np.linspace(var.lo, var.hi, AGGREGATE_SAMPLES)
-    agg = np.zeros_like(x)
-    for term, mf in var.terms.items():
-        np.maximum(agg, np.minimum(activation.get(term, 0.0), np.asarray(mf(x))), out=agg)
+    x, agg = output_set(rb, mode, name, activation, AGGREGATE_SAMPLES)
     return OutputAggregate(name, value, offset, no_rule, var.lo, var.hi, dict(activation), x,
                            agg)

@@ -105,3 +105,16 @@ def test_a_tracking_run_is_refused_with_a_pointer(tmp_path: Path) -> None:
         r = _cli(*args)
         assert r.exit_code == 1 and "a tracking run (fuzzynav track --plot draws it)" in \
             r.output, args
+
+
+def test_explain_draws_the_aggregate_the_runs_engine_integrated(run_dir: Path) -> None:
+    from fuzzynav import explain
+    ex = explain(run_dir, 3.0)
+    rb = load_rulebase(AVOID)
+    assert ex.mode.value == "board"           # avoid.yaml runs on the board
+    for out in ex.outputs:
+        if out.no_rule:
+            continue
+        assert len(out.x) == rb.board.elements  # the chip's output elements, not 401 points
+        centroid = float(np.sum(out.x * out.aggregate) / np.sum(out.aggregate))
+        assert centroid == pytest.approx(out.value - out.offset, abs=1e-9)
