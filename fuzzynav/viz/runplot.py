@@ -4,8 +4,9 @@
 ``out_dir``: path.png (the world when its file is found, the true and dead-reckoned paths,
 start, goal), errors.png (dead-reckoning position and heading error over time) and
 timeline.png: the rule inputs and outputs over time (each scaled to its span in the run,
-so that they share an axis), the strongest rule, the clearance (footprint to the nearest
-obstacle, when the world is found) and the outcome marked at the end.
+so that they share an axis), the strongest rule (the strongest rule's block, by name, when
+the run's rule base has named rule blocks, the behaviours), the clearance (footprint to the
+nearest obstacle, when the world is found) and the outcome marked at the end.
 """
 
 from __future__ import annotations
@@ -18,7 +19,9 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from fuzzynav.sim.rundir import RunRecord, load_run, require_navigation
+from fuzzynav.errors import ParameterError
+from fuzzynav.sim.navsummary import rule_blocks
+from fuzzynav.sim.rundir import RunRecord, load_run, require_navigation, run_rulebase
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -54,8 +57,16 @@ def plot_run(run: str | Path, out_dir: str | Path) -> list[Path]:
     written = [out / "path.png", out / "errors.png", out / "timeline.png"]
     _path(cols, record.summary, world, written[0])
     _errors(cols, record.summary, written[1])
-    _timeline(cols, record, world, written[2])
+    _timeline(cols, record, world, written[2], _blocks(record))
     return written
+
+
+def _blocks(record: RunRecord) -> dict[str, tuple[int, ...]] | None:
+    """The run's rule blocks, None without blocks or when its rule base is not found."""
+    try:
+        return rule_blocks(run_rulebase(record, None))
+    except (ParameterError, OSError):
+        return None
 
 
 def _figure(width: float, height: float) -> Figure:
@@ -107,16 +118,16 @@ def _errors(cols: dict[str, Any], summary: dict[str, Any], file: Path) -> None:
 
 
 def _timeline(cols: dict[str, Any], record: RunRecord, world: World | None,
-              file: Path) -> None:
+              file: Path, blocks: dict[str, tuple[int, ...]] | None = None) -> None:
     t = cols["time_s"]
     fig = _figure(10.0, 9.0)
     axes = fig.subplots(4, 1, sharex=True)
     _shares(axes[0], t, cols, "in_", "inputs (min..max of the run)")
     _shares(axes[1], t, cols, "out_", "outputs (min..max of the run)")
     if "rule_1" in cols:
-        rule = cols["rule_1"]
-        axes[2].plot(t, np.where(rule >= 0, rule, np.nan), ".", ms=1.5, color="tab:purple")
-    axes[2].set_ylabel("strongest rule")
+        _strongest(axes[2], t, np.asarray(cols["rule_1"]), blocks)
+    else:
+        axes[2].set_ylabel("strongest rule")
     if world is not None:
         footprint = float(record.summary.get("footprint_radius_m", _FOOTPRINT_M))
         step = max(1, len(t) // 4000)      # shapely per point: a few thousand are plenty
@@ -132,6 +143,22 @@ def _timeline(cols: dict[str, Any], record: RunRecord, world: World | None,
                      ha="right", va="top", color=_COLOURS.get(outcome, "0.3"), fontsize=9)
     axes[0].set_title(f"{_title(record.summary)} (end marked)", fontsize=9)
     fig.savefig(file, dpi=110)
+
+
+def _strongest(ax: Axes, t: np.ndarray, rule: np.ndarray,
+               blocks: dict[str, tuple[int, ...]] | None) -> None:
+    """The strongest rule over time, or its block (one row per block, named)."""
+    if not blocks:
+        ax.plot(t, np.where(rule >= 0, rule, np.nan), ".", ms=1.5, color="tab:purple")
+        ax.set_ylabel("strongest rule")
+        return
+    block_of = np.full(int(max(max(r) for r in blocks.values() if r)) + 2, np.nan)
+    for k, rules in enumerate(blocks.values()):
+        block_of[list(rules)] = k
+    ax.plot(t, block_of[np.where(rule >= 0, rule, -1)], ".", ms=1.5, color="tab:purple")
+    ax.set_yticks(range(len(blocks)), list(blocks), fontsize=7)
+    ax.set_ylim(-0.5, len(blocks) - 0.5)
+    ax.set_ylabel("strongest block")
 
 
 def _shares(ax: Axes, t: np.ndarray, cols: dict[str, Any], prefix: str, label: str) -> None:
