@@ -55,6 +55,11 @@ def explain(run_dir: str, *, time_s: float, rulebase_file: str | None, mode: str
         click.echo(f"wrote {plot_file}", err=as_json)
 
 
+def _in_block(ex: Explanation, rule: int) -> str:
+    block = ex.block(rule)
+    return f"[{block}] " if block else ""
+
+
 def _text(ex: Explanation) -> str:
     lines = [f"{ex.rulebase} ({ex.mode.value}): the inference at t = {ex.time_s:.2f} s "
              f"(trace row {ex.row})"]
@@ -67,7 +72,10 @@ def _text(ex: Explanation) -> str:
         clipped = " (clipped to its range)" if i.clipped else ""
         lines.append(f"  {i.name:16s} {i.value:10.4g}{clipped}   {grades}")
     lines.append(f"rules fired ({len(ex.fired)}, strongest first)")
-    lines += [f"  #{r:<3d} {s:.3f}  {t}" for r, s, t in ex.fired] or ["  none"]
+    lines += [f"  #{r:<3d} {s:.3f}  {_in_block(ex, r)}{t}" for r, s, t in ex.fired] or ["  none"]
+    if ex.blocks:
+        lines.append("blocks (strongest firing)")
+        lines += [f"  {name:16s} {s:.3f}" for name, s in ex.blocks.items()]
     lines.append("outputs (term activations -> crisp value)")
     for o in ex.outputs:
         acts = "  ".join(f"{t} {a:.3f}" for t, a in o.activation.items())

@@ -6,7 +6,9 @@ trace.parquet), runs the run's rule base (or the one given) once on the recorded
 
 - each input: its value, whether it was clipped, its grade in every term (the float-mode
   definition; the board quantizes grades to its grade bits);
-- each rule that fired, with its strength (after its weight), strongest first;
+- each rule that fired, with its strength (after its weight), strongest first; where the
+  rule base has named rule blocks (behaviours), each block's strongest firing and the block of
+  every fired rule;
 - each output: the activation of every term, the aggregate as the run's engine computes it
   (`fuzzynav.fuzzy.aggregate.output_set`: the board's elements and integer grades in board
   mode; the float engine's implication, aggregation and samples, `AGGREGATE_SAMPLES` points
@@ -28,6 +30,7 @@ import numpy as np
 from fuzzynav._types import FloatArray
 from fuzzynav.errors import ParameterError
 from fuzzynav.fuzzy.aggregate import output_set
+from fuzzynav.sim.navsummary import rule_blocks
 from fuzzynav.sim.rundir import RunRecord, load_run, require_navigation, run_rulebase
 
 if TYPE_CHECKING:
@@ -76,6 +79,12 @@ class Explanation:
     readings_m: FloatArray
     estimate: tuple[float, float, float]
     matches_run: bool
+    blocks: dict[str, float] = field(default_factory=dict)     # block: strongest firing
+    block_of: dict[int, str] = field(default_factory=dict)     # rule: its block
+
+    def block(self, rule: int) -> str | None:
+        """The block of ``rule``, None without named blocks."""
+        return self.block_of.get(rule)
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready (no arrays but the readings)."""
@@ -84,7 +93,10 @@ class Explanation:
             "mode": self.mode.value, "matches_run": self.matches_run,
             "inputs": [{"name": i.name, "value": i.value, "clipped": i.clipped,
                         "grades": i.grades} for i in self.inputs],
-            "fired": [{"rule": r, "strength": s, "text": t} for r, s, t in self.fired],
+            "fired": [{"rule": r, "strength": s, "text": t,
+                       **({"block": self.block_of[r]} if self.block_of else {})}
+                      for r, s, t in self.fired],
+            **({"blocks": self.blocks} if self.blocks else {}),
             "outputs": [{"name": o.name, "value": o.value, "no_rule": o.no_rule,
                          "activation": o.activation} for o in self.outputs],
             "readings_m": [None if np.isnan(v) else float(v) for v in self.readings_m],
@@ -124,7 +136,19 @@ def explain(run: str | Path, time_s: float, *, rulebase: str | Path | RuleBase |
         readings_m=np.array([float(cols[n][seen]) for n in sonar]),
         estimate=(float(cols["est_x_m"][seen]), float(cols["est_y_m"][seen]),
                   float(cols["est_psi_rad"][seen])),
-        matches_run=matches)
+        matches_run=matches, **_blocks(rb, result.fired_rules()))
+
+
+def _blocks(rb: RuleBase, fired: list[tuple[int, float]]) -> dict[str, Any]:
+    """``blocks`` and ``block_of`` of `Explanation` (empty without named blocks)."""
+    named = rule_blocks(rb)
+    if named is None:
+        return {}
+    block_of = {r: name for name, rules in named.items() for r in rules}
+    strongest = dict.fromkeys(named, 0.0)
+    for r, strength in fired:
+        strongest[block_of[r]] = max(strongest[block_of[r]], strength)
+    return {"blocks": strongest, "block_of": block_of}
 
 
 def _nearest_inference(record: RunRecord, time_s: float) -> int:

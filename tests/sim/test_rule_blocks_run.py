@@ -58,3 +58,27 @@ def test_block_shares_and_the_timeline_by_block(tmp_path: Path) -> None:
     assert np.array_equal(np.isnan(drawn), rule < 0)
     assert np.array_equal(drawn[rule >= 0], (rule[rule >= 0] >= 4).astype(float))
     assert [t.get_text() for t in ax.get_yticklabels()] == ["speed", "steer"]
+
+
+def test_explain_names_each_fired_rules_block(tmp_path: Path) -> None:
+    from fuzzynav import explain
+
+    file = _avoid_in_blocks(tmp_path)
+    run = tmp_path / "run"
+    r = CliRunner().invoke(main, ["run", str(ROOT / "worlds" / "office.yaml"), "--rulebase",
+                                  str(file), "--duration", "3", "--seed", "2", "--out",
+                                  str(run), "--quiet"])
+    assert r.exit_code == 0, r.output
+    ex = explain(run, 2.0)
+    assert ex.fired and set(ex.blocks) == {"speed", "steer"}
+    for rule, strength, _ in ex.fired:
+        name = "speed" if rule < 4 else "steer"
+        assert ex.block(rule) == name and ex.blocks[name] >= strength
+    for name in ex.blocks:
+        mine = [s for rule, s, _ in ex.fired if ex.block(rule) == name]
+        assert ex.blocks[name] == max(mine, default=0.0)
+    text = CliRunner().invoke(main, ["explain", str(run), "--time", "2"]).output
+    assert "blocks (strongest firing)" in text and "[steer]" in text
+    data = json.loads(CliRunner().invoke(main, ["explain", str(run), "--time", "2",
+                                                "--json"]).output)
+    assert data["blocks"] == ex.blocks and {f["block"] for f in data["fired"]} <= {"speed", "steer"}
