@@ -88,7 +88,8 @@ _LAZY: dict[str, str] = {
     "plot_run": "fuzzynav.viz.runplot",
     "file_schema": "fuzzynav.batch.schemas",
     "plot_explanation": "fuzzynav.viz.explain",
-    **dict.fromkeys(("shipped_rulebase", "shipped_world"), "fuzzynav.sim.shipped"),
+    **dict.fromkeys(("shipped_rulebase", "shipped_suite", "shipped_world"),
+                  "fuzzynav.sim.shipped"),
     **dict.fromkeys(("load_sweep", "run_sweep", "expand", "Sweep", "RunSpec", "SweepReport"),
                     "fuzzynav.batch"),
     "text_path": "fuzzynav.viz.handwriting",
@@ -247,6 +248,7 @@ __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api
     "shaft_speeds",
     "shaft_speeds_polar",
     "shipped_rulebase",
+    "shipped_suite",
     "shipped_world",
     "surface_grid",
     "text_path",
@@ -364,7 +366,7 @@ if TYPE_CHECKING:  # what type checkers and editors see; mirrors _LAZY
     from fuzzynav.sim.replay import ReplayResult, replay
     from fuzzynav.sim.runconfig import RunConfig
     from fuzzynav.sim.rundir import RunRecord, load_run
-    from fuzzynav.sim.shipped import shipped_rulebase, shipped_world
+    from fuzzynav.sim.shipped import shipped_rulebase, shipped_suite, shipped_world
     from fuzzynav.sim.teleop import run_teleop
     from fuzzynav.sim.trace import TraceRecorder
     from fuzzynav.sim.track import TrackingResult, error_series, realistic_platform, run_tracking

@@ -26,6 +26,7 @@ from fuzzynav.batch.sweepfile import InputFile
 from fuzzynav.errors import FuzzyNavError, InputFileError, Problem, did_you_mean
 from fuzzynav.filekind import FileKind, other_kind
 from fuzzynav.sim.runconfig import MAX_DURATION_S
+from fuzzynav.sim.shipped import shipped_suite, shipped_suites
 from fuzzynav.world import world_from_document
 from fuzzynav.world.families import FAMILIES, Family, family
 from fuzzynav.world.model import DEFAULT_FOOTPRINT_RADIUS_M
@@ -104,7 +105,11 @@ class Suite:
 
 
 def load_suite(path: str | Path) -> Suite:
-    """Read and check a suite file; `InputFileError` with every problem (module docstring)."""
+    """Read and check a suite file; `InputFileError` with every problem (module docstring).
+
+    A bare name that is no file here (``"ci"``, ``"test.yaml"``) is a shipped suite
+    (`fuzzynav.shipped_suite`), so ``fuzzynav bench ci`` works from an installed package."""
+    path = _shipped_or_given(path)
     loaded = load_document(path, keep_going=True)
     other = other_kind(path, FileKind.SUITE, loaded)   # a sweep given as a suite...
     if other:
@@ -124,6 +129,13 @@ def load_suite(path: str | Path) -> Suite:
     return Suite(str(data.get("name") or Path(path).stem), Path(path), plans, worlds,
                  int(data.get("seeds", 1)), None if duration is None else float(duration),
                  str(data.get("description", "")))
+
+
+def _shipped_or_given(path: str | Path) -> str | Path:
+    given = Path(path)
+    if given.exists() or given.name != str(path) or given.stem not in shipped_suites():
+        return path
+    return shipped_suite(given.name)
 
 
 def _plans(doc: Document, problems: list[Problem]) -> tuple[FamilyPlan, ...]:

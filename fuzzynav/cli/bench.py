@@ -44,7 +44,9 @@ __all__ = ["bench", "format_table"]
 def bench(suite_file: str, *, out_dir: str, rulebase: str | None, mode: str | None,
           map_aided: bool, workers: int | None, scheduler: str | None, retry_failed: bool,
           progress: bool | None) -> None:
-    """Run every world of SUITE; print goal, collision and time-out rates by family."""
+    """Run every world of SUITE; print goal, collision and time-out rates by family.
+
+    SUITE is a suite file, or the name of a shipped suite: ci, test or train."""
     import sys
 
     from fuzzynav.bench import load_suite, run_bench

@@ -32,7 +32,7 @@ def test_a_built_package_carries_every_shipped_rule_base(tmp_path: Path) -> None
     # It runs on a copy of the sources (it writes egg-info next to pyproject.toml).
     src = tmp_path / "src"
     skip = shutil.ignore_patterns("__pycache__", "*.egg-info")
-    for name in ("fuzzynav", "rulebases", "worlds"):
+    for name in ("fuzzynav", "rulebases", "worlds", "suites"):
         shutil.copytree(ROOT / name, src / name, symlinks=True, ignore=skip)
     for name in ("pyproject.toml", "README.md"):
         shutil.copy(ROOT / name, src / name)
@@ -52,6 +52,12 @@ def test_a_built_package_carries_every_shipped_rule_base(tmp_path: Path) -> None
     assert sorted(p.name for p in worlds.glob("*.yaml")) == sorted(
         p.name for p in (ROOT / "worlds").glob("*.yaml"))
     assert (worlds / "trajectories" / "square.yaml").is_file()
+    suites = tmp_path / "build" / "fuzzynav" / "data" / "suites"   # and the bench suites
+    assert not suites.is_symlink()
+    assert sorted(p.name for p in suites.glob("*.yaml")) == ["ci.yaml", "test.yaml",
+                                                              "train.yaml"]
+    for p in suites.glob("*.yaml"):
+        assert p.read_bytes() == (ROOT / "suites" / p.name).read_bytes()
 
 
 def test_an_unknown_shipped_rule_base_is_a_clear_error() -> None:
@@ -70,3 +76,22 @@ def test_shipped_worlds_and_trajectories_are_found_by_name() -> None:
     assert (ROOT / "fuzzynav" / "data" / "worlds").resolve() == (ROOT / "worlds").resolve()
     with pytest.raises(ParameterError, match=r"shipped world 'nope' not found in"):
         shipped_world("nope")
+
+
+def test_shipped_suites_by_name_and_bench_takes_a_bare_name(tmp_path: Path,
+                                                            monkeypatch: pytest.MonkeyPatch
+                                                            ) -> None:
+    from fuzzynav import load_suite, shipped_suite
+    from fuzzynav.sim.shipped import shipped_suites
+
+    assert shipped_suites() == ["ci", "test", "train"]
+    assert shipped_suite("ci") == shipped_suite("ci.yaml") == ROOT / "suites" / "ci.yaml"
+    assert (ROOT / "fuzzynav" / "data" / "suites").resolve() == (ROOT / "suites").resolve()
+    monkeypatch.chdir(tmp_path)                      # no ci.yaml here: the shipped one
+    suite = load_suite("ci")
+    assert (suite.name, suite.n_worlds, suite.file) == ("ci", 30, ROOT / "suites" / "ci.yaml")
+    (tmp_path / "ci.yaml").write_text("name: mine\nfamilies: {forest: {count: 1, seed_start: 0}}\n",
+                                      encoding="utf-8")
+    assert load_suite("ci.yaml").name == "mine"      # a file here wins over the shipped one
+    with pytest.raises(ParameterError, match=r"shipped suite 'nope' not found in"):
+        shipped_suite("nope")
