@@ -245,6 +245,8 @@ def _print_recording_cost(world: World, engine: Engine, config: RunConfig,
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="fewer repeats, 5-minute memory run")
+    parser.add_argument("--runs-only", action="store_true",
+                        help="only the single-run rows (empty, office, cluttered), then stop")
     args = parser.parse_args()
     if hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {0})
@@ -261,6 +263,8 @@ def main() -> None:
         rates[name] = statistics.median(r for r, _ in runs)
         outcomes = ",".join(sorted({o for _, o in runs}))
         print(f"  run_navigation, {name:27s} {rates[name]:10,.0f}  {outcomes}")
+    if args.runs_only:
+        return
     world = load_world(ROOT / "worlds" / "office.yaml")
     _print_recording_cost(world, engine, config, repeats)
     every = RunConfig(duration_s=60.0, sonar=_every_step_ring())

@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING, Any
 from fuzzynav.errors import (
     BoardCapacityError,
     CalibrationFileError,
+    ControllerError,
     FuzzyNavError,
     InferenceInputError,
     InputFileError,
@@ -82,6 +83,13 @@ _LAZY: dict[str, str] = {
     **dict.fromkeys(("load_calibration", "calibration_yaml"), "fuzzynav.calibfile"),
     **dict.fromkeys(("run_navigation", "NavigationResult"), "fuzzynav.sim.navigation"),
     "run_teleop": "fuzzynav.sim.teleop",
+    **dict.fromkeys(("Controller", "ControllerFactory", "ControllerSettings"),
+                    "fuzzynav.control.protocol"),
+    **dict.fromkeys(("VFHController", "VFHParams", "make_vfh"),
+                    "fuzzynav.control.vfh"),
+    **dict.fromkeys(("ControllerSpec", "load_controller", "navigate", "navigator_factory",
+                     "run_controller"),
+                    "fuzzynav.sim.controllers"),
     **dict.fromkeys(("replay", "ReplayResult"), "fuzzynav.sim.replay"),
     **dict.fromkeys(("explain", "Explanation"), "fuzzynav.sim.explain"),
     **dict.fromkeys(("load_run", "RunRecord"), "fuzzynav.sim.rundir"),
@@ -115,6 +123,11 @@ __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api
     "Concave",
     "Consequent",
     "Constant",
+    "Controller",
+    "ControllerError",
+    "ControllerFactory",
+    "ControllerSettings",
+    "ControllerSpec",
     "Cosine",
     "Defuzzifier",
     "Difficulty",
@@ -190,6 +203,8 @@ __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api
     "TrackingResult",
     "Trapezoid",
     "Triangle",
+    "VFHController",
+    "VFHParams",
     "ViaPointPath",
     "World",
     "WorldError",
@@ -214,12 +229,16 @@ __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api
     "kinematic_matrix",
     "lever_arms",
     "load_calibration",
+    "load_controller",
     "load_rulebase",
     "load_run",
     "load_suite",
     "load_sweep",
     "load_via_points",
     "load_world",
+    "make_vfh",
+    "navigate",
+    "navigator_factory",
     "parse_rule",
     "path_length",
     "place_rules",
@@ -237,6 +256,7 @@ __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api
     "replay",
     "rulebase_from_dict",
     "run_bench",
+    "run_controller",
     "run_navigation",
     "run_sweep",
     "run_teleop",
@@ -278,6 +298,8 @@ if TYPE_CHECKING:  # what type checkers and editors see; mirrors _LAZY
     from fuzzynav.control.joystick import JoystickScript, drive_platform, read_joystick_csv
     from fuzzynav.control.navigator import NAVIGATOR_OUTPUTS, Navigator
     from fuzzynav.control.paths import ViaPointPath, framed_path, load_via_points, path_length
+    from fuzzynav.control.protocol import Controller, ControllerFactory, ControllerSettings
+    from fuzzynav.control.vfh import VFHController, VFHParams, make_vfh
     from fuzzynav.fuzzy.engine import BatchResult, Engine, InferenceResult
     from fuzzynav.fuzzy.features import float_only
     from fuzzynav.fuzzy.membership import (
@@ -356,6 +378,13 @@ if TYPE_CHECKING:  # what type checkers and editors see; mirrors _LAZY
     from fuzzynav.rulebase.upgrade import upgrade_text
     from fuzzynav.sensors.sonar import SonarRing
     from fuzzynav.sim.calibrate import CalibrationResult, MeasurementNoise, calibrate
+    from fuzzynav.sim.controllers import (
+        ControllerSpec,
+        load_controller,
+        navigate,
+        navigator_factory,
+        run_controller,
+    )
     from fuzzynav.sim.explain import Explanation, explain
     from fuzzynav.sim.keys import SettableKey, settable_keys
     from fuzzynav.sim.loop import Outcome, Simulation

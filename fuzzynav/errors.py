@@ -10,6 +10,7 @@
     │   └── CalibrationFileError  ... a calibration file (fuzzynav calibrate --out)
     ├── BoardCapacityError        a rule base does not fit the emulated fuzzy board
     ├── InferenceInputError       a crisp input is missing, unknown, NaN or infinite
+    ├── ControllerError           a controller that does not load, or gave a bad command
     └── ParameterError            a bad argument through the Python API (also a ValueError)
 
 The CLI maps every FuzzyNavError to "Error: ..." on stderr and exit status 1.
@@ -24,6 +25,7 @@ from dataclasses import dataclass
 __all__ = [
     "BoardCapacityError",
     "CalibrationFileError",
+    "ControllerError",
     "FuzzyNavError",
     "InferenceInputError",
     "InputFileError",
@@ -113,6 +115,15 @@ class InferenceInputError(FuzzyNavError, ValueError):
     def __init__(self, message: str, *, input_name: str | None = None, row: int | None = None):
         self.input_name = input_name
         self.row = row
+        super().__init__(message)
+
+
+class ControllerError(FuzzyNavError):
+    """A controller (``module:factory``) that does not load or is not a factory, or one
+    whose command is not three finite numbers; ``controller`` names it."""
+
+    def __init__(self, message: str, *, controller: str) -> None:
+        self.controller = controller
         super().__init__(message)
 
 

@@ -140,6 +140,7 @@ def _manifest(plan: Sweep, specs: list[RunSpec]) -> dict[str, object]:
         "runs": len(specs),
         "worlds": [w.label for w in plan.worlds],
         "rulebases": [r.label for r in plan.rulebases],
+        "controllers": list(plan.controllers),
         "modes": [None if m is None else m.value for m in plan.modes],
         "seeds": list(plan.seeds),
         "duration_s": plan.duration_s,

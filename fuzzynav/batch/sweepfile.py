@@ -3,13 +3,16 @@
     name: navigator-vs-avoid
     worlds: [worlds/office.yaml, worlds/cluttered.yaml]     # relative to this file
     rulebases: [rulebases/navigator.yaml, rulebases/avoid.yaml]
+    controllers: [fuzzynav.control.vfh:make_vfh]   # optional: your own, MODULE:FACTORY
     modes: [board, float]                # optional: default the rule base's own
     seeds: {start: 0, count: 20}         # or a list of seeds [0, 1, 7]
     duration: 120                        # optional: simulated seconds per run
     overrides:                           # optional grid over the --set keys (fuzzynav keys)
       sonar.noise: [0.0, 0.01]
 
-The cross product of every list is the set of runs (`fuzzynav.batch.grid`). Loading checks
+The cross product of every list is the set of runs (`fuzzynav.batch.grid`); a controller
+takes a rule base's place (no mode: modes cross rule bases only), and its runs name it in
+the ``rulebase`` column. A sweep needs at least one rule base or controller. Loading checks
 the structure against a JSON Schema, then the meaning: the files exist and load (their own
 problems are reported with theirs), seeds do not repeat, and every override value is
 accepted by ``RunConfig.with_overrides``. Every problem of the file comes in one
@@ -26,7 +29,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from fuzzynav.errors import FuzzyNavError, InputFileError, Problem, SweepFileError
+from fuzzynav.errors import (
+    ControllerError,
+    FuzzyNavError,
+    InputFileError,
+    Problem,
+    SweepFileError,
+)
 from fuzzynav.filekind import FileKind, other_kind
 from fuzzynav.fuzzy.model import Mode
 from fuzzynav.rulebase import rulebase_from_document
@@ -41,7 +50,7 @@ from fuzzynav.yamlsource import (
     schema_problems,
 )
 
-__all__ = ["SWEEP_SCHEMA", "InputFile", "Sweep", "load_sweep"]
+__all__ = ["SWEEP_SCHEMA", "InputFile", "Sweep", "controller_problems", "load_sweep"]
 
 _PATHS: dict[str, Any] = {"type": "array", "minItems": 1,
                           "items": {"type": "string", "minLength": 1}}
@@ -54,7 +63,7 @@ _SEEDS: dict[str, Any] = {
     "else": {"type": "array", "minItems": 1, "items": {"type": "integer", "minimum": 0}},
 }
 #: Keys that may hold one item instead of a list of them (``seeds: 7``, ``worlds: a.yaml``).
-_LISTS = ("worlds", "rulebases", "modes", "seeds")
+_LISTS = ("worlds", "rulebases", "controllers", "modes", "seeds")
 
 #: The structure of a sweep file (JSON Schema, draft 2020-12), once single items are lists.
 SWEEP_SCHEMA: dict[str, Any] = {
@@ -62,12 +71,15 @@ SWEEP_SCHEMA: dict[str, Any] = {
     "title": "fuzzynav sweep",
     "type": "object",
     "additionalProperties": False,
-    "required": ["worlds", "rulebases", "seeds"],
+    "required": ["worlds", "seeds"],
+    "anyOf": [{"required": ["rulebases"]}, {"required": ["controllers"]}],
     "properties": {
         "name": {"type": "string", "minLength": 1},
         "description": {"type": "string"},
         "worlds": _PATHS,
         "rulebases": _PATHS,
+        "controllers": {"type": "array", "minItems": 1,
+                        "items": {"type": "string", "pattern": "^[^:]+:[^:]+$"}},
         "modes": {"type": "array", "minItems": 1, "items": {"enum": [m.value for m in Mode]}},
         "seeds": _SEEDS,
         "duration": {"type": "number", "exclusiveMinimum": 0, "maximum": MAX_DURATION_S},
@@ -115,10 +127,12 @@ class Sweep:
     duration_s: float | None                 # None: RunConfig's default
     overrides: tuple[tuple[str, tuple[Any, ...]], ...]   # (dotted key, values), file order
     description: str = ""
+    controllers: tuple[str, ...] = ()        # MODULE:FACTORY, each taking a rule base's place
 
     @property
     def n_runs(self) -> int:
-        n = len(self.worlds) * len(self.rulebases) * len(self.modes) * len(self.seeds)
+        drivers = len(self.rulebases) * len(self.modes) + len(self.controllers)
+        n = len(self.worlds) * drivers * len(self.seeds)
         for _, values in self.overrides:
             n *= len(values)
         return n
@@ -196,7 +210,20 @@ class _Checker:
             duration_s=self.duration(data["duration"]) if self.ok("duration") else None,
             overrides=self.overrides(data["overrides"]) if self.ok("overrides") else (),
             description=str(data.get("description", "")),
+            controllers=self.controllers() if self.ok("controllers") else (),
         )
+
+    def controllers(self) -> tuple[str, ...]:
+        """The controller names, each loaded once here (a located problem if it fails)."""
+        out: dict[str, int] = {}
+        for i, name in enumerate(self.doc.data["controllers"]):
+            if name in out:
+                self.add(("controllers", i), f"'{name}' is listed twice (first as item "
+                                             f"{out[name]})")
+                continue
+            out[name] = i
+            self.problems += controller_problems(self.doc, ("controllers", i), name)
+        return tuple(out)
 
     def files(self, key: str, check: Any) -> tuple[InputFile, ...]:
         out: list[InputFile] = []
@@ -271,6 +298,17 @@ class _Checker:
             self.add(where, str(exc))
             return True
         return False
+
+
+def controller_problems(doc: Document, where: KeyPath, name: str) -> list[Problem]:
+    """The problem of loading controller ``name`` (none if it loads), at ``where``."""
+    from fuzzynav.sim.controllers import load_controller
+
+    try:
+        load_controller(name)
+    except ControllerError as exc:
+        return [doc.problem(where, str(exc))]
+    return []
 
 
 def _frozen(value: Any) -> Any:

@@ -27,6 +27,7 @@ from fuzzynav.batch.sweepfile import InputFile
 from fuzzynav.fuzzy.engine import Engine
 from fuzzynav.fuzzy.model import Mode
 from fuzzynav.rulebase import rulebase_from_document
+from fuzzynav.sim.controllers import ControllerSpec, load_controller
 from fuzzynav.sim.runconfig import RunConfig
 from fuzzynav.world import World, world_from_document
 
@@ -43,12 +44,13 @@ class _Result(Protocol):
 
 
 class RunFunction(Protocol):
-    """``run_navigation``'s shape: (world, engine, config, seed) -> result with .summary
-    (and .trace with ``write_parquet(path)`` when traces are kept). The sweep hands it the
-    rule base compiled for the run's mode, an `Engine`, reused across its runs."""
+    """`fuzzynav.sim.controllers.navigate`'s shape: (world, driver, config, seed) -> result
+    with .summary (and .trace with ``write_parquet(path)`` when traces are kept). The sweep
+    hands it the rule base compiled for the run's mode, an `Engine`, reused across its runs,
+    or a run's controller, a `ControllerSpec` (loaded once per process)."""
 
-    def __call__(self, world: World, engine: Engine, config: RunConfig, /, *,
-                 seed: int) -> Any: ...
+    def __call__(self, world: World, engine: Engine | ControllerSpec, config: RunConfig, /,
+                 *, seed: int) -> Any: ...
 
 
 @dataclass(frozen=True)
@@ -65,10 +67,10 @@ class RunRecord:
 
 
 def default_run_function() -> RunFunction:
-    """`fuzzynav.sim.navigation.run_navigation`: what ``fuzzynav run`` does."""
-    from fuzzynav.sim.navigation import run_navigation
+    """`fuzzynav.sim.controllers.navigate`: what ``fuzzynav run`` does."""
+    from fuzzynav.sim.controllers import navigate
 
-    return run_navigation
+    return navigate
 
 
 def execute_run(spec: RunSpec, run_fn: RunFunction | None = None, *,
@@ -82,9 +84,13 @@ def execute_run(spec: RunSpec, run_fn: RunFunction | None = None, *,
         fn = default_run_function() if run_fn is None else run_fn
         config = spec.config()
         world = _world(spec.world, config.footprint_radius_m)
-        engine = _engine(spec.rulebase, config.mode)
-        row["mode"] = engine.mode.value
-        result = fn(world, engine, config, seed=spec.seed)
+        driver: Engine | ControllerSpec
+        if spec.rulebase is not None:
+            driver = _engine(spec.rulebase, config.mode)
+            row["mode"] = driver.mode.value
+        else:
+            driver = _controller(spec.controller or "")
+        result = fn(world, driver, config, seed=spec.seed)
         _merge_summary(row, result.summary)
         row["error"] = None
         if traces:
@@ -144,6 +150,12 @@ def _trace_bytes(trace: Any) -> bytes:
 def _world(item: InputFile, footprint_radius_m: float) -> World:
     """Parse a world from its text, once per process and contents."""
     return world_from_document(item.document(), footprint_radius_m=footprint_radius_m)
+
+
+@functools.lru_cache(maxsize=16)
+def _controller(name: str) -> ControllerSpec:
+    """Import a controller's factory, once per process."""
+    return load_controller(name)
 
 
 @functools.lru_cache(maxsize=16)

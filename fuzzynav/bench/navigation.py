@@ -10,7 +10,9 @@ import numpy as np
 
 from fuzzynav.control.navigator import Navigator
 from fuzzynav.control.subgoals import SubGoalNavigator
+from fuzzynav.errors import ParameterError
 from fuzzynav.fuzzy.engine import Engine
+from fuzzynav.sim.controllers import ControllerSpec, run_controller
 from fuzzynav.sim.navigation import NavigationResult, run_navigation, simulate
 from fuzzynav.sim.runconfig import RunConfig
 from fuzzynav.world.model import World
@@ -51,10 +53,16 @@ def _thinned(points: tuple[tuple[float, float], ...]) -> list[tuple[float, float
     return [*out, points[-1]]
 
 
-def bench_navigation(world: World, engine: Engine, config: RunConfig, /, *, seed: int,
-                     map_aided: bool = False) -> NavigationResult:
-    """A bench run (module docstring); a `RunFunction` for the sweep machinery."""
-    if not map_aided:
+def bench_navigation(world: World, engine: Engine | ControllerSpec, config: RunConfig, /, *,
+                     seed: int, map_aided: bool = False) -> NavigationResult:
+    """A bench run (module docstring); a `RunFunction` for the sweep machinery. A
+    controller (``engine`` a `ControllerSpec`) runs mapless."""
+    if isinstance(engine, ControllerSpec):
+        if map_aided:
+            raise ParameterError("map_aided: the planner's via points are sub-goals for the "
+                                 "fuzzy navigator; a controller is benched mapless")
+        result = run_controller(world, engine, config, seed=seed)
+    elif not map_aided:
         result = run_navigation(world, engine, config, seed=seed)
     else:
         result = _map_aided(world, engine, config, seed)

@@ -29,6 +29,7 @@ from fuzzynav.bench.suite import Suite, load_suite
 from fuzzynav.bench.table import FamilyRow, derived_columns, family_table, score
 from fuzzynav.errors import ParameterError
 from fuzzynav.fuzzy.model import Mode
+from fuzzynav.sim.controllers import load_controller
 from fuzzynav.sim.runconfig import RunConfig
 from fuzzynav.sim.shipped import shipped_rulebase
 from fuzzynav.world import world_from_document
@@ -53,6 +54,9 @@ class BenchReport:
     out_dir: Path
     sweep: SweepReport
     map_aided: bool = False
+    #: Every driver's table and score (rule base label or controller ``module:factory``),
+    #: in bench order; ``rows`` and ``score`` are the first's.
+    tables: tuple[tuple[str, tuple[FamilyRow, ...], float], ...] = ()
 
     @property
     def overall(self) -> FamilyRow:
@@ -120,7 +124,8 @@ def _written(path: Path, text: str) -> InputFile:
 
 
 def run_bench(suite: Suite | str | Path, out_dir: str | Path, *,
-              rulebase: str | Path | None = None, mode: Mode | str | None = None,
+              rulebase: str | Path | None = None, controller: str | None = None,
+              mode: Mode | str | None = None,
               map_aided: bool = False, workers: int | None = None,
               scheduler: str | None = None, executor: Executor | None = None,
               retry_failed: bool = False,
@@ -128,59 +133,88 @@ def run_bench(suite: Suite | str | Path, out_dir: str | Path, *,
     """Run every run of ``suite`` into ``out_dir`` (module docstring) and tabulate it.
 
     ``rulebase`` defaults to the shipped navigator; ``mode`` to its own arithmetic;
-    ``map_aided`` follows a global planner's via points (`bench_navigation`).
+    ``map_aided`` follows a global planner's via points (`bench_navigation`). The suite's
+    ``controllers`` run beside the rule base, each with its own table; ``controller``
+    (``module:factory``) benches that controller alone.
     """
     plan = load_suite(suite) if isinstance(suite, str | Path) else suite
     out = Path(out_dir)
-    rb_path = Path(rulebase) if rulebase is not None else shipped_rulebase()
-    try:
-        rb_item = InputFile.read(str(rulebase or rb_path.name), rb_path)
-    except OSError as exc:
-        raise ParameterError(f"rulebase: cannot read {rb_path}: {exc}") from None
+    if controller is not None and (rulebase is not None or mode is not None):
+        raise ParameterError("controller: it drives instead of a rule base; give it without "
+                             "rulebase and mode")
+    rb_item = _rulebase_item(rulebase) if controller is None else None
+    controllers = (controller,) if controller is not None else plan.controllers
+    for name in controllers:
+        load_controller(name)  # a controller that does not load fails here, not per run
+    if map_aided and controllers:
+        raise ParameterError("map_aided: the planner's via points are sub-goals for the fuzzy "
+                             "navigator; a controller is benched mapless")
+    drivers: list[tuple[InputFile | None, str | None]] = (
+        [(rb_item, None)] if rb_item is not None else [])
+    drivers += [(None, name) for name in controllers]
     run_mode = Mode(mode) if isinstance(mode, str) else mode
     local = workers if workers is not None else available_cpus()
     worlds = suite_worlds(plan, out, workers=local if executor is None and scheduler is None
                           else 1)
-    specs = [_spec(w, rb_item, mode=run_mode, seed=seed, suite=plan, map_aided=map_aided)
-             for w in worlds for seed in range(plan.seeds)]
+    specs = [_spec(w, rb, name, mode=run_mode, seed=seed, suite=plan, map_aided=map_aided)
+             for rb, name in drivers for w in worlds for seed in range(plan.seeds)]
     leading = ["family", "world_seed", "world", "seed", "map", "rulebase", "mode"]
-    sweep = run_specs(plan.name, specs, out, manifest=_manifest(plan, rb_item, map_aided),
+    labels = [name or (rb.label if rb else "") for rb, name in drivers]
+    sweep = run_specs(plan.name, specs, out, manifest=_manifest(plan, labels, map_aided),
                       leading=leading, workers=workers, scheduler=scheduler,
                       executor=executor, retry_failed=retry_failed,
                       run_fn=functools.partial(bench_navigation, map_aided=map_aided),
                       progress=progress)
-    return _tabulate(plan, out, sweep, map_aided)
+    return _tabulate(plan, out, sweep, map_aided, labels)
 
 
-def _spec(world: BenchWorld, rulebase: InputFile, *, mode: Mode | None, seed: int,
-          suite: Suite, map_aided: bool) -> RunSpec:
+def _rulebase_item(rulebase: str | Path | None) -> InputFile:
+    rb_path = Path(rulebase) if rulebase is not None else shipped_rulebase()
+    try:
+        return InputFile.read(str(rulebase or rb_path.name), rb_path)
+    except OSError as exc:
+        raise ParameterError(f"rulebase: cannot read {rb_path}: {exc}") from None
+
+
+def _spec(world: BenchWorld, rulebase: InputFile | None, controller: str | None, *,
+          mode: Mode | None, seed: int, suite: Suite, map_aided: bool) -> RunSpec:
     v_max = RunConfig().platform.v_max_m_s
     duration = suite.duration_s or max(
         _MIN_DURATION_S, _PATH_FACTOR * world.figures["shortest_path_m"] / v_max)
     tags = (("family", world.family), ("world_seed", world.world_seed), ("map", map_aided),
             *world.figures.items())
-    return RunSpec(world.item, rulebase, mode, seed, float(math.ceil(duration)), (), tags)
+    return RunSpec(world.item, rulebase, mode, seed, float(math.ceil(duration)), (), tags,
+                   controller=controller)
 
 
-def _manifest(suite: Suite, rulebase: InputFile, map_aided: bool) -> dict[str, object]:
+def _manifest(suite: Suite, labels: list[str], map_aided: bool) -> dict[str, object]:
     return {"name": suite.name, "file": str(suite.file), "kind": "bench",
-            "runs": suite.n_runs, "worlds": suite.n_worlds, "seeds": suite.seeds,
-            "rulebase": rulebase.label, "map": map_aided,
+            "runs": suite.n_runs * len(labels), "worlds": suite.n_worlds,
+            "seeds": suite.seeds, "rulebase": labels[0], "drivers": labels, "map": map_aided,
             "families": {p.family: {"count": p.count, "seed_start": p.seed_start,
                                     "options": p.options} for p in suite.families}}
 
 
-def _tabulate(suite: Suite, out: Path, sweep: SweepReport, map_aided: bool) -> BenchReport:
+def _tabulate(suite: Suite, out: Path, sweep: SweepReport, map_aided: bool,
+              labels: list[str]) -> BenchReport:
     import pandas as pd
 
     frame = derived_columns(pd.read_parquet(sweep.results_path))
     tmp = sweep.results_path.with_name(".results.parquet.bench.tmp")
     frame.to_parquet(tmp, index=False)
     os.replace(tmp, sweep.results_path)
-    rows = family_table(frame)
-    total = score(frame)
+    tables = []
+    for label in labels:
+        part = frame[frame["rulebase"] == label]
+        tables.append((label, tuple(family_table(part)), score(part)))
+    first_rows, first_score = tables[0][1], tables[0][2]
     summary: dict[str, Any] = {"name": suite.name, "map": map_aided, "runs": len(frame),
-                               "score": total, "families": [r.as_dict() for r in rows]}
+                               "rulebase": labels[0], "score": first_score,
+                               "families": [r.as_dict() for r in first_rows]}
+    if len(tables) > 1:
+        summary["drivers"] = [{"rulebase": label, "score": total,
+                               "families": [r.as_dict() for r in rows]}
+                              for label, rows, total in tables]
     (out / "bench.json").write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
-    return BenchReport(suite.name, tuple(rows), total, sweep.results_path, out, sweep,
-                       map_aided)
+    return BenchReport(suite.name, first_rows, first_score, sweep.results_path, out, sweep,
+                       map_aided, tuple(tables))

@@ -9,10 +9,12 @@
       forest: {count: 5, seed_start: 200000, options: {count: 30}, size: [14, 10]}
       maze: {count: 5, seed_start: 200000}
     worlds: [../worlds/office.yaml]     # and/or world files, relative to this file
+    controllers: [fuzzynav.control.vfh:make_vfh]   # optional: benched beside the rule base
 
 Loading checks the structure (`SUITE_SCHEMA`), then the meaning: family names and their
 options (ranges, did-you-mean), parameters a family refuses, world files that load and have
-a start and a goal. Every problem comes at once in one `InputFileError`, located.
+a start and a goal, controllers (``MODULE:FACTORY``) that load. Every problem comes at once
+in one `InputFileError`, located.
 """
 
 from __future__ import annotations
@@ -22,7 +24,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from fuzzynav.batch.sweepfile import InputFile
+from fuzzynav.batch.sweepfile import InputFile, controller_problems
 from fuzzynav.errors import FuzzyNavError, InputFileError, Problem, did_you_mean
 from fuzzynav.filekind import FileKind, other_kind
 from fuzzynav.sim.runconfig import MAX_DURATION_S
@@ -63,6 +65,8 @@ SUITE_SCHEMA: dict[str, Any] = {
         "families": {"type": "object", "minProperties": 1,
                      "additionalProperties": _FAMILY_PLAN},
         "worlds": {"type": "array", "minItems": 1, "items": {"type": "string", "minLength": 1}},
+        "controllers": {"type": "array", "minItems": 1,
+                        "items": {"type": "string", "pattern": "^[^:]+:[^:]+$"}},
     },
 }
 
@@ -93,6 +97,7 @@ class Suite:
     seeds: int = 1
     duration_s: float | None = None
     description: str = ""
+    controllers: tuple[str, ...] = ()   # MODULE:FACTORY, benched beside the rule base
 
     @property
     def n_worlds(self) -> int:
@@ -118,12 +123,25 @@ def load_suite(path: str | Path) -> Suite:
     flagged = {p.key_path.split(".")[0].split("[")[0] for p in problems}
     plans = _plans(loaded, problems) if "families" not in flagged else ()
     worlds = _worlds(loaded, Path(path), problems) if "worlds" not in flagged else ()
+    controllers = _controllers(loaded, problems) if "controllers" not in flagged else ()
     if problems:
         raise InputFileError(problems)
     duration = data.get("duration")
     return Suite(str(data.get("name") or Path(path).stem), Path(path), plans, worlds,
                  int(data.get("seeds", 1)), None if duration is None else float(duration),
-                 str(data.get("description", "")))
+                 str(data.get("description", "")), controllers)
+
+
+def _controllers(doc: Document, problems: list[Problem]) -> tuple[str, ...]:
+    out: dict[str, int] = {}
+    for i, name in enumerate(doc.data.get("controllers") or []):
+        if name in out:
+            problems.append(doc.problem(("controllers", i), f"'{name}' is listed twice "
+                                                            f"(first as item {out[name]})"))
+            continue
+        out[name] = i
+        problems += controller_problems(doc, ("controllers", i), name)
+    return tuple(out)
 
 
 def _plans(doc: Document, problems: list[Problem]) -> tuple[FamilyPlan, ...]:

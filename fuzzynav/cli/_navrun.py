@@ -117,7 +117,8 @@ def finish(result: NavigationResult, world: World, out: Path, *, plot: bool, gif
         from fuzzynav.viz.navigation import animate_navigation, plot_navigation
 
         s = result.summary
-        title = f"{s['world']}: {s['rulebase'] or 'teleop'} ({s['mode']}, seed {s['seed']})"
+        mode = s["mode"] or "controller"
+        title = f"{s['world']}: {s['rulebase'] or 'teleop'} ({mode}, seed {s['seed']})"
         if plot:
             plot_navigation(result, world, out / "path.png", title)
         if gif:

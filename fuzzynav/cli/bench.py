@@ -19,6 +19,7 @@ from fuzzynav.cli.sweep import _Bar
 
 if TYPE_CHECKING:
     from fuzzynav.bench import BenchReport
+    from fuzzynav.bench.table import FamilyRow
 
 __all__ = ["bench", "format_table"]
 
@@ -32,6 +33,9 @@ __all__ = ["bench", "format_table"]
               help="Rule base (default: the shipped navigator).")
 @click.option("--mode", type=click.Choice(["board", "float"]),
               help="Arithmetic (default: the rule base's own).")
+@click.option("--controller", metavar="MODULE:FACTORY",
+              help="Bench your own controller instead of a rule base (and the suite's "
+                   "controllers), e.g. fuzzynav.control.vfh:make_vfh.")
 @click.option("--map", "map_aided", is_flag=True,
               help="Map-aided: a global planner's via points as sub-goals (default mapless).")
 @click.option("--workers", type=click.IntRange(min=1),
@@ -42,6 +46,7 @@ __all__ = ["bench", "format_table"]
 @click.option("--progress/--no-progress", default=None,
               help="Show the progress bar (default: on a terminal).")
 def bench(suite_file: str, *, out_dir: str, rulebase: str | None, mode: str | None,
+          controller: str | None,
           map_aided: bool, workers: int | None, scheduler: str | None, retry_failed: bool,
           progress: bool | None) -> None:
     """Run every world of SUITE; print goal, collision and time-out rates by family."""
@@ -52,10 +57,14 @@ def bench(suite_file: str, *, out_dir: str, rulebase: str | None, mode: str | No
     if scheduler is not None and workers is not None:
         raise click.UsageError("--workers is for the local pool; with --scheduler the "
                                "cluster's workers run the bench")
+    if controller is not None and (rulebase is not None or mode is not None):
+        raise click.UsageError("--controller benches instead of a rule base: give it without "
+                               "--rulebase and --mode")
     plan = load_suite(suite_file)
     bar = _Bar(enabled=sys.stderr.isatty() if progress is None else progress)
     try:
-        report = run_bench(plan, out_dir, rulebase=rulebase, mode=mode, map_aided=map_aided,
+        report = run_bench(plan, out_dir, rulebase=rulebase, controller=controller,
+                           mode=mode, map_aided=map_aided,
                            workers=workers, scheduler=scheduler, retry_failed=retry_failed,
                            progress=bar)
     except KeyboardInterrupt:
@@ -71,17 +80,24 @@ def bench(suite_file: str, *, out_dir: str, rulebase: str | None, mode: str | No
 
 
 def format_table(report: BenchReport) -> str:
-    """The table by family, as ``fuzzynav bench`` prints it."""
-    head = (f"{report.name}{' (map-aided)' if report.map_aided else ''}: "
-            f"{report.overall.runs} runs")
+    """The table by family, one per driver (rule base, controllers), as ``fuzzynav bench``
+    prints it."""
+    tables = report.tables or (("", report.rows, report.score),)
+    return "\n\n".join(_table(report, label, rows, total) for label, rows, total in tables)
+
+
+def _table(report: BenchReport, label: str, rows: tuple[FamilyRow, ...], total: float) -> str:
+    by = f" with {label}" if label else ""
+    head = (f"{report.name}{' (map-aided)' if report.map_aided else ''}{by}: "
+            f"{rows[-1].runs} runs")
     lines = [head, f"{'family':<10} {'runs':>5} {'goal':>6} {'coll.':>6} {'t-out':>6} "
                    f"{'err':>4} {'time[s]':>8} {'path/sp':>8} {'min cl[m]':>10} {'score':>6}"]
-    for r in report.rows:
+    for r in rows:
         lines.append(f"{r.family:<10} {r.runs:>5} {_pct(r.goal)} {_pct(r.collision)} "
                      f"{_pct(r.time_out)} {r.errors:>4} {_num(r.mean_time_s, 8, 1)} "
                      f"{_num(r.path_ratio, 8, 2)} {_num(r.min_clearance_m, 10, 3)} "
                      f"{r.score:>6.3f}")
-    lines.append(f"score {report.score:.3f} (mean over runs of success x ideal time / time "
+    lines.append(f"score {total:.3f} (mean over runs of success x ideal time / time "
                  "taken; README)")
     return "\n".join(lines)
 

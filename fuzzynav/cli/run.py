@@ -53,6 +53,10 @@ __all__ = ["run"]
               help="Rule-base YAML (default: the shipped rulebases/navigator.yaml).")
 @click.option("--mode", type=click.Choice(["board", "float"]),
               help="Arithmetic (default: the rule base's own).")
+@click.option("--controller", "controller", metavar="MODULE:FACTORY",
+              help="Drive with your own controller instead of a rule base: FACTORY(goal_xy, "
+                   "config, rng) in MODULE (importable, or MODULE.py in this directory); e.g. "
+                   "fuzzynav.control.vfh:make_vfh.")
 @seed_option
 @duration_option(120.0, "Simulated time budget [s].")
 @set_option
@@ -66,7 +70,8 @@ __all__ = ["run"]
               help="Run again whenever WORLD or the rule base changes, into the same --out "
                    "(Ctrl-C stops); one line per run, no progress bar.")
 @gif_options
-def run(world_file: str, *, rulebase_file: str | None, mode: str | None, seed: int,
+def run(world_file: str, *, rulebase_file: str | None, mode: str | None,
+        controller: str | None, seed: int,
         duration_s: float, sets: tuple[str, ...], calibration_file: str | None,
         out_dir: str, plot: bool, gif: bool,
         quiet: bool, watch_files: bool, fps: int, every_s: float | None) -> None:
@@ -74,6 +79,9 @@ def run(world_file: str, *, rulebase_file: str | None, mode: str | None, seed: i
     from fuzzynav.sim.runconfig import RunConfig
     from fuzzynav.sim.shipped import shipped_rulebase
 
+    if controller is not None and (rulebase_file or mode):
+        raise click.UsageError("--controller drives instead of a rule base: give it without "
+                               "--rulebase and --mode")
     overrides = parse_sets(sets)
     config = RunConfig(duration_s=duration_s).with_overrides(
         {"mode": mode, **overrides} if mode else overrides)
@@ -81,30 +89,42 @@ def run(world_file: str, *, rulebase_file: str | None, mode: str | None, seed: i
     rulebase = str(rulebase_file or shipped_rulebase())
 
     def once() -> None:
-        _navigate(world_file, rulebase, config, seed=seed, out=Path(out_dir), plot=plot,
-                  gif=(fps, every_s) if gif else None, quiet=quiet, watching=watch_files)
+        _navigate(world_file, controller or rulebase, config, seed=seed, out=Path(out_dir),
+                  plot=plot, gif=(fps, every_s) if gif else None, quiet=quiet,
+                  watching=watch_files, controller=controller is not None)
 
     note_ray_caster(quiet=quiet)
     if watch_files:   # the flags are checked once, above; the files on every run
         from fuzzynav.cli._watch import exit_status, watch
 
-        raise click.exceptions.Exit(watch([world_file, rulebase], lambda: exit_status(once)))
+        files = [world_file] if controller else [world_file, rulebase]
+        raise click.exceptions.Exit(watch(files, lambda: exit_status(once)))
     once()
 
 
-def _navigate(world_file: str, rulebase_file: str, config: RunConfig, *, seed: int, out: Path,
+def _navigate(world_file: str, driver: str, config: RunConfig, *, seed: int, out: Path,
               plot: bool, gif: tuple[int, float | None] | None, quiet: bool,
-              watching: bool) -> None:
-    """One run: load both files, navigate, write OUT and report."""
+              watching: bool, controller: bool) -> None:
+    """One run: load the world and the rule base (or controller), navigate, write OUT and
+    report."""
+    from fuzzynav.errors import ControllerError
     from fuzzynav.rulebase import load_rulebase
+    from fuzzynav.sim.controllers import load_controller, run_controller
     from fuzzynav.sim.navigation import run_navigation
     from fuzzynav.world import load_world
 
     world = load_world(world_file)
-    rulebase = load_rulebase(rulebase_file)
+    try:
+        spec = load_controller(driver) if controller else None
+    except ControllerError as exc:
+        raise ControllerError(f"--controller: {exc}", controller=driver) from None
+    rulebase = None if controller else load_rulebase(driver)
     observers = progress_observers(config.duration_s, world.name, quiet=quiet or watching)
     started = time.perf_counter()
-    result = run_navigation(world, rulebase, config, seed=seed, observers=observers)
+    if rulebase is not None:
+        result = run_navigation(world, rulebase, config, seed=seed, observers=observers)
+    else:
+        result = run_controller(world, spec or driver, config, seed=seed, observers=observers)
     wall_s = time.perf_counter() - started
     result.summary["world_file"] = world_file
     fps, every_s = gif if gif is not None else (15, None)

@@ -30,7 +30,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from fuzzynav.control.navigator import Navigator
-from fuzzynav.errors import ParameterError
+from fuzzynav.errors import ControllerError, ParameterError
 from fuzzynav.fuzzy.engine import Engine, InferenceResult
 from fuzzynav.fuzzy.model import RuleBase
 from fuzzynav.robot.platform import Platform
@@ -52,6 +52,7 @@ __all__ = [
     "SensingController",
     "run_navigation",
     "simulate",
+    "start_and_goal",
 ]
 
 _PREALLOCATED_ROWS = 360_002  # one simulated hour at 100 Hz
@@ -94,7 +95,7 @@ class NavigationSimulation(Simulation):
     def __init__(self, plant: PlatformPlant, controller: SensingController, world: World,
                  sonar: SonarRing, sonar_rng: np.random.Generator, *,
                  goal_xy: tuple[float, float] | None, goal_radius_m: float,
-                 footprint_radius_m: float) -> None:
+                 footprint_radius_m: float, controller_name: str = "") -> None:
         params = plant.platform.params
         super().__init__(plant, controller,
                          CommandLimits(params.v_max_m_s, params.psidot_max_rad_s))
@@ -111,6 +112,7 @@ class NavigationSimulation(Simulation):
         self._v_max = params.v_max_m_s
         self._rate_max = params.psidot_max_rad_s
         self._clip = self.limits.clip
+        self.controller_name = controller_name or type(controller).__name__
         self._scan = sonar.scan_group
         self._rng = sonar_rng if (sonar.noise or sonar.dropout or sonar.crosstalk) else None
         self._schedule = sonar.schedule
@@ -142,7 +144,7 @@ class NavigationSimulation(Simulation):
         command = self._act(t0, x, y, psi)
         v_max, rate_max = self._v_max, self._rate_max
         if not (-v_max <= command[0] <= v_max and -rate_max <= command[2] <= rate_max):
-            command = self._clip(*command)
+            command = self._limited(t0, command)
         nav = self.controller
         if nav.inferences != self._inferences:
             self._inferences = nav.inferences
@@ -168,6 +170,15 @@ class NavigationSimulation(Simulation):
         if (x - gx) ** 2 + (y - gy) ** 2 <= self._goal_r2:
             return Outcome.GOAL_REACHED
         return None
+
+    def _limited(self, t_s: float, command: tuple[float, float, float]
+                 ) -> tuple[float, float, float]:
+        """A command past the limits, clipped (and counted); NaN is the controller's bug."""
+        if math.isnan(command[0]) or math.isnan(command[2]):
+            raise ControllerError(f"controller '{self.controller_name}' at t = {t_s:.2f} s: "
+                                  f"the command {command} has NaN",
+                                  controller=self.controller_name)
+        return self._clip(*command)
 
     def _deliver(self, t1: float, row: int) -> None:
         """Hand the navigator every firing whose echoes are back by ``t1``."""
@@ -222,8 +233,9 @@ class NavigationSimulation(Simulation):
             log.flush()
 
 
-def _start_and_goal(world: World, config: RunConfig) -> tuple[tuple[float, float, float],
-                                                             tuple[float, float]]:
+def start_and_goal(world: World, config: RunConfig) -> tuple[tuple[float, float, float],
+                                                            tuple[float, float]]:
+    """The run's start pose and goal: the config's, else the world's (both needed)."""
     start = config.start if config.start is not None else world.start
     goal = config.goal if config.goal is not None else world.goal
     if start is None or goal is None:
@@ -246,7 +258,7 @@ def run_navigation(world: World, rulebase: RuleBase | Engine, config: RunConfig 
     """
     cfg = RunConfig() if config is None else config
     engine = _engine(rulebase, cfg)
-    start, goal = _start_and_goal(world, cfg)
+    start, goal = start_and_goal(world, cfg)
     navigator = Navigator(engine, goal, n_transducers=cfg.sonar.n_transducers)
     result = simulate(world, navigator, cfg, seed=seed, start=start, goal=goal,
                       engine=engine, observers=observers, record_fuzzy=record_fuzzy)
@@ -259,11 +271,12 @@ def run_navigation(world: World, rulebase: RuleBase | Engine, config: RunConfig 
 def simulate(world: World, controller: SensingController, config: RunConfig, *, seed: int,
              start: tuple[float, float, float], goal: tuple[float, float] | None,
              engine: Engine | None = None, observers: Sequence[Observer] = (),
-             record_fuzzy: bool = True) -> NavigationResult:
+             record_fuzzy: bool = True, controller_name: str = "") -> NavigationResult:
     """Run ``controller`` in the navigation loop from ``start`` (goal None: none to reach).
 
     ``engine`` is the controller's rule base, if it has one: with ``record_fuzzy`` the
     trace holds its variables (`fuzzynav.sim.inferlog`), else only the inference rows.
+    ``controller_name`` is what errors call it (default its class name).
     """
     cfg = config
     platform_rng, sonar_rng = np.random.default_rng(seed).spawn(2)
@@ -273,7 +286,8 @@ def simulate(world: World, controller: SensingController, config: RunConfig, *, 
     plant = PlatformPlant(robot)
     sim = NavigationSimulation(plant, controller, world, cfg.sonar, sonar_rng, goal_xy=goal,
                                goal_radius_m=cfg.goal_radius_m,
-                               footprint_radius_m=cfg.footprint_radius_m)
+                               footprint_radius_m=cfg.footprint_radius_m,
+                               controller_name=controller_name)
     # Rows for the budget, up to a simulated hour: the buffers double if a run needs more.
     capacity = min(math.ceil(cfg.duration_s / plant.dt_s) + 2, _PREALLOCATED_ROWS)
     recorder = TraceRecorder([plant], capacity=capacity)
