@@ -2,7 +2,8 @@
 
 A YAML file is told by its keys (a rule base has ``inputs``/``outputs``/``rules``, a world
 ``bounds``/``obstacles`` or is GeoJSON, a via-point list ``via_points``, a bench suite
-``families`` (or ``worlds`` without ``rulebases``), a sweep ``worlds``/``rulebases``), a
+``families`` (or ``worlds`` without ``rulebases``), a sweep ``worlds``/``rulebases`` (or
+``worlds``/``controllers`` with sweep-form seeds: a list or start/count), a
 CSV file by its header (a joystick script has ``vx``/``vy``/a ``psidot`` column, a sonar
 log ``time_s``/``sonar_NN_m``, a via-point or pose list ``x, y, psi_deg``). `fuzzynav
 check` checks each file as what it is; every loader given a file of another known kind
@@ -81,9 +82,16 @@ def yaml_kind(path: str | Path, data: Any) -> FileKind | None:
     if data.get("type") == "FeatureCollection":
         return FileKind.WORLD
     found = next((kind for kind, keys in KEYS.items() if any(k in data for k in keys)), None)
-    if found is FileKind.SWEEP and "rulebases" not in data:
+    if found is FileKind.SWEEP and "rulebases" not in data and not _controller_sweep(data):
         return FileKind.SUITE  # worlds without rule bases: a suite of world files
     return found
+
+
+def _controller_sweep(data: dict[str, Any]) -> bool:
+    """Worlds and controllers, no rule bases: a sweep when it has a sweep's own key (modes,
+    overrides) or a sweep's form of seeds (a list, or start/count); else a suite."""
+    return "controllers" in data and (
+        "modes" in data or "overrides" in data or isinstance(data.get("seeds"), list | dict))
 
 
 def csv_kind(columns: Sequence[str]) -> FileKind | None:

@@ -71,15 +71,14 @@ SWEEP_SCHEMA: dict[str, Any] = {
     "title": "fuzzynav sweep",
     "type": "object",
     "additionalProperties": False,
-    "required": ["worlds", "seeds"],
-    "anyOf": [{"required": ["rulebases"]}, {"required": ["controllers"]}],
+    "required": ["worlds", "seeds"],   # and rulebases or controllers (_Checker.sweep)
     "properties": {
         "name": {"type": "string", "minLength": 1},
         "description": {"type": "string"},
         "worlds": _PATHS,
         "rulebases": _PATHS,
         "controllers": {"type": "array", "minItems": 1,
-                        "items": {"type": "string", "pattern": "^[^:]+:[^:]+$"}},
+                        "items": {"type": "string", "minLength": 1}},
         "modes": {"type": "array", "minItems": 1, "items": {"enum": [m.value for m in Mode]}},
         "seeds": _SEEDS,
         "duration": {"type": "number", "exclusiveMinimum": 0, "maximum": MAX_DURATION_S},
@@ -200,6 +199,8 @@ class _Checker:
 
     def sweep(self) -> Sweep:
         data = self.doc.data
+        if "rulebases" not in data and "controllers" not in data:
+            self.add((), "missing required key 'rulebases' or 'controllers' (at least one)")
         return Sweep(
             name=str(data.get("name") or self.path.stem),
             file=self.path,

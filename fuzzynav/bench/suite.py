@@ -66,7 +66,7 @@ SUITE_SCHEMA: dict[str, Any] = {
                      "additionalProperties": _FAMILY_PLAN},
         "worlds": {"type": "array", "minItems": 1, "items": {"type": "string", "minLength": 1}},
         "controllers": {"type": "array", "minItems": 1,
-                        "items": {"type": "string", "pattern": "^[^:]+:[^:]+$"}},
+                        "items": {"type": "string", "minLength": 1}},
     },
 }
 

@@ -160,3 +160,21 @@ def test_a_dying_worker_stops_the_sweep_and_keeps_what_finished(tmp_path: Path) 
     df = _table(out)  # consolidated on the way out
     assert 2 not in df["seed"].tolist()
     assert df["run_id"].is_unique
+
+
+def test_a_sweep_of_a_rule_base_and_a_controller_serial_and_pooled(tmp_path: Path) -> None:
+    """The controller's runs name it in the rulebase column (mode null); workers on the
+    spawned pool import it by name and give the serial rows."""
+    sweep = _sweep_file(tmp_path, seeds="{count: 2}",
+                        extra="controllers: [fuzzynav.control.vfh:make_vfh]\n")
+    report = run_sweep(sweep, tmp_path / "serial", workers=1)
+    assert (report.total, report.failed) == (8, 0)
+    run_sweep(sweep, tmp_path / "pool", workers=2)
+    a, b = (_table(tmp_path / d).drop(columns=["wall_s", "cpu_s"]) for d in ("serial", "pool"))
+    pd.testing.assert_frame_equal(a, b)
+    vfh = a[a["rulebase"] == "fuzzynav.control.vfh:make_vfh"]
+    assert len(vfh) == 4 and vfh["mode"].isna().all() and vfh["rulebase_file"].isna().all()
+    assert (a.loc[a["rulebase"].str.endswith("avoid.yaml"), "mode"] == "board").all()
+    assert set(vfh["outcome"]) <= {"time_limit", "goal_reached"}      # 7 s: not there yet
+    manifest = json.loads((tmp_path / "serial" / "sweep.json").read_text())
+    assert manifest["controllers"] == ["fuzzynav.control.vfh:make_vfh"]

@@ -126,8 +126,8 @@ overrides: [1]
 def test_missing_required_keys(tmp_path: Path) -> None:
     got = _problems(_write(tmp_path, "name: nothing\n"))
     assert [p.split(": ", 1)[1] for p in got] == [
-        "missing required key 'worlds'", "missing required key 'rulebases'",
-        "missing required key 'seeds'"]
+        "missing required key 'worlds'", "missing required key 'seeds'",
+        "missing required key 'rulebases' or 'controllers' (at least one)"]
 
 
 def test_problems_of_the_referenced_files_come_along(tmp_path: Path) -> None:
@@ -202,3 +202,52 @@ def test_a_duration_beyond_a_day_is_refused(tmp_path: Path) -> None:
                             "duration: 1e12\n")
     got = [p.split(": ", 1)[1] for p in _problems(path)]
     assert got == ["duration: expected a number <= 86400.0, but got 1000000000000.0"]
+
+
+def test_controllers_take_a_rule_base_s_place(tmp_path: Path) -> None:
+    path = _write(tmp_path, f"worlds: [{ROOT}/worlds/empty.yaml, {ROOT}/worlds/office.yaml]\n"
+                            f"rulebases: [{ROOT}/rulebases/avoid.yaml]\nmodes: [board, float]\n"
+                            "controllers: [fuzzynav.control.vfh:make_vfh]\nseeds: {count: 2}\n")
+    sweep = load_sweep(path)
+    assert sweep.controllers == ("fuzzynav.control.vfh:make_vfh",)
+    specs = expand(sweep)
+    assert sweep.n_runs == 2 * (1 * 2 + 1) * 2 == len(specs) == 12
+    ids = [s.identity() for s in specs[:6]]
+    assert [(i["rulebase"].rsplit("/", 1)[-1], i["mode"], i["seed"]) for i in ids] == [
+        ("avoid.yaml", "board", 0), ("avoid.yaml", "board", 1), ("avoid.yaml", "float", 0),
+        ("avoid.yaml", "float", 1), ("fuzzynav.control.vfh:make_vfh", None, 0),
+        ("fuzzynav.control.vfh:make_vfh", None, 1)]
+    assert specs[4].rulebase is None and specs[4].controller == "fuzzynav.control.vfh:make_vfh"
+    assert len({s.run_id for s in specs}) == 12
+    alone = _write(tmp_path, f"worlds: [{ROOT}/worlds/empty.yaml]\n"
+                             "controllers: fuzzynav.control.vfh:make_vfh\nseeds: [3]\n", "b.yaml")
+    assert [s.driver for s in expand(load_sweep(alone))] == ["fuzzynav.control.vfh:make_vfh"]
+
+
+def test_rule_base_run_ids_are_what_they_were() -> None:
+    """A sweep without controllers keeps its run ids (stores made before still resume)."""
+    import hashlib
+    import json
+
+    spec = expand(load_sweep(SMALL))[0]
+    ident = {"world": [spec.world.label, spec.world.sha256],
+             "rulebase": [spec.rulebase.label, spec.rulebase.sha256],  # type: ignore[union-attr]
+             "mode": "board", "seed": 0, "duration_s": 3.0, "overrides": [["sonar.noise", 0.0]]}
+    text = json.dumps(ident, sort_keys=True, separators=(",", ":"))
+    assert spec.run_id == hashlib.sha256(text.encode()).hexdigest()[:20]
+
+
+def test_controllers_that_do_not_load_are_located(tmp_path: Path) -> None:
+    path = _write(tmp_path, f"worlds: [{ROOT}/worlds/empty.yaml]\nseeds: [1]\ncontrollers:\n"
+                            "  - fuzzynav.control.vfh:make_vhf\n  - no_such_module_x:make\n"
+                            "  - fuzzynav.control.vfh:make_vhf\n  - nocolon\n")
+    got = _problems(path)
+    text = "\n".join(got)
+    assert f"{path}:4:5: controllers[0]: controller 'fuzzynav.control.vfh:make_vhf': " \
+           "'fuzzynav.control.vfh' has no attribute 'make_vhf'; did you mean 'make_vfh'?" in text
+    assert f"{path}:5:5: controllers[1]: controller 'no_such_module_x:make': module " \
+           "'no_such_module_x' does not load: ModuleNotFoundError" in text
+    assert f"{path}:6:5: controllers[2]: 'fuzzynav.control.vfh:make_vhf' is listed twice " \
+           "(first as item 0)" in text
+    assert f"{path}:7:5: controllers[3]: controller 'nocolon': expected MODULE:FACTORY" in text
+    assert len(got) == 4

@@ -122,3 +122,42 @@ def test_worlds_generated_on_a_pool_are_the_same_bytes(
     pooled = runner.suite_worlds(suite, tmp_path / "b", workers=2)
     assert [w.item.text for w in pooled] == [w.item.text for w in serial]
     assert [w.item.sha256 for w in pooled] == [w.item.sha256 for w in serial]
+
+
+def test_a_suite_s_controllers_are_benched_beside_the_rule_base(tmp_path: Path) -> None:
+    suite = tmp_path / "two.yaml"
+    suite.write_text(f"name: two\nduration: 30\nworlds: [{WORLDS / 'empty.yaml'}]\n"
+                     "controllers: [fuzzynav.control.vfh:make_vfh]\n")
+    assert load_suite(suite).controllers == ("fuzzynav.control.vfh:make_vfh",)
+    result = CliRunner().invoke(main, ["bench", str(suite), "--out", str(tmp_path / "o"),
+                                       "--workers", "1"])
+    assert result.exit_code == 0, result.output
+    frame = pd.read_parquet(tmp_path / "o" / "results.parquet")
+    assert list(frame["rulebase"]) == ["navigator.yaml", "fuzzynav.control.vfh:make_vfh"]
+    assert frame["mode"].iloc[0] == "board" and pd.isna(frame["mode"].iloc[1])
+    assert (frame["outcome"] == "goal_reached").all()
+    summary = json.loads((tmp_path / "o" / "bench.json").read_text())
+    drivers = {d["rulebase"]: d for d in summary["drivers"]}
+    vfh = frame.iloc[1]
+    assert drivers["fuzzynav.control.vfh:make_vfh"]["score"] == pytest.approx(vfh["run_score"])
+    assert summary["score"] == pytest.approx(frame.iloc[0]["run_score"])
+    heads = [line for line in result.output.splitlines() if line.startswith("two")]
+    assert heads == ["two with navigator.yaml: 1 runs",
+                     "two with fuzzynav.control.vfh:make_vfh: 1 runs"]
+    alone = run_bench(suite, tmp_path / "alone", controller="fuzzynav.control.vfh:make_vfh",
+                      workers=1)
+    assert [label for label, _, _ in alone.tables] == ["fuzzynav.control.vfh:make_vfh"]
+    assert alone.score == pytest.approx(vfh["run_score"])      # the same run, another folder
+
+
+def test_controllers_in_a_suite_are_checked_and_refused_with_the_map(tmp_path: Path) -> None:
+    suite = tmp_path / "bad.yaml"
+    suite.write_text(f"worlds: [{WORLDS / 'empty.yaml'}]\ncontrollers: [nomod_zz:make]\n")
+    result = CliRunner().invoke(main, ["bench", str(suite), "--out", str(tmp_path / "o")])
+    assert result.exit_code == 1
+    assert f"{suite}:2:15: controllers[0]: controller 'nomod_zz:make': module 'nomod_zz' " \
+           "does not load" in result.output
+    suite.write_text(f"worlds: [{WORLDS / 'empty.yaml'}]\n")
+    result = CliRunner().invoke(main, ["bench", str(suite), "--out", str(tmp_path / "o"),
+                                       "--controller", "fuzzynav.control.vfh:make_vfh", "--map"])
+    assert result.exit_code == 1 and "a controller is benched mapless" in result.output

@@ -165,3 +165,43 @@ def test_a_duration_beyond_a_day_is_a_user_error(tmp_path: Path) -> None:
     r = _run(str(WORLDS / "empty.yaml"), "--duration", "1e12", "--out", str(tmp_path / "o"))
     assert r.exit_code == 1 and "Traceback" not in r.output + r.stderr
     assert "duration_s: expected at most 86400 s (a day), but got 1000000000000.0" in r.stderr
+
+
+def test_run_with_a_controller_by_name(tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    r = _run(str(WORLDS / "empty.yaml"), "--controller", "fuzzynav.control.vfh:make_vfh",
+             "--out", str(out), "--plot")
+    assert r.exit_code == 0, r.output
+    s = json.loads((out / "summary.json").read_text())
+    assert s["outcome"] == "goal_reached" and s["rulebase"] == "fuzzynav.control.vfh:make_vfh"
+    assert s["mode"] is None and s["clipped_commands"] == 0
+    assert (out / "path.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_the_fuzzy_navigator_by_name_is_the_default_run(tmp_path: Path) -> None:
+    a, b = tmp_path / "a", tmp_path / "b"
+    assert _run(str(WORLDS / "office.yaml"), "--duration", "4", "--out", str(a)).exit_code == 0
+    r = _run(str(WORLDS / "office.yaml"), "--duration", "4", "--out", str(b),
+             "--controller", "fuzzynav.sim.controllers:make_navigator")
+    assert r.exit_code == 0, r.output
+    sa, sb = (json.loads((d / "summary.json").read_text()) for d in (a, b))
+    assert sa["final_true_pose"] == sb["final_true_pose"] and sa["steps"] == sb["steps"] == 400
+
+
+@pytest.mark.parametrize(("spec", "message"), [
+    ("fuzzynav.control.nope:make", "Error: --controller: controller 'fuzzynav.control.nope:make'"
+                                   ": module 'fuzzynav.control.nope' does not load"),
+    ("fuzzynav.control.vfh:mak_vfh", "has no attribute 'mak_vfh'; did you mean 'make_vfh'?"),
+    ("fuzzynav.control.vfh:math.pi", "expected a factory (goal_xy, config, rng) -> "
+                                     "controller, but 'math.pi' is a float"),
+])
+def test_a_controller_that_does_not_load_exits_1(tmp_path: Path, spec: str,
+                                                 message: str) -> None:
+    r = _run(str(WORLDS / "empty.yaml"), "--controller", spec, "--out", str(tmp_path / "o"))
+    assert r.exit_code == 1 and message in r.output and "Traceback" not in r.output
+
+
+def test_controller_with_a_rule_base_is_a_usage_error(tmp_path: Path) -> None:
+    r = _run(str(WORLDS / "empty.yaml"), "--controller", "a:b", "--rulebase", AVOID,
+             "--out", str(tmp_path / "o"))
+    assert r.exit_code == 2 and "without --rulebase and --mode" in r.output

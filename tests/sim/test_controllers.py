@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fuzzynav import ControllerError, RunConfig, load_rulebase, load_world
+from fuzzynav import ControllerError, RunConfig, World, load_rulebase, load_world
 from fuzzynav.control.protocol import Controller, ControllerSettings
 from fuzzynav.sim.controllers import (
     ControllerSpec,
@@ -27,12 +27,12 @@ LABELS = {"rulebase", "rulebase_file", "mode"}
 
 
 @pytest.fixture(scope="module")
-def office():  # noqa: ANN201
+def office() -> World:
     return load_world(ROOT / "worlds" / "office.yaml")
 
 
 @pytest.fixture(scope="module")
-def empty():  # noqa: ANN201
+def empty() -> World:
     return load_world(ROOT / "worlds" / "empty.yaml")
 
 
@@ -62,7 +62,7 @@ def _spec(label: str, **kwargs: float | None) -> ControllerSpec:
 
 @pytest.mark.parametrize("mode", ["board", "float"])
 def test_the_fuzzy_navigator_as_a_controller_is_run_navigation_bit_for_bit(
-        office, mode: str) -> None:  # noqa: ANN001
+        office: World, mode: str) -> None:
     engine = load_rulebase(shipped_rulebase()).engine(mode)  # type: ignore[arg-type]
     cfg = RunConfig(duration_s=40.0)
     ours = run_navigation(office, engine, cfg, seed=5)
@@ -76,7 +76,7 @@ def test_the_fuzzy_navigator_as_a_controller_is_run_navigation_bit_for_bit(
         assert np.array_equal(ours.trace.steps.column(column), theirs.trace.steps.column(column))
 
 
-def test_navigate_dispatches_rule_bases_and_controllers(empty) -> None:  # noqa: ANN001
+def test_navigate_dispatches_rule_bases_and_controllers(empty: World) -> None:
     cfg = RunConfig(duration_s=5.0)
     by_name = navigate(empty, "fuzzynav.sim.controllers:make_navigator", cfg, seed=2)
     direct = navigate(empty, load_rulebase(shipped_rulebase()), cfg, seed=2)
@@ -84,7 +84,7 @@ def test_navigate_dispatches_rule_bases_and_controllers(empty) -> None:  # noqa:
     assert by_name.summary["rulebase"] == "fuzzynav.sim.controllers:make_navigator"
 
 
-def test_vfh_reaches_the_goal_in_the_empty_world(empty) -> None:  # noqa: ANN001
+def test_vfh_reaches_the_goal_in_the_empty_world(empty: World) -> None:
     result = run_controller(empty, "fuzzynav.control.vfh:make_vfh", RunConfig(), seed=0)
     s = result.summary
     assert s["outcome"] == "goal_reached"
@@ -96,7 +96,7 @@ def test_vfh_reaches_the_goal_in_the_empty_world(empty) -> None:  # noqa: ANN001
     assert np.ptp(psi) < 1e-3                                  # psidot 0: the body keeps still
 
 
-def test_commands_past_the_limits_are_clipped_and_counted(empty) -> None:  # noqa: ANN001
+def test_commands_past_the_limits_are_clipped_and_counted(empty: World) -> None:
     cfg = RunConfig(duration_s=3.0)
     fast = run_controller(empty, _spec("fast", speed_m_s=2.0, rate=-5.0), cfg, seed=1)
     steps = fast.summary["steps"]
@@ -116,14 +116,14 @@ def test_commands_past_the_limits_are_clipped_and_counted(empty) -> None:  # noq
     ({"speed_m_s": 0.2, "theta_rad": math.inf}, "is not finite"),
 ])
 def test_a_nan_command_is_an_error_naming_the_controller(
-        empty, kwargs: dict[str, float], what: str) -> None:  # noqa: ANN001
+        empty: World, kwargs: dict[str, float], what: str) -> None:
     with pytest.raises(ControllerError, match=f"controller 'my.mod:bad' at t = 0.00 s: .*{what}"
                        ) as info:
         run_controller(empty, _spec("my.mod:bad", **kwargs), RunConfig(duration_s=1.0), seed=0)
     assert info.value.controller == "my.mod:bad"
 
 
-def test_the_loop_itself_refuses_nan_from_an_unchecked_controller(empty) -> None:  # noqa: ANN001
+def test_the_loop_itself_refuses_nan_from_an_unchecked_controller(empty: World) -> None:
     """A sensing controller handed to `simulate` as it is (as the fuzzy navigator is): the
     clipping path, the only one a NaN speed or turn rate takes, names it."""
     controller = Straight(empty.goal, math.nan)
@@ -134,9 +134,9 @@ def test_the_loop_itself_refuses_nan_from_an_unchecked_controller(empty) -> None
                  start=empty.start, goal=empty.goal, controller_name="nav")
 
 
-def test_a_command_of_the_wrong_shape_is_an_error(empty) -> None:  # noqa: ANN001
+def test_a_command_of_the_wrong_shape_is_an_error(empty: World) -> None:
     class Two(Straight):
-        def act(self, t_s: float, x_m: float, y_m: float, psi_rad: float):  # type: ignore[override]  # noqa: ANN201, E501
+        def act(self, t_s: float, x_m: float, y_m: float, psi_rad: float):  # type: ignore[override]
             return (0.1, 0.0)
 
     spec = ControllerSpec("two", lambda goal, config, rng: Two(goal, 0.1))
@@ -145,7 +145,7 @@ def test_a_command_of_the_wrong_shape_is_an_error(empty) -> None:  # noqa: ANN00
         run_controller(empty, spec, RunConfig(duration_s=1.0), seed=0)
 
 
-def test_the_controller_gets_every_firing_and_its_own_stream(empty) -> None:  # noqa: ANN001
+def test_the_controller_gets_every_firing_and_its_own_stream(empty: World) -> None:
     made: list[tuple[Straight, np.random.Generator]] = []
 
     def make(goal: tuple[float, float], config: ControllerSettings,
@@ -188,7 +188,7 @@ def test_load_controller_errors(text: str, message: str) -> None:
 
 
 def test_a_module_that_raises_while_loading_and_one_from_the_current_directory(
-        tmp_path: Path, monkeypatch: pytest.MonkeyPatch, empty) -> None:  # noqa: ANN001
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch, empty: World) -> None:
     (tmp_path / "broken_ctl.py").write_text("def make(:\n")
     (tmp_path / "my_ctl.py").write_text(
         "from fuzzynav.control.vfh import VFHController\n"
