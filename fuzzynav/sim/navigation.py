@@ -50,6 +50,7 @@ __all__ = [
     "NavigationSimulation",
     "RunConfig",
     "SensingController",
+    "navigation_simulation",
     "run_navigation",
     "simulate",
     "start_and_goal",
@@ -91,6 +92,7 @@ class NavigationSimulation(Simulation):
     outcomes judged on the true pose. Without a goal, only a collision ends the run."""
 
     controller: SensingController
+    plant: PlatformPlant
 
     def __init__(self, plant: PlatformPlant, controller: SensingController, world: World,
                  sonar: SonarRing, sonar_rng: np.random.Generator, *,
@@ -279,15 +281,9 @@ def simulate(world: World, controller: SensingController, config: RunConfig, *, 
     ``controller_name`` is what errors call it (default its class name).
     """
     cfg = config
-    platform_rng, sonar_rng = np.random.default_rng(seed).spawn(2)
-    phases = tuple(float(v) for v in platform_rng.uniform(0.0, 2.0 * math.pi, 3))
-    robot = Platform(cfg.platform, platform_rng, pose=start,
-                     shaft_angles_rad=phases)  # type: ignore[arg-type]
-    plant = PlatformPlant(robot)
-    sim = NavigationSimulation(plant, controller, world, cfg.sonar, sonar_rng, goal_xy=goal,
-                               goal_radius_m=cfg.goal_radius_m,
-                               footprint_radius_m=cfg.footprint_radius_m,
-                               controller_name=controller_name)
+    sim = navigation_simulation(world, controller, cfg, seed=seed, start=start, goal=goal,
+                                controller_name=controller_name)
+    plant = sim.plant
     # Rows for the budget, up to a simulated hour: the buffers double if a run needs more.
     capacity = min(math.ceil(cfg.duration_s / plant.dt_s) + 2, _PREALLOCATED_ROWS)
     recorder = TraceRecorder([plant], capacity=capacity)
@@ -312,6 +308,22 @@ def simulate(world: World, controller: SensingController, config: RunConfig, *, 
     assert sim.limits is not None  # NavigationSimulation always clips (for mypy)
     summary.update(sim.limits.summary(summary["steps"]))
     return NavigationResult(outcome, summary, trace, cfg)
+
+
+def navigation_simulation(world: World, controller: SensingController, config: RunConfig, *,
+                          seed: int, start: tuple[float, float, float],
+                          goal: tuple[float, float] | None,
+                          controller_name: str = "") -> NavigationSimulation:
+    """The loop of a run, ready to step: the platform and sonar streams of ``seed`` (one
+    seed, two spawned streams), the wheels' shaft angles drawn from the platform's."""
+    platform_rng, sonar_rng = np.random.default_rng(seed).spawn(2)
+    phases = tuple(float(v) for v in platform_rng.uniform(0.0, 2.0 * math.pi, 3))
+    robot = Platform(config.platform, platform_rng, pose=start,
+                     shaft_angles_rad=phases)  # type: ignore[arg-type]
+    return NavigationSimulation(PlatformPlant(robot), controller, world, config.sonar,
+                                sonar_rng, goal_xy=goal, goal_radius_m=config.goal_radius_m,
+                                footprint_radius_m=config.footprint_radius_m,
+                                controller_name=controller_name)
 
 
 def _engine(rulebase: RuleBase | Engine, cfg: RunConfig) -> Engine:

@@ -1,0 +1,166 @@
+"""fuzzynav/Navigation-v0: registration, check_env, steps of one sonar update, rewards,
+seeds, world sources, the fuzzy policy (equal to run_navigation), the vector env."""
+
+from __future__ import annotations
+
+import math
+import warnings
+from pathlib import Path
+
+import gymnasium
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import fuzzynav.gym
+from fuzzynav import ParameterError, RunConfig, load_rulebase, load_world, run_navigation
+from fuzzynav.gym import ENV_ID, FuzzyPolicy, NavigationEnv
+from fuzzynav.sim.shipped import shipped_rulebase
+
+ROOT = Path(__file__).resolve().parents[2]
+EMPTY = ROOT / "worlds" / "empty.yaml"
+
+
+def _episode(env: gymnasium.Env, policy: FuzzyPolicy, seed: int) -> tuple[dict, float, int]:
+    obs, info = env.reset(seed=seed)
+    policy.reset()
+    total, n = 0.0, 0
+    while True:
+        obs, reward, terminated, truncated, info = env.step(policy(obs))
+        total += float(reward)
+        n += 1
+        if terminated or truncated:
+            return info, total, n
+
+
+def test_registered_and_passes_the_env_checker() -> None:
+    assert fuzzynav.gym.ENV_ID in gymnasium.registry
+    env = gymnasium.make(ENV_ID, world=str(EMPTY))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # its advice on unbounded and unnormalised boxes
+        check_env(env.unwrapped, skip_render_check=True)
+
+
+def test_reset_reports_every_transducer_and_steps_are_sonar_updates() -> None:
+    env = NavigationEnv(EMPTY)
+    obs, info = env.reset(seed=4)
+    assert obs["ranges_m"].shape == (24,) and np.isfinite(obs["ranges_m"]).all()
+    assert obs["time_s"][0] == pytest.approx(info["steps"] * 0.01)
+    assert 0.3 < obs["time_s"][0] < 0.5               # 6 groups, 62.4 ms apart, + listening
+    # standing still (to the drives' noise): the estimate at the start
+    assert obs["goal_distance_m"][0] == pytest.approx(math.hypot(8.0, 6.0), abs=1e-3)
+    assert obs["goal_bearing_rad"][0] == pytest.approx(math.atan2(6.0, 8.0), abs=1e-3)
+    assert obs["pose"] == pytest.approx([1.0, 1.0, 0.0], abs=1e-3)
+    held = []
+    for _ in range(30):
+        before = info["steps"]
+        obs, reward, terminated, truncated, info = env.step(np.array([0.4, 0.6435, 0.0]))
+        held.append(info["steps"] - before)
+    assert set(held) <= {6, 7} and abs(np.mean(held) - 6.24) < 0.1   # 62.4 ms at 100 Hz
+    assert not (terminated or truncated)
+
+
+def test_reward_is_true_progress_and_the_bonus() -> None:
+    env = NavigationEnv(EMPTY, progress_weight=2.0, goal_bonus=5.0)
+    info, total, _ = _episode(env, FuzzyPolicy(), seed=0)
+    assert info["outcome"] == "goal_reached"
+    x0, y0 = 1.0, 1.0
+    x, y, _ = env._sim.plant.platform.truth.pose  # type: ignore[union-attr]
+    start_d = math.hypot(9.0 - x0, 7.0 - y0)
+    # the platform stands still during reset: progress sums to start distance - final one
+    assert total == pytest.approx(2.0 * (start_d - math.hypot(9.0 - x, 7.0 - y)) + 5.0)
+
+
+def test_a_collision_is_penalised_and_terminates() -> None:
+    env = NavigationEnv(EMPTY, collision_penalty=7.0)
+    env.reset(seed=1)
+    terminated, rewards = False, []
+    while not terminated:                                     # straight into the -y wall
+        obs, reward, terminated, truncated, info = env.step(np.array([0.5, -math.pi / 2, 0]))
+        rewards.append(reward)
+    assert info["outcome"] == "collision" and not truncated
+    assert -7.0 - 0.1 < rewards[-1] < -7.0                    # moving away from the goal
+    with pytest.raises(ParameterError, match="the episode has ended"):
+        env.step(np.zeros(3))
+
+
+def test_truncated_on_time_and_clipping_counted() -> None:
+    env = NavigationEnv(EMPTY, config=RunConfig(duration_s=2.0))
+    env.reset(seed=0)
+    truncated = False
+    while not truncated:
+        obs, reward, terminated, truncated, info = env.step(np.array([0.0, 0.0, 3.0]))
+    assert (info["outcome"], info["steps"], terminated) == ("time_limit", 200, False)
+    _, first = env.reset(seed=0)
+    # every step after reset asked 3 rad/s (> 1): clipped; none before (held at zero)
+    assert info["clipped_commands"] == 200 - first["steps"]
+    with pytest.raises(ParameterError, match="three finite numbers"):
+        env.reset(seed=0)
+        env.step(np.array([math.nan, 0.0, 0.0]))
+
+
+def test_reset_with_a_seed_repeats_and_the_seed_is_run_navigation_s() -> None:
+    env = NavigationEnv(EMPTY)
+    a, _ = env.reset(seed=11)
+    b, _ = env.reset(seed=11)
+    c, _ = env.reset(seed=12)
+    assert np.array_equal(a["ranges_m"], b["ranges_m"])
+    assert not np.array_equal(a["ranges_m"], c["ranges_m"])
+    env.reset(seed=5)
+    d, info_d = env.reset()
+    env.reset(seed=5)
+    e, info_e = env.reset()
+    assert info_d["run_seed"] == info_e["run_seed"] and np.array_equal(d["ranges_m"],
+                                                                       e["ranges_m"])
+
+
+@pytest.mark.parametrize(("world", "seed"), [("empty", 0), ("cluttered", 1)])
+def test_the_fuzzy_policy_in_the_env_is_run_navigation(world: str, seed: int) -> None:
+    w = load_world(ROOT / "worlds" / f"{world}.yaml")
+    ours = run_navigation(w, load_rulebase(shipped_rulebase()), seed=seed).summary
+    env = NavigationEnv(w)
+    info, _, _ = _episode(env, FuzzyPolicy(), seed)
+    assert info["outcome"] == ours["outcome"] == "goal_reached"
+    assert info["steps"] == ours["steps"]
+    x, y, psi = env._sim.plant.platform.truth.pose  # type: ignore[union-attr]
+    final = ours["final_true_pose"]
+    assert (x, y) == pytest.approx((final["x_m"], final["y_m"]), abs=1e-9)
+
+
+def test_world_sources() -> None:
+    env = NavigationEnv("forest", world_seed=3, new_world_per_episode=True)
+    env.reset(seed=0)
+    first = env.world
+    env.reset(seed=1)
+    assert first is not None and env.world is not None and first.name == "forest-3"
+    assert env.world.name == "forest-4"
+    fixed = NavigationEnv("maze", world_seed=2)
+    fixed.reset(seed=0)
+    w0 = fixed.world
+    fixed.reset(seed=1)
+    assert fixed.world is w0
+    with pytest.raises(ParameterError, match="needs a world family"):
+        NavigationEnv(EMPTY, new_world_per_episode=True)
+    with pytest.raises(ParameterError, match="expected a path, a World or a family"):
+        NavigationEnv(42)  # type: ignore[arg-type]
+
+
+def test_vector_env_autoresets_on_the_next_step() -> None:
+    envs = gymnasium.make_vec(ENV_ID, num_envs=3, vectorization_mode="vector_entry_point",
+                              world=str(EMPTY), config=RunConfig(duration_s=1.0))
+    assert isinstance(envs.unwrapped, fuzzynav.gym.NavigationVectorEnv)
+    obs, info = envs.reset(seed=7)
+    assert obs["ranges_m"].shape == (3, 24)
+    single, _ = NavigationEnv(EMPTY).reset(seed=8)
+    assert np.array_equal(obs["ranges_m"][1], single["ranges_m"])   # copy i: seed 7 + i
+    steps = []
+    for _ in range(14):
+        steps.append(envs.step(np.zeros((3, 3))))
+    ends = [i for i, (_, _, _, truncated, _) in enumerate(steps) if truncated.all()]
+    assert len(ends) == 1 and 8 <= ends[0] <= 11     # 1 s: reset ~0.4 s, then 62 ms a step
+    start_obs, reward, terminated, truncated, _ = steps[ends[0] + 1]  # the next step: reset
+    assert (reward == 0.0).all() and not terminated.any() and not truncated.any()
+    assert start_obs["time_s"][:, 0] == pytest.approx([obs["time_s"][0, 0]] * 3)
+    before = steps[ends[0]][0]["time_s"][:, 0]
+    assert (before >= 1.0 - 1e-9).all()
+    envs.close()
