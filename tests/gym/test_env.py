@@ -54,7 +54,7 @@ def test_reset_reports_every_transducer_and_steps_are_sonar_updates() -> None:
     held = []
     for _ in range(30):
         before = info["steps"]
-        obs, reward, terminated, truncated, info = env.step(np.array([0.4, 0.6435, 0.0]))
+        obs, _reward, terminated, truncated, info = env.step(np.array([0.4, 0.6435, 0.0]))
         held.append(info["steps"] - before)
     assert set(held) <= {6, 7} and abs(np.mean(held) - 6.24) < 0.1   # 62.4 ms at 100 Hz
     assert not (terminated or truncated)
@@ -76,7 +76,7 @@ def test_a_collision_is_penalised_and_terminates() -> None:
     env.reset(seed=1)
     terminated, rewards = False, []
     while not terminated:                                     # straight into the -y wall
-        obs, reward, terminated, truncated, info = env.step(np.array([0.5, -math.pi / 2, 0]))
+        _obs, reward, terminated, truncated, info = env.step(np.array([0.5, -math.pi / 2, 0]))
         rewards.append(reward)
     assert info["outcome"] == "collision" and not truncated
     assert -7.0 - 0.1 < rewards[-1] < -7.0                    # moving away from the goal
@@ -89,7 +89,7 @@ def test_truncated_on_time_and_clipping_counted() -> None:
     env.reset(seed=0)
     truncated = False
     while not truncated:
-        obs, reward, terminated, truncated, info = env.step(np.array([0.0, 0.0, 3.0]))
+        _obs, _reward, terminated, truncated, info = env.step(np.array([0.0, 0.0, 3.0]))
     assert (info["outcome"], info["steps"], terminated) == ("time_limit", 200, False)
     _, first = env.reset(seed=0)
     # every step after reset asked 3 rad/s (> 1): clipped; none before (held at zero)
@@ -122,7 +122,7 @@ def test_the_fuzzy_policy_in_the_env_is_run_navigation(world: str, seed: int) ->
     info, _, _ = _episode(env, FuzzyPolicy(), seed)
     assert info["outcome"] == ours["outcome"] == "goal_reached"
     assert info["steps"] == ours["steps"]
-    x, y, psi = env._sim.plant.platform.truth.pose  # type: ignore[union-attr]
+    x, y, _psi = env._sim.plant.platform.truth.pose  # type: ignore[union-attr]
     final = ours["final_true_pose"]
     assert (x, y) == pytest.approx((final["x_m"], final["y_m"]), abs=1e-9)
 
@@ -149,7 +149,7 @@ def test_vector_env_autoresets_on_the_next_step() -> None:
     envs = gymnasium.make_vec(ENV_ID, num_envs=3, vectorization_mode="vector_entry_point",
                               world=str(EMPTY), config=RunConfig(duration_s=1.0))
     assert isinstance(envs.unwrapped, fuzzynav.gym.NavigationVectorEnv)
-    obs, info = envs.reset(seed=7)
+    obs, _info = envs.reset(seed=7)
     assert obs["ranges_m"].shape == (3, 24)
     single, _ = NavigationEnv(EMPTY).reset(seed=8)
     assert np.array_equal(obs["ranges_m"][1], single["ranges_m"])   # copy i: seed 7 + i
