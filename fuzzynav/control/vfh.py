@@ -46,18 +46,21 @@ _TWO_PI = 2.0 * math.pi
 
 @dataclass(frozen=True)
 class VFHParams:
-    """The tuning of `VFHController` (module docstring); lengths from the centre [m]."""
+    """The tuning of `VFHController` (module docstring); lengths from the centre [m].
+
+    Chosen among a few sets on 12 worlds of suites/train.yaml (seeds 0 and 1 of each
+    family), never on the test or ci suites."""
 
     sectors: int = 72               # histogram sectors (5 deg each)
-    window_m: float = 2.5           # echoes farther than this weigh nothing
-    safety_m: float = 0.2           # clearance kept beyond the footprint (enlargement)
-    high: float = 0.45              # density above which a free sector becomes blocked
-    low: float = 0.3                # density below which a blocked sector becomes free
+    window_m: float = 1.6           # echoes farther than this weigh nothing
+    safety_m: float = 0.1           # clearance kept beyond the footprint (enlargement)
+    high: float = 0.4               # density above which a free sector becomes blocked
+    low: float = 0.25               # density below which a blocked sector becomes free
     wide_sectors: int = 16          # a valley this wide is wide (80 deg)
     goal_weight: float = 5.0
-    previous_weight: float = 2.0
-    stop_m: float = 0.6             # nearest echo ahead at which the speed is zero
-    slow_m: float = 1.5             # ... and from which it is V_max
+    previous_weight: float = 4.0
+    stop_m: float = 0.55            # nearest echo ahead at which the speed is zero
+    slow_m: float = 1.2             # ... and from which it is V_max
     speed_cone_deg: float = 30.0    # half-width of "ahead" for the speed
     goal_slow_m: float = 0.8        # distance to the goal below which V scales down
 

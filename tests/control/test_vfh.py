@@ -24,23 +24,24 @@ def test_density_of_one_echo_by_hand() -> None:
     ranges[6] = 1.2                                   # the +y transducer (90 deg)
     _full(vfh, ranges)
     h = vfh.density()
+    p = VFHParams()
     d = 1.2 + 0.30
-    weight = ((2.5 - d) / (2.5 - 0.45)) ** 2
-    spread_deg = math.degrees(math.asin((0.45 + 0.2) / d)) + 2.5
+    weight = ((p.window_m - d) / (p.window_m - 0.45)) ** 2
+    spread_deg = math.degrees(math.asin((0.45 + p.safety_m) / d)) + 2.5
     for k in range(72):
         centre = 5.0 * k + 2.5
         inside = abs(centre - 90.0) <= spread_deg
         assert h[k] == pytest.approx(weight if inside else 0.0), k
-    assert (h > 0).sum() == 12                       # 90 +- 28.2 deg: centres 62.5..117.5
+    assert (h > 0).sum() == 10                       # 90 +- 24.0 deg: centres 67.5..112.5
 
 
 def test_echoes_beyond_the_window_weigh_nothing_and_the_largest_wins() -> None:
     vfh = VFHController((10.0, 0.0), CFG)
     ranges = [MAX] * 24
-    ranges[0], ranges[1] = 3.0, 0.5                  # 3.3 m: out of the 2.5 m window
+    ranges[0], ranges[1] = 3.0, 0.5                  # 3.3 m: out of the 1.6 m window
     _full(vfh, ranges)
     h = vfh.density()
-    assert h[0] == pytest.approx(((2.5 - 0.8) / 2.05) ** 2)   # 0 deg: reached by #1's spread
+    assert h[0] == pytest.approx(((1.6 - 0.8) / 1.15) ** 2)   # 0 deg: reached by #1's spread
     assert h[36] == 0.0
 
 
@@ -66,11 +67,12 @@ def test_a_wall_across_the_goal_sends_it_round_and_slows_it() -> None:
     vfh = VFHController((10.0, 0.0), CFG)
     ranges = [MAX] * 24
     for i in (22, 23, 0, 1, 2):                      # -30..30 deg: an obstacle 1 m ahead
-        ranges[i] = 0.7
+        ranges[i] = 0.5
     _full(vfh, ranges)
     v, theta, _ = vfh.act(0.0, 0.0, 0.0, 0.0)
-    d = 1.0
-    enlarged = math.asin(0.65 / d) + math.radians(30.0)
+    d = 0.8
+    assert vfh.density()[0] > VFHParams().high       # blocked ahead
+    enlarged = math.asin(0.55 / d) + math.radians(30.0)
     assert abs(theta) > enlarged                     # outside the blocked arc
     assert abs(theta) < enlarged + math.radians(10.0 + 40.0 + 5.0)  # a border + half wide
     assert 0.0 < v <= CFG.platform.v_max_m_s
