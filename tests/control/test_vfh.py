@@ -66,7 +66,7 @@ def test_waits_for_the_whole_ring_then_heads_for_a_free_goal_at_full_speed() -> 
 def test_a_wall_across_the_goal_sends_it_round_and_slows_it() -> None:
     vfh = VFHController((10.0, 0.0), CFG)
     ranges = [MAX] * 24
-    for i in (22, 23, 0, 1, 2):                      # -30..30 deg: an obstacle 1 m ahead
+    for i in (22, 23, 0, 1, 2):                      # -30..30 deg: an obstacle 0.8 m ahead
         ranges[i] = 0.5
     _full(vfh, ranges)
     v, theta, _ = vfh.act(0.0, 0.0, 0.0, 0.0)
