@@ -139,19 +139,7 @@ def run_bench(suite: Suite | str | Path, out_dir: str | Path, *,
     """
     plan = load_suite(suite) if isinstance(suite, str | Path) else suite
     out = Path(out_dir)
-    if controller is not None and (rulebase is not None or mode is not None):
-        raise ParameterError("controller: it drives instead of a rule base; give it without "
-                             "rulebase and mode")
-    rb_item = _rulebase_item(rulebase) if controller is None else None
-    controllers = (controller,) if controller is not None else plan.controllers
-    for name in controllers:
-        load_controller(name)  # a controller that does not load fails here, not per run
-    if map_aided and controllers:
-        raise ParameterError("map_aided: the planner's via points are sub-goals for the fuzzy "
-                             "navigator; a controller is benched mapless")
-    drivers: list[tuple[InputFile | None, str | None]] = (
-        [(rb_item, None)] if rb_item is not None else [])
-    drivers += [(None, name) for name in controllers]
+    drivers = _drivers(plan, rulebase, controller, mode=mode, map_aided=map_aided)
     run_mode = Mode(mode) if isinstance(mode, str) else mode
     local = workers if workers is not None else available_cpus()
     worlds = suite_worlds(plan, out, workers=local if executor is None and scheduler is None
@@ -166,6 +154,24 @@ def run_bench(suite: Suite | str | Path, out_dir: str | Path, *,
                       run_fn=functools.partial(bench_navigation, map_aided=map_aided),
                       progress=progress)
     return _tabulate(plan, out, sweep, map_aided, labels)
+
+
+def _drivers(plan: Suite, rulebase: str | Path | None, controller: str | None, *,
+             mode: Mode | str | None, map_aided: bool
+             ) -> list[tuple[InputFile | None, str | None]]:
+    """What the bench runs: (rule base, None) and (None, controller) pairs, in order."""
+    if controller is not None and (rulebase is not None or mode is not None):
+        raise ParameterError("controller: it drives instead of a rule base; give it without "
+                             "rulebase and mode")
+    controllers = (controller,) if controller is not None else plan.controllers
+    for name in controllers:
+        load_controller(name)  # a controller that does not load fails here, not per run
+    if map_aided and controllers:
+        raise ParameterError("map_aided: the planner's via points are sub-goals for the fuzzy "
+                             "navigator; a controller is benched mapless")
+    drivers: list[tuple[InputFile | None, str | None]] = (
+        [(_rulebase_item(rulebase), None)] if controller is None else [])
+    return drivers + [(None, name) for name in controllers]
 
 
 def _rulebase_item(rulebase: str | Path | None) -> InputFile:

@@ -80,9 +80,11 @@ def bench(suite_file: str, *, out_dir: str, rulebase: str | None, mode: str | No
 
 
 def format_table(report: BenchReport) -> str:
-    """The table by family, one per driver (rule base, controllers), as ``fuzzynav bench``
-    prints it."""
+    """The table by family, one per driver (rule base, controllers) each headed by its
+    name when there are several, as ``fuzzynav bench`` prints it."""
     tables = report.tables or (("", report.rows, report.score),)
+    if len(tables) == 1:  # one driver: the table as it always was, no name in its head
+        tables = (("", tables[0][1], tables[0][2]),)
     return "\n\n".join(_table(report, label, rows, total) for label, rows, total in tables)
 
 

@@ -3,9 +3,10 @@
 `run_navigation(world, rulebase, config, seed=...)` drives the platform from the world's
 start towards its goal. One 100 Hz step (`NavigationSimulation.step`):
 
-1. the navigator gets the dead-reckoned estimate and returns the body command; it runs
-   the rule base only when new readings arrived (the sonar rate), else holds its command;
-   the command is clipped to the platform's preset limits (`CommandLimits`, counted);
+1. the navigator (or your own controller, `fuzzynav.control.protocol`) gets the
+   dead-reckoned estimate and returns the body command; it runs the rule base only when
+   new readings arrived (the sonar rate), else holds its command; the command is clipped
+   to the platform's preset limits (`CommandLimits`, counted; NaN is `ControllerError`);
 2. the platform moves one loop period under it (with the paper's saturation);
 3. the simulator fires the sonar groups whose firing time falls in the period, each at the
    true pose at its firing time (interpolated over the period), and hands the readings to
@@ -114,7 +115,7 @@ class NavigationSimulation(Simulation):
         self._v_max = params.v_max_m_s
         self._rate_max = params.psidot_max_rad_s
         self._clip = self.limits.clip
-        self.controller_name = controller_name or type(controller).__name__
+        self.controller_name = controller_name or type(controller).__name__  # for errors
         self._scan = sonar.scan_group
         self._rng = sonar_rng if (sonar.noise or sonar.dropout or sonar.crosstalk) else None
         self._schedule = sonar.schedule

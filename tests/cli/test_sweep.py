@@ -74,8 +74,8 @@ def test_a_bad_sweep_file_lists_every_problem(tmp_path: Path) -> None:
         f"{tmp_path / 'nowhere.yaml'})",
         f"{sweep}:2:12: rulebases: expected at least 1 items, but got 0",
         f"{sweep}:3:16: seeds.count: expected a number >= 1, but got 0",
-        f"{sweep}:4:1: modse: unknown key 'modse'; expected one of: description, duration, "
-        "modes, name, overrides, rulebases, seeds, worlds; did you mean 'modes'?",
+        f"{sweep}:4:1: modse: unknown key 'modse'; expected one of: controllers, description, "
+        "duration, modes, name, overrides, rulebases, seeds, worlds; did you mean 'modes'?",
         f"Error: 4 problems in {sweep}",
     ]
     assert "Traceback" not in result.output
