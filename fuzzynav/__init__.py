@@ -63,6 +63,7 @@ _LAZY: dict[str, str] = {
     "world_from_map": "fuzzynav.world.mapimport",
     "Difficulty": "fuzzynav.world.planning",
     **dict.fromkeys(("load_suite", "run_bench", "Suite", "BenchReport"), "fuzzynav.bench"),
+    "run_map_aided": "fuzzynav.bench.navigation",
     "SonarRing": "fuzzynav.sensors.sonar",
     **dict.fromkeys(("Follower", "FollowerParams"), "fuzzynav.control.follower"),
     **dict.fromkeys(("ViaPointPath", "load_via_points", "framed_path", "path_length"),
@@ -258,6 +259,7 @@ __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api
     "rulebase_from_dict",
     "run_bench",
     "run_controller",
+    "run_map_aided",
     "run_navigation",
     "run_sweep",
     "run_teleop",
@@ -295,6 +297,7 @@ if TYPE_CHECKING:  # what type checkers and editors see; mirrors _LAZY
     from fuzzynav.batch import RunSpec, Sweep, SweepReport, expand, load_sweep, run_sweep
     from fuzzynav.batch.schemas import file_schema
     from fuzzynav.bench import BenchReport, Suite, load_suite, run_bench
+    from fuzzynav.bench.navigation import run_map_aided
     from fuzzynav.calibfile import calibration_yaml, load_calibration
     from fuzzynav.control.follower import Follower, FollowerParams
     from fuzzynav.control.joystick import JoystickScript, drive_platform, read_joystick_csv

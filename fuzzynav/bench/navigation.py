@@ -4,7 +4,8 @@ the navigator as sub-goals; the row keeps a thinned copy of the true path for pi
 from __future__ import annotations
 
 import math
-from typing import Any
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -13,13 +14,22 @@ from fuzzynav.control.subgoals import SubGoalNavigator
 from fuzzynav.errors import ParameterError
 from fuzzynav.fuzzy.engine import Engine
 from fuzzynav.sim.controllers import ControllerSpec, run_controller
-from fuzzynav.sim.navigation import NavigationResult, run_navigation, simulate
+from fuzzynav.sim.loop import Observer
+from fuzzynav.sim.navigation import (
+    NavigationResult,
+    navigation_engine,
+    run_navigation,
+    simulate,
+)
 from fuzzynav.sim.runconfig import RunConfig
 from fuzzynav.world.model import World
 from fuzzynav.world.planning import Route, shortest_route
 
+if TYPE_CHECKING:
+    from fuzzynav.fuzzy.model import RuleBase
+
 __all__ = ["PATH_STRIDE", "PLANNER_MARGINS_M", "VIA_SPACING_M", "bench_navigation",
-           "plan_via_points"]
+           "plan_via_points", "run_map_aided"]
 
 #: Loop steps between the points of the path kept in a bench row (0.25 s at 100 Hz).
 PATH_STRIDE = 25
@@ -65,7 +75,7 @@ def bench_navigation(world: World, engine: Engine | ControllerSpec, config: RunC
     elif not map_aided:
         result = run_navigation(world, engine, config, seed=seed)
     else:
-        result = _map_aided(world, engine, config, seed)
+        result = run_map_aided(world, engine, config, seed=seed)
     x = result.trace.steps.column("x_m")
     y = result.trace.steps.column("y_m")
     keep = np.r_[np.arange(0, len(x), PATH_STRIDE), len(x) - 1]
@@ -73,17 +83,25 @@ def bench_navigation(world: World, engine: Engine | ControllerSpec, config: RunC
     return result
 
 
-def _map_aided(world: World, engine: Engine, config: RunConfig, seed: int) -> NavigationResult:
+def run_map_aided(world: World, rulebase: RuleBase | Engine, config: RunConfig | None = None,
+                  *, seed: int, observers: Sequence[Observer] = ()) -> NavigationResult:
+    """`run_navigation` in the map-aided mode: the known world's footprint-inflated free
+    space gives a global route (`plan_via_points`), thinned to via points `VIA_SPACING_M`
+    apart, which the fuzzy navigator follows as sub-goals while it avoids what its sonar
+    meets. The summary adds ``via_points_m`` and ``via_points_reached``. No route: the goal
+    itself is the one via point (the mapless run)."""
+    config = config or RunConfig()
+    engine = navigation_engine(rulebase, config)
     start = config.start if config.start is not None else world.start
     goal = config.goal if config.goal is not None else world.goal
     if start is None or goal is None:  # run_navigation says it the usual way
-        return run_navigation(world, engine, config, seed=seed)
+        return run_navigation(world, engine, config, seed=seed, observers=observers)
     route = plan_via_points(world, (start[0], start[1]), goal, config.footprint_radius_m)
     via = _thinned(route.points[1:]) if route is not None else [goal]
     navigator = Navigator(engine, via[0], n_transducers=config.sonar.n_transducers)
     controller = SubGoalNavigator(navigator, via)
     result = simulate(world, controller, config, seed=seed, start=(start[0], start[1], start[2]),
-                      goal=goal, engine=engine)
+                      goal=goal, engine=engine, observers=observers)
     extra: dict[str, Any] = {"rulebase": engine.rulebase.name,
                              "rulebase_file": engine.rulebase.file, "mode": engine.mode.value,
                              "via_points_m": [list(p) for p in via],

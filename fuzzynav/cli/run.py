@@ -57,6 +57,9 @@ __all__ = ["run"]
               help="Drive with your own controller instead of a rule base: FACTORY(goal_xy, "
                    "config, rng) in MODULE (importable, or MODULE.py in this directory); e.g. "
                    "fuzzynav.control.vfh:make_vfh.")
+@click.option("--map", "map_aided", is_flag=True,
+              help="Map-aided: a global planner on the known world gives via points that the "
+                   "fuzzy navigator follows as sub-goals (default mapless).")
 @seed_option
 @duration_option(120.0, "Simulated time budget [s].")
 @set_option
@@ -71,7 +74,7 @@ __all__ = ["run"]
                    "(Ctrl-C stops); one line per run, no progress bar.")
 @gif_options
 def run(world_file: str, *, rulebase_file: str | None, mode: str | None,
-        controller: str | None, seed: int,
+        controller: str | None, map_aided: bool, seed: int,
         duration_s: float, sets: tuple[str, ...], calibration_file: str | None,
         out_dir: str, plot: bool, gif: bool,
         quiet: bool, watch_files: bool, fps: int, every_s: float | None) -> None:
@@ -79,9 +82,9 @@ def run(world_file: str, *, rulebase_file: str | None, mode: str | None,
     from fuzzynav.sim.runconfig import RunConfig
     from fuzzynav.sim.shipped import shipped_rulebase
 
-    if controller is not None and (rulebase_file or mode):
+    if controller is not None and (rulebase_file or mode or map_aided):
         raise click.UsageError("--controller drives instead of a rule base: give it without "
-                               "--rulebase and --mode")
+                               "--rulebase, --mode and --map")
     overrides = parse_sets(sets)
     config = RunConfig(duration_s=duration_s).with_overrides(
         {"mode": mode, **overrides} if mode else overrides)
@@ -91,7 +94,8 @@ def run(world_file: str, *, rulebase_file: str | None, mode: str | None,
     def once() -> None:
         _navigate(world_file, controller or rulebase, config, seed=seed, out=Path(out_dir),
                   plot=plot, gif=(fps, every_s) if gif else None, quiet=quiet,
-                  watching=watch_files, controller=controller is not None)
+                  watching=watch_files, controller=controller is not None,
+                  map_aided=map_aided)
 
     note_ray_caster(quiet=quiet)
     if watch_files:   # the flags are checked once, above; the files on every run
@@ -104,9 +108,10 @@ def run(world_file: str, *, rulebase_file: str | None, mode: str | None,
 
 def _navigate(world_file: str, driver: str, config: RunConfig, *, seed: int, out: Path,
               plot: bool, gif: tuple[int, float | None] | None, quiet: bool,
-              watching: bool, controller: bool) -> None:
+              watching: bool, controller: bool, map_aided: bool = False) -> None:
     """One run: load the world and the rule base (or controller), navigate, write OUT and
     report."""
+    from fuzzynav.bench.navigation import run_map_aided
     from fuzzynav.errors import ControllerError
     from fuzzynav.rulebase import load_rulebase
     from fuzzynav.sim.controllers import load_controller, run_controller
@@ -122,7 +127,8 @@ def _navigate(world_file: str, driver: str, config: RunConfig, *, seed: int, out
     observers = progress_observers(config.duration_s, world.name, quiet=quiet or watching)
     started = time.perf_counter()
     if rulebase is not None:
-        result = run_navigation(world, rulebase, config, seed=seed, observers=observers)
+        navigate = run_map_aided if map_aided else run_navigation
+        result = navigate(world, rulebase, config, seed=seed, observers=observers)
     else:
         result = run_controller(world, spec or driver, config, seed=seed, observers=observers)
     wall_s = time.perf_counter() - started

@@ -51,6 +51,7 @@ __all__ = [
     "NavigationSimulation",
     "RunConfig",
     "SensingController",
+    "navigation_engine",
     "navigation_simulation",
     "run_navigation",
     "simulate",
@@ -260,7 +261,7 @@ def run_navigation(world: World, rulebase: RuleBase | Engine, config: RunConfig 
     ``record_fuzzy=False`` leaves the fuzzy variables out of the trace (for benchmarks).
     """
     cfg = RunConfig() if config is None else config
-    engine = _engine(rulebase, cfg)
+    engine = navigation_engine(rulebase, cfg)
     start, goal = start_and_goal(world, cfg)
     navigator = Navigator(engine, goal, n_transducers=cfg.sonar.n_transducers)
     result = simulate(world, navigator, cfg, seed=seed, start=start, goal=goal,
@@ -327,7 +328,9 @@ def navigation_simulation(world: World, controller: SensingController, config: R
                                 controller_name=controller_name)
 
 
-def _engine(rulebase: RuleBase | Engine, cfg: RunConfig) -> Engine:
+def navigation_engine(rulebase: RuleBase | Engine, cfg: RunConfig) -> Engine:
+    """The engine a run uses: ``rulebase`` compiled for ``cfg.mode``, or the engine given
+    (its mode must agree)."""
     if isinstance(rulebase, Engine):
         if cfg.mode is not None and cfg.mode is not rulebase.mode:
             raise ParameterError(f"mode: the config asks for {cfg.mode.value} but the engine "
