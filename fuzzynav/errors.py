@@ -7,7 +7,8 @@
     │   ├── PathFileError         ... a via-point / joystick / CSV file
     │   ├── SweepFileError        ... a sweep file (its own problems and those of the
     │   │                             worlds and rule bases it names)
-    │   └── CalibrationFileError  ... a calibration file (fuzzynav calibrate --out)
+    │   ├── CalibrationFileError  ... a calibration file (fuzzynav calibrate --out)
+    │   └── ExamplesError         ... a file of examples (CSV, Parquet) for fuzzynav learn
     ├── BoardCapacityError        a rule base does not fit the emulated fuzzy board
     ├── InferenceInputError       a crisp input is missing, unknown, NaN or infinite
     ├── ControllerError           a controller that does not load, or gave a bad command
@@ -26,6 +27,7 @@ __all__ = [
     "BoardCapacityError",
     "CalibrationFileError",
     "ControllerError",
+    "ExamplesError",
     "FuzzyNavError",
     "InferenceInputError",
     "InputFileError",
@@ -98,6 +100,10 @@ class SweepFileError(InputFileError):
 
 class CalibrationFileError(InputFileError):
     """A calibration file is wrong, or is for another assembly kind."""
+
+
+class ExamplesError(InputFileError):
+    """A file of examples for learning lacks columns, rows or finite values."""
 
 
 class BoardCapacityError(FuzzyNavError):

@@ -86,12 +86,15 @@ class Navigator:
     ``engine`` is the compiled rule base (board or float arithmetic), ``goal_xy`` the goal
     [m] in the frame of the estimate (the world frame: the dead reckoning starts from the
     known start pose). ``outcome`` stays None: whether the goal is reached or the platform
-    collided is for the simulator, which knows the truth, to say.
+    collided is for the simulator, which knows the truth, to say. With ``drives=False`` the
+    rule base need not have the navigator's outputs: the navigator then only computes rule
+    inputs (`rule_inputs`, after setting ``readings`` and ``previous``), as a learner does.
     """
 
     def __init__(self, engine: Engine, goal_xy: tuple[float, float], *,
                  n_transducers: int = 24,
-                 named_inputs: Mapping[str, float] | None = None) -> None:
+                 named_inputs: Mapping[str, float] | None = None,
+                 drives: bool = True) -> None:
         self.engine = engine
         self.goal_xy = (float(goal_xy[0]), float(goal_xy[1]))
         if not all(math.isfinite(v) for v in self.goal_xy):
@@ -100,7 +103,7 @@ class Navigator:
             raise ParameterError(f"n_transducers: expected >= 1, but got {n_transducers}")
         self.n_transducers = n_transducers
         self.plan, problems = _input_plan(engine, n_transducers, dict(named_inputs or {}))
-        problems = _output_problems(engine) + problems
+        problems = (_output_problems(engine) if drives else []) + problems
         if problems:
             rb = engine.rulebase
             where = f" ({rb.file})" if rb.file else ""

@@ -1,0 +1,153 @@
+"""Learning templates: a rule-base YAML whose variables may say ``terms: N``.
+
+A template is an ordinary rule-base file (ranges, sources, defaults, the ``board`` block)
+except that any input or output may give ``terms: N`` (2 <= N <= 9) instead of explicit
+terms: the learner places N terms from the data. ``rules`` may be absent or empty (they are
+learnt) or given (then only terms and weights are fitted). The template is checked by the
+rule-base loader itself, with evenly spaced stand-in terms where it says ``terms: N``, so a
+template gets every problem a rule base would, located in its file.
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from fuzzynav.errors import RuleBaseError
+from fuzzynav.fuzzy.model import RuleBase
+from fuzzynav.rulebase.loader import rulebase_from_document
+from fuzzynav.yamlsource import Document, load_document
+
+__all__ = ["MAX_TERMS", "Template", "load_template", "partition_terms", "term_names"]
+
+#: The most terms ``terms: N`` may ask for (a rule grid grows as N ** inputs).
+MAX_TERMS = 9
+
+
+@dataclass(frozen=True)
+class Template:
+    """A loaded template: the rule base with stand-in terms, and which variables to place.
+
+    ``placed`` maps a variable name to N for each ``terms: N``; ``has_rules`` says whether
+    the file gave rules (without, ``rulebase.rules`` is empty).
+    """
+
+    rulebase: RuleBase
+    placed: dict[str, int]
+    file: str
+    has_rules: bool
+
+
+def term_names(n: int) -> list[str]:
+    """The names of n placed terms, in order: near/mid/far for three, else t1..tN."""
+    return ["near", "mid", "far"] if n == 3 else [f"t{k + 1}" for k in range(n)]
+
+
+def partition_terms(centres: list[float], lo: float, hi: float, *, shoulders: bool
+                    ) -> dict[str, dict[str, list[float]]]:
+    """Terms of a strong partition peaking at ``centres`` (increasing, inside [lo, hi]).
+
+    With ``shoulders`` (inputs) the first and last terms are trapezoids that hold 1 to the
+    ends of the range; without (outputs) every term is a triangle, the outer ones as wide
+    on the outside as on the inside (cut at the range), so that a lone consequent's
+    centroid stays near its peak.
+    """
+    c = [float(v) for v in centres]
+    names = term_names(len(c))
+    out: dict[str, dict[str, list[float]]] = {}
+    for k, name in enumerate(names):
+        left = c[k - 1] if k > 0 else max(lo, 2 * c[0] - c[1])
+        right = c[k + 1] if k + 1 < len(c) else min(hi, 2 * c[-1] - c[-2])
+        if shoulders and k == 0:
+            out[name] = {"trapezoid": [lo, lo, c[0], right]}
+        elif shoulders and k == len(c) - 1:
+            out[name] = {"trapezoid": [left, c[k], hi, hi]}
+        else:
+            out[name] = {"triangle": [left, c[k], right]}
+    return {n: {k: [_tidy(v) for v in p] for k, p in spec.items()} for n, spec in out.items()}
+
+
+def _tidy(value: float) -> float:
+    """Six significant digits, as the file holds them (monotone: order is kept)."""
+    return float(f"{value:.6g}")
+
+
+def load_template(path: str | Path) -> Template:
+    """Read and check a template; `RuleBaseError` lists every problem, located."""
+    loaded = load_document(path, keep_going=True)
+    if isinstance(loaded, list):
+        raise RuleBaseError(loaded)
+    if not isinstance(loaded.data, dict):
+        raise RuleBaseError([loaded.problem((), "expected a mapping (a rule-base template)")])
+    data = copy.deepcopy(loaded.data)
+    placed, problems = _placed_terms(loaded, data)
+    if problems:
+        raise RuleBaseError(problems)
+    doc = Document(loaded.file, data, loaded.value_pos, loaded.key_pos,
+                   loaded.build_problems, loaded.dropped)
+    try:
+        lines = Path(path).read_text(encoding="utf-8").splitlines()
+    except OSError:
+        lines = []
+    has_rules = data.get("rules") not in (None, [], {})
+    if not has_rules:
+        data["rules"] = _stand_in_rule(data)    # the loader wants one; dropped below
+    rb = rulebase_from_document(doc, lines=lines)
+    if not has_rules:
+        rb = dataclasses.replace(rb, rules=(), blocks=())
+    return Template(rb, placed, loaded.file, has_rules)
+
+
+def _stand_in_rule(data: dict[str, Any]) -> list[str]:
+    """One rule naming the first input's and output's first terms (when they have any)."""
+    first = []
+    for section in ("inputs", "outputs"):
+        specs = data.get(section)
+        spec = next(iter(specs.values()), None) if isinstance(specs, dict) and specs else None
+        terms = spec.get("terms") if isinstance(spec, dict) else None
+        if not isinstance(terms, dict) or not terms:
+            return []       # the loader reports the section
+        first.append((next(iter(specs)), next(iter(terms))))
+    (i, ti), (o, to) = first
+    return [f"if {i} is {ti} then {o} is {to}"]
+
+
+def _placed_terms(doc: Document, data: dict[str, Any]) -> tuple[dict[str, int], list[Any]]:
+    """Swap each ``terms: N`` for evenly spaced stand-ins; the counts and any problems."""
+    placed: dict[str, int] = {}
+    problems = []
+    for section in ("inputs", "outputs"):
+        specs = data.get(section)
+        if not isinstance(specs, dict):
+            continue
+        for name, spec in specs.items():
+            terms = spec.get("terms") if isinstance(spec, dict) else None
+            if not isinstance(terms, int) or isinstance(terms, bool):
+                continue
+            where = (section, name, "terms")
+            if not 2 <= terms <= MAX_TERMS:
+                problems.append(doc.problem(where, f"expected terms: N with 2 <= N <= "
+                                                   f"{MAX_TERMS} (or explicit terms), but "
+                                                   f"got {terms}"))
+                continue
+            lo, hi = _range(spec)
+            if lo is None or hi is None:
+                continue        # the loader reports the range
+            centres = list(np.linspace(lo, hi, terms))
+            spec["terms"] = partition_terms(centres, lo, hi, shoulders=section == "inputs")
+            placed[str(name)] = terms
+    return placed, problems
+
+
+def _range(spec: dict[str, Any]) -> tuple[float | None, float | None]:
+    r = spec.get("range")
+    if (isinstance(r, list) and len(r) == 2
+            and all(isinstance(v, int | float) and not isinstance(v, bool) for v in r)
+            and r[0] < r[1]):
+        return float(r[0]), float(r[1])
+    return None, None
