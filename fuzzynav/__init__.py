@@ -105,6 +105,8 @@ _LAZY: dict[str, str] = {
     **dict.fromkeys(("plot_rulebase", "plot_membership", "surface_grid"), "fuzzynav.viz.rulebase"),
     **dict.fromkeys(("plot_paths", "plot_errors"), "fuzzynav.viz.track"),
     "plot_navigation": "fuzzynav.viz.navigation",
+    **dict.fromkeys(("learn_rulebase", "LearnResult", "load_template", "Template"),
+                    "fuzzynav.learn"),
 }
 
 __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api.py
@@ -153,6 +155,7 @@ __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api
     "Integration",
     "Is",
     "JoystickScript",
+    "LearnResult",
     "Linear",
     "MeasurementNoise",
     "Mode",
@@ -201,6 +204,7 @@ __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api
     "SweepFileError",
     "SweepReport",
     "TNorm",
+    "Template",
     "TimeLimit",
     "TraceRecorder",
     "TrackingResult",
@@ -230,6 +234,7 @@ __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api
     "generate_world",
     "inverse_kinematic_matrix",
     "kinematic_matrix",
+    "learn_rulebase",
     "lever_arms",
     "load_calibration",
     "load_controller",
@@ -237,6 +242,7 @@ __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api
     "load_run",
     "load_suite",
     "load_sweep",
+    "load_template",
     "load_via_points",
     "load_world",
     "make_vfh",
@@ -351,6 +357,7 @@ if TYPE_CHECKING:  # what type checkers and editors see; mirrors _LAZY
     from fuzzynav.fuzzy.operators import Hedge, SNorm, TNorm
     from fuzzynav.fuzzy.placement import Placement, place_rules
     from fuzzynav.interop import from_skfuzzy, to_skfuzzy
+    from fuzzynav.learn import LearnResult, Template, learn_rulebase, load_template
     from fuzzynav.robot.calibration import Calibration
     from fuzzynav.robot.contacts import contact_sector, lever_arms
     from fuzzynav.robot.kinematics import (

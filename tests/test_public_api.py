@@ -43,7 +43,8 @@ def test_import_is_light() -> None:
 
 
 def test_all_lists_exactly_the_eager_and_lazy_names() -> None:
-    eager = {"BoardCapacityError", "CalibrationFileError", "ControllerError", "FuzzyNavError",
+    eager = {"BoardCapacityError", "CalibrationFileError", "ControllerError", "ExamplesError",
+             "FuzzyNavError",
              "InferenceInputError", "InputFileError", "ParameterError", "PathFileError",
              "Problem", "RuleBaseError", "SweepFileError", "WorldError", "__version__"}
     assert sorted(fuzzynav.__all__) == sorted(eager | set(fuzzynav._LAZY))

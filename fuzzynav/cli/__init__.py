@@ -20,6 +20,7 @@ from fuzzynav.cli.explain import explain
 from fuzzynav.cli.fmt import fmt
 from fuzzynav.cli.infer import infer
 from fuzzynav.cli.keys import keys
+from fuzzynav.cli.learn import learn
 from fuzzynav.cli.plot import plot
 from fuzzynav.cli.replay import replay
 from fuzzynav.cli.run import run
@@ -39,6 +40,7 @@ main.add_command(explain)
 main.add_command(fmt)
 main.add_command(infer)
 main.add_command(keys)
+main.add_command(learn)
 main.add_command(plot)
 main.add_command(replay)
 main.add_command(run)

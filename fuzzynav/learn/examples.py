@@ -72,7 +72,7 @@ def read_examples(path: str | Path, rb: RuleBase, *,
     target_columns = _target_columns(rb, names)
     _check_finite(file, columns, rows_in, rows_out, target_columns)
     targets = np.column_stack([columns[c][rows_out] for c in target_columns])
-    inputs = _inputs(rb, plan, columns, rows_in, targets, goal)
+    inputs = _inputs(rb, plan, columns, rows_in, targets, goal=goal)
     derived = tuple(n for n, cols in plan.items() if cols != (n,))
     return Examples(file, inputs, targets, derived)
 
@@ -182,7 +182,7 @@ def _rows(columns: dict[str, FloatArray], is_trace: bool) -> tuple[IntArray, Int
 
 
 def _inputs(rb: RuleBase, plan: dict[str, tuple[str, ...]], columns: dict[str, FloatArray],
-            rows: IntArray, targets: FloatArray, goal: tuple[float, float] | None
+            rows: IntArray, targets: FloatArray, *, goal: tuple[float, float] | None
             ) -> FloatArray:
     names = list(rb.inputs)
     out = np.empty((len(rows), len(names)))

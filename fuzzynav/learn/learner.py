@@ -30,8 +30,9 @@ import numpy as np
 
 from fuzzynav._types import FloatArray
 from fuzzynav.errors import ParameterError
-from fuzzynav.fuzzy.model import Mode, RuleBase
+from fuzzynav.fuzzy.model import InputVariable, Mode, OutputVariable, RuleBase
 from fuzzynav.learn.examples import Examples, read_examples
+from fuzzynav.learn.loss import Objective
 from fuzzynav.learn.params import Layout
 from fuzzynav.learn.partition import kmeans_centres, min_gap
 from fuzzynav.learn.report import header_text
@@ -63,6 +64,8 @@ class LearnResult:
     holdout_rows: int
     train_rmse: dict[str, float]
     holdout_rmse: dict[str, float]
+    train_accuracy: dict[str, float]      # class outputs: rows nearest their own value
+    holdout_accuracy: dict[str, float]
     generated: GeneratedRules | None
     search: SearchResult | None
 
@@ -104,10 +107,9 @@ def learn_rulebase(examples: str | Path, template: str | Path | Template, *,
         rb = layout.rulebase(search.theta)
     else:
         rb = Layout(rb, centres, gaps).rulebase(Layout(rb, centres, gaps).initial)
-    train, hold = _rmse(rb, split.x, split.y), _rmse(rb, split.x_hold, split.y_hold)
-    result = LearnResult(rb, "", chosen, len(split.y), len(split.y_hold), train, hold,
-                         generated, search)
-    text = _checked_text(rb, header_text(result, ex, tpl, seed, holdout, command))
+    result = _result(rb, chosen, split, generated, search)
+    text = _checked_text(rb, header_text(result, ex, tpl, seed=seed, holdout=holdout,
+                                                   command=command))
     return dataclasses.replace(result, text=text)
 
 
@@ -133,7 +135,7 @@ def _method(method: Method | str | None, tpl: Template) -> Method:
 
 def _split(ex: Examples, holdout: float) -> _Split:
     n = ex.rows
-    n_hold = int(round(n * holdout))
+    n_hold = round(n * holdout)
     n_train = n - n_hold
     if n_train < 2 or (holdout > 0.0 and n_hold < 1):
         raise ParameterError(f"{ex.file}: {n} rows leave {n_train} to train on and {n_hold} "
@@ -160,7 +162,9 @@ def _placed(tpl: Template, split: _Split
                **{n: _term_targets(rb, split.x, split.y)[:, k]
                   for k, n in enumerate(rb.outputs)}}
     gaps, centres = {}, {}
-    for name, var in [*rb.inputs.items(), *rb.outputs.items()]:
+    variables: list[tuple[str, InputVariable | OutputVariable]] = [*rb.inputs.items(),
+                                                                    *rb.outputs.items()]
+    for name, var in variables:
         gaps[name] = min_gap(var.lo, var.hi, rb.mode, rb.board)
         if name in tpl.placed:
             centres[name] = kmeans_centres(columns[name], tpl.placed[name], var.lo, var.hi,
@@ -172,17 +176,20 @@ def _placed(tpl: Template, split: _Split
 
 def _fit(layout: Layout, split: _Split, seed: int, max_evaluations: int,
          progress: Progress | None) -> SearchResult:
-    rb = layout.base
-    spans = np.array([v.hi - v.lo for v in rb.outputs.values()])
+    objective = _objective(layout.base, split)
 
     def loss(theta: FloatArray) -> float:
-        predicted = _predict(layout.rulebase(theta), split.x)
-        return float(np.mean(((predicted - split.y) / spans) ** 2))
+        return objective(_predict(layout.rulebase(theta), split.x), split.y)
 
     steps, floors = _steps(layout)
-    return coordinate_search(loss, layout.initial, layout.feasible, steps, floors,
-                             np.random.default_rng(seed), max_evaluations=max_evaluations,
+    return coordinate_search(loss, layout.initial, layout.feasible, steps=steps, floors=floors,
+                             rng=np.random.default_rng(seed), max_evaluations=max_evaluations,
                              progress=progress)
+
+
+def _objective(rb: RuleBase, split: _Split) -> Objective:
+    spans = np.array([v.hi - v.lo for v in rb.outputs.values()])
+    return Objective.for_targets(split.y, spans)
 
 
 def _steps(layout: Layout) -> tuple[FloatArray, FloatArray]:
@@ -208,11 +215,22 @@ def _predict(rb: RuleBase, x: FloatArray) -> FloatArray:
     return np.column_stack([result[o] for o in rb.outputs])
 
 
-def _rmse(rb: RuleBase, x: FloatArray, y: FloatArray) -> dict[str, float]:
-    if len(y) == 0:
-        return {}
-    err = np.sqrt(np.mean((_predict(rb, x) - y) ** 2, axis=0))
-    return {o: float(e) for o, e in zip(rb.outputs, err, strict=True)}
+def _result(rb: RuleBase, method: Method, split: _Split, generated: GeneratedRules | None,
+            search: SearchResult | None) -> LearnResult:
+    """The figures of the learnt ``rb`` on the training and hold-out rows."""
+    objective = _objective(rb, split)
+    names = list(rb.outputs)
+    figures = []
+    for x, y in ((split.x, split.y), (split.x_hold, split.y_hold)):
+        if len(y) == 0:
+            figures += [{}, {}]
+            continue
+        predicted = _predict(rb, x)
+        rmse = np.sqrt(np.mean((predicted - y) ** 2, axis=0))
+        figures.append({o: float(e) for o, e in zip(names, rmse, strict=True)})
+        figures.append({names[j]: a for j, a in objective.accuracy(predicted, y).items()})
+    return LearnResult(rb, "", method, len(split.y), len(split.y_hold), figures[0],
+                       figures[2], figures[1], figures[3], generated, search)
 
 
 def _checked_text(rb: RuleBase, header: str) -> str:

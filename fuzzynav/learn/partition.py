@@ -61,7 +61,7 @@ def spread(centres: list[float], lo: float, hi: float, gap: float) -> list[float
 
 
 def memberships(x: FloatArray, lo: float, hi: float, terms: Mapping[str, MembershipFunction],
-                mode: Mode, board: BoardConfig) -> FloatArray:
+                *, mode: Mode, board: BoardConfig) -> FloatArray:
     """(rows, terms) grades of the values ``x`` in ``terms``, in ``mode``'s arithmetic."""
     xc = np.clip(np.asarray(x, dtype=np.float64), lo, hi)
     if mode is not Mode.BOARD:

@@ -19,8 +19,12 @@ def _errors(rmse: dict[str, float]) -> str:
     return ", ".join(f"{name} {value:.4g}" for name, value in rmse.items())
 
 
-def header_text(result: LearnResult, ex: Examples, tpl: Template, seed: int, holdout: float,
-                command: str) -> str:
+def _shares(shares: dict[str, float]) -> str:
+    return ", ".join(f"{name} {100 * value:.1f} %" for name, value in shares.items())
+
+
+def header_text(result: LearnResult, ex: Examples, tpl: Template, *, seed: int,
+                holdout: float, command: str) -> str:
     """The header (module docstring); no times or paths beyond those given: the same
     inputs give the same bytes."""
     rb = result.rulebase
@@ -34,6 +38,11 @@ def header_text(result: LearnResult, ex: Examples, tpl: Template, seed: int, hol
              f"Training RMSE ({rb.mode.value}, file units): {_errors(result.train_rmse)}."]
     if result.holdout_rmse:
         lines.append(f"Hold-out RMSE: {_errors(result.holdout_rmse)}.")
+    if result.train_accuracy:
+        lines.append("Rows nearest their own target value (class outputs), training: "
+                     + _shares(result.train_accuracy)
+                     + (f"; hold-out: {_shares(result.holdout_accuracy)}"
+                        if result.holdout_accuracy else "") + ".")
     lines += _rule_lines(result)
     if command:
         lines.append(f"Command: {command}")
@@ -58,5 +67,5 @@ def _rule_lines(result: LearnResult) -> list[str]:
         s = result.search
         lines.append(f"Fit: coordinate search, {s.evaluations} evaluations in {s.passes} "
                      f"passes; training loss {s.initial_loss:.4g} -> {s.loss:.4g} (mean "
-                     f"squared error over output ranges).")
+                     f"squared error over output ranges; class outputs: distance outside the right cell).")
     return lines

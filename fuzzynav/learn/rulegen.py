@@ -26,9 +26,9 @@ class GeneratedRules:
 def generate_rules(rb: RuleBase, x: FloatArray, y: FloatArray) -> GeneratedRules:
     """Wang-Mendel rules for ``rb``'s terms from inputs ``x`` and targets ``y`` (as the
     output terms see them: after ``relative_to``), graded in ``rb.mode``'s arithmetic."""
-    grade_in = [memberships(x[:, k], v.lo, v.hi, v.terms, rb.mode, rb.board)
+    grade_in = [memberships(x[:, k], v.lo, v.hi, v.terms, mode=rb.mode, board=rb.board)
                 for k, v in enumerate(rb.inputs.values())]
-    grade_out = [memberships(y[:, k], v.lo, v.hi, v.terms, Mode.FLOAT, rb.board)
+    grade_out = [memberships(y[:, k], v.lo, v.hi, v.terms, mode=Mode.FLOAT, board=rb.board)
                  for k, v in enumerate(rb.outputs.values())]
     learnt, conflicts = wang_mendel(grade_in, grade_out)
     kept, dropped = _fit_board(rb, learnt)

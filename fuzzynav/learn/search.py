@@ -31,8 +31,8 @@ class SearchResult:
 
 
 def coordinate_search(loss: Callable[[FloatArray], float], theta0: FloatArray,
-                      feasible: Callable[[FloatArray], bool], steps: FloatArray,
-                      floors: FloatArray, rng: np.random.Generator, *,
+                      feasible: Callable[[FloatArray], bool], *, steps: FloatArray,
+                      floors: FloatArray, rng: np.random.Generator,
                       max_evaluations: int = 2000,
                       progress: Callable[[int, int], None] | None = None) -> SearchResult:
     """Minimise ``loss`` from the feasible ``theta0`` (module docstring).

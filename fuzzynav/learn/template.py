@@ -108,10 +108,12 @@ def _stand_in_rule(data: dict[str, Any]) -> list[str]:
     first = []
     for section in ("inputs", "outputs"):
         specs = data.get(section)
-        spec = next(iter(specs.values()), None) if isinstance(specs, dict) and specs else None
+        if not isinstance(specs, dict) or not specs:
+            return []       # the loader reports the section
+        spec = next(iter(specs.values()))
         terms = spec.get("terms") if isinstance(spec, dict) else None
         if not isinstance(terms, dict) or not terms:
-            return []       # the loader reports the section
+            return []
         first.append((next(iter(specs)), next(iter(terms))))
     (i, ti), (o, to) = first
     return [f"if {i} is {ti} then {o} is {to}"]
