@@ -54,7 +54,8 @@ def learn(examples: str, *, template_file: str, out_file: str, method: str | Non
     try:
         result = learn_rulebase(examples, template_file, method=method, holdout=holdout,
                                 seed=seed, goal=goal, max_evaluations=max_evaluations,
-                                progress=bar.update, command=_command())
+                                progress=bar.update,
+                                command=_command(click.get_current_context().params))
     finally:
         bar.close()
     try:
@@ -64,8 +65,15 @@ def learn(examples: str, *, template_file: str, out_file: str, method: str | Non
     _summary(result, out_file)
 
 
-def _command() -> str:
-    return shlex.join(["fuzzynav", *sys.argv[1:]])
+def _command(p: dict[str, Any]) -> str:
+    """The command line, rebuilt from the options (every default spelt out)."""
+    words = ["fuzzynav", "learn", p["examples"], "--template", p["template_file"],
+             "--out", p["out_file"], *(["--method", p["method"]] if p["method"] else []),
+             "--holdout", f"{p['holdout']:g}", "--seed", str(p["seed"]),
+             "--max-evaluations", str(p["max_evaluations"])]
+    for item in p["sets"]:
+        words += ["--set", item]
+    return shlex.join(words)
 
 
 def _goal(sets: tuple[str, ...]) -> tuple[float, float] | None:

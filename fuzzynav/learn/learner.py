@@ -220,7 +220,7 @@ def _result(rb: RuleBase, method: Method, split: _Split, generated: GeneratedRul
     """The figures of the learnt ``rb`` on the training and hold-out rows."""
     objective = _objective(rb, split)
     names = list(rb.outputs)
-    figures = []
+    figures: list[dict[str, float]] = []
     for x, y in ((split.x, split.y), (split.x_hold, split.y_hold)):
         if len(y) == 0:
             figures += [{}, {}]

@@ -67,5 +67,6 @@ def _rule_lines(result: LearnResult) -> list[str]:
         s = result.search
         lines.append(f"Fit: coordinate search, {s.evaluations} evaluations in {s.passes} "
                      f"passes; training loss {s.initial_loss:.4g} -> {s.loss:.4g} (mean "
-                     f"squared error over output ranges; class outputs: distance outside the right cell).")
+                     f"squared error over output ranges; class outputs: distance outside "
+                     f"the right cell).")
     return lines
