@@ -28,17 +28,17 @@ from pathlib import Path
 
 import numpy as np
 
-from fuzzynav._types import FloatArray
+from fuzzynav._types import FloatArray, IntArray
 from fuzzynav.errors import ParameterError
-from fuzzynav.fuzzy.model import InputVariable, Mode, OutputVariable, RuleBase
+from fuzzynav.fuzzy.model import Mode, RuleBase
 from fuzzynav.learn.examples import Examples, read_examples
 from fuzzynav.learn.loss import Objective
 from fuzzynav.learn.params import Layout
-from fuzzynav.learn.partition import kmeans_centres, min_gap
+from fuzzynav.learn.partition import class_thresholds, kmeans_centres, min_gap, spread
 from fuzzynav.learn.report import header_text
 from fuzzynav.learn.rulegen import GeneratedRules, generate_rules
 from fuzzynav.learn.search import SearchResult, coordinate_search
-from fuzzynav.learn.template import Template, load_template
+from fuzzynav.learn.template import Template, centre_points, load_template
 
 __all__ = ["LearnResult", "Method", "learn_rulebase"]
 
@@ -156,22 +156,43 @@ def _term_targets(rb: RuleBase, x: FloatArray, y: FloatArray) -> FloatArray:
 
 def _placed(tpl: Template, split: _Split
             ) -> tuple[RuleBase, dict[str, list[float]], dict[str, float]]:
-    """The template with data-driven terms where it says ``terms: N``; centres and gaps."""
+    """The template with data-driven terms where it says ``terms: N``; the placed
+    variables' points (inputs) or centres (outputs), and every variable's least gap."""
     rb = tpl.rulebase
-    columns = {**{n: split.x[:, k] for k, n in enumerate(rb.inputs)},
-               **{n: _term_targets(rb, split.x, split.y)[:, k]
-                  for k, n in enumerate(rb.outputs)}}
-    gaps, centres = {}, {}
-    variables: list[tuple[str, InputVariable | OutputVariable]] = [*rb.inputs.items(),
-                                                                    *rb.outputs.items()]
-    for name, var in variables:
+    labels = _class_labels(rb, split)
+    gaps, placed = {}, {}
+    for k, (name, var) in enumerate(rb.inputs.items()):
         gaps[name] = min_gap(var.lo, var.hi, rb.mode, rb.board)
+        if name not in tpl.placed:
+            continue
+        n, x = tpl.placed[name], split.x[:, k]
+        if labels is None:
+            placed[name] = centre_points(kmeans_centres(x, n, var.lo, var.hi, gaps[name]))
+            continue
+        cuts = class_thresholds(x, labels, n - 1, var.lo, var.hi,
+                                candidates=rb.board.elements)
+        half = gaps[name] / 2.0
+        cuts = spread(cuts, var.lo + half, var.hi - half, 2.0 * gaps[name])
+        placed[name] = [v for s in cuts for v in (s - half, s + half)]
+    targets = _term_targets(rb, split.x, split.y)
+    for j, (name, out) in enumerate(rb.outputs.items()):
+        gaps[name] = min_gap(out.lo, out.hi, rb.mode, rb.board)
         if name in tpl.placed:
-            centres[name] = kmeans_centres(columns[name], tpl.placed[name], var.lo, var.hi,
-                                           gaps[name])
-    layout = Layout(dataclasses.replace(rb, rules=()), centres, gaps)
-    placed = layout.rulebase(layout.initial)
-    return dataclasses.replace(placed, rules=rb.rules), centres, gaps
+            placed[name] = kmeans_centres(targets[:, j], tpl.placed[name], out.lo, out.hi,
+                                          gaps[name])
+    layout = Layout(dataclasses.replace(rb, rules=()), placed, gaps)
+    built = layout.rulebase(layout.initial)
+    return dataclasses.replace(built, rules=rb.rules), placed, gaps
+
+
+def _class_labels(rb: RuleBase, split: _Split) -> IntArray | None:
+    """One label per training row from the class outputs' values (None: no class output)."""
+    objective = _objective(rb, split)
+    columns = [j for j, values in enumerate(objective.classes) if values is not None]
+    if not columns:
+        return None
+    _, labels = np.unique(split.y[:, columns], axis=0, return_inverse=True)
+    return np.asarray(labels, dtype=np.int64).ravel()
 
 
 def _fit(layout: Layout, split: _Split, seed: int, max_evaluations: int,

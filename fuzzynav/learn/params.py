@@ -2,9 +2,11 @@
 
 What may move:
 
-- a placed variable (``terms: N``): its N term centres, each at least ``gap`` from its
-  neighbours and inside the range, so the terms keep their order and their strong
-  partition (`fuzzynav.learn.template.partition_terms` rebuilds them);
+- a placed input (``terms: N``): the 2(N-1) points of its strong partition of trapezoids
+  (`fuzzynav.learn.template.input_partition`), in order inside the range, each crossover
+  at least ``gap`` wide; a placed output: its N triangle peaks, each at least ``gap`` from
+  its neighbours (`fuzzynav.learn.template.output_partition`). Either way the terms keep
+  their order and their strong partition;
 - an explicit triangle or trapezoid term: each breakpoint, the term's own points staying
   in order (a <= b <= c <= d, first < last) and the terms' peaks staying in the order
   the template gave them; other term kinds stay as they are;
@@ -26,7 +28,7 @@ import numpy as np
 from fuzzynav._types import FloatArray
 from fuzzynav.fuzzy.membership import MembershipFunction, Trapezoid, Triangle
 from fuzzynav.fuzzy.model import RuleBase
-from fuzzynav.learn.template import partition_terms
+from fuzzynav.learn.template import input_partition, output_partition
 
 __all__ = ["MIN_WEIGHT", "Layout", "VariableSlots"]
 
@@ -55,6 +57,7 @@ class Layout:
 
     def __init__(self, rb: RuleBase, placed: Mapping[str, Sequence[float]],
                  gaps: Mapping[str, float]) -> None:
+        """``placed``: per placed variable its points (inputs) or centres (outputs)."""
         self.base = rb
         self.slots: list[VariableSlots] = []
         values: list[float] = []
@@ -93,8 +96,11 @@ class Layout:
 
     def _slot_ok(self, s: VariableSlots, theta: FloatArray) -> bool:
         v = theta[s.start:s.stop]
-        if s.placed:
+        if s.placed and s.section == "outputs":
             return bool(v[0] >= s.lo and v[-1] <= s.hi and np.all(np.diff(v) >= s.gap - 1e-12))
+        if s.placed:
+            return bool(v[0] >= s.lo and v[-1] <= s.hi and np.all(np.diff(v) >= 0.0)
+                        and np.all(v[1::2] - v[0::2] >= s.gap - 1e-12))
         k = 0
         for _, _, n in s.terms:
             p = v[k:k + n]
@@ -107,7 +113,8 @@ class Layout:
         """The terms of variable ``s`` for ``theta``."""
         v = [float(f"{x:.6g}") for x in theta[s.start:s.stop]]   # as the file will hold them
         if s.placed:
-            specs = partition_terms(v, s.lo, s.hi, shoulders=s.section == "inputs")
+            specs = (input_partition(v, s.lo, s.hi) if s.section == "inputs"
+                     else output_partition(v, s.lo, s.hi))
             return {n: _KINDS[k](*p) for n, spec in specs.items() for k, p in spec.items()}
         var = (self.base.inputs if s.section == "inputs" else self.base.outputs)[s.name]
         out: dict[str, Any] = dict(var.terms)

@@ -1,9 +1,13 @@
 """Data-driven partitions, and the arithmetic a learner shares with the engine.
 
 A variable with ``terms: N`` gets N terms peaking at the centres of a one-dimensional
-k-means of its training values (Lloyd's iterations from the quantiles, so deterministic):
+k-means of its training values (Lloyd's iterations from quantiles, so deterministic):
 where the examples crowd, the terms are narrow. Centres are kept at least ``min_gap`` apart
 (on the board, two elements, so that every term has its own peak after quantisation).
+When the targets are classes (`fuzzynav.learn.loss`), an input's N - 1 crossovers are put
+at the thresholds that best separate the classes along it instead (`class_thresholds`:
+greedy binary splits by information gain, as a decision tree grows on one input), each
+crossover ``min_gap`` wide: the terms start where the classes change.
 
 `memberships` grades examples the way the chosen arithmetic does: in board mode the value
 is quantised to its element and the grade rounded to the chip's levels, as
@@ -12,16 +16,17 @@ is quantised to its element and the grade rounded to the chip's levels, as
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Mapping
 
 import numpy as np
 
-from fuzzynav._types import FloatArray
+from fuzzynav._types import FloatArray, IntArray
 from fuzzynav.fuzzy.arithmetic import round_half_up
 from fuzzynav.fuzzy.membership import MembershipFunction
 from fuzzynav.fuzzy.model import BoardConfig, Mode
 
-__all__ = ["kmeans_centres", "memberships", "min_gap", "spread"]
+__all__ = ["class_thresholds", "kmeans_centres", "memberships", "min_gap", "spread"]
 
 _ITERATIONS = 50
 
@@ -35,7 +40,9 @@ def min_gap(lo: float, hi: float, mode: Mode, board: BoardConfig) -> float:
 def kmeans_centres(values: FloatArray, n: int, lo: float, hi: float, gap: float) -> list[float]:
     """n increasing centres in [lo, hi] for ``values`` (module docstring)."""
     x = np.sort(np.clip(np.asarray(values, dtype=np.float64), lo, hi))
-    centres = np.quantile(x, (np.arange(n) + 0.5) / n)
+    # started from quantiles of the distinct values: a few values repeated many times
+    # (discrete targets) each get a centre of their own
+    centres = np.quantile(np.unique(x), (np.arange(n) + 0.5) / n)
     for _ in range(_ITERATIONS):
         edges = (centres[1:] + centres[:-1]) / 2.0
         groups = np.searchsorted(edges, x)
@@ -71,3 +78,56 @@ def memberships(x: FloatArray, lo: float, hi: float, terms: Mapping[str, Members
     xq = np.linspace(lo, hi, board.elements)[np.clip(k, 0, last).astype(np.int64)]
     top = board.max_grade
     return np.column_stack([round_half_up(mf(xq) * top) / top for mf in terms.values()])
+
+
+def class_thresholds(values: FloatArray, labels: IntArray, n: int, lo: float, hi: float, *,
+                     candidates: int) -> list[float]:
+    """n thresholds along one input by greedy information gain (module docstring).
+
+    Candidates are the ``candidates`` - 1 midpoints of an even grid of the range (the
+    board's elements); a split that gains nothing falls back to the median of the most
+    populous segment, so n thresholds always come back (sorted).
+    """
+    x = np.clip(np.asarray(values, dtype=np.float64), lo, hi)
+    grid = lo + (np.arange(candidates - 1) + 0.5) * (hi - lo) / (candidates - 1)
+    bins = np.searchsorted(grid, x)                     # the grid cell of each value
+    k = int(labels.max()) + 1
+    counts = np.zeros((candidates, k))
+    np.add.at(counts, (bins, labels), 1.0)
+    chosen: list[int] = []
+    for _ in range(n):
+        cut = _best_cut(counts, chosen)
+        chosen.append(cut)
+    return sorted(float(grid[c]) for c in chosen)
+
+
+def _best_cut(counts: FloatArray, chosen: list[int]) -> int:
+    """The grid cut (cut c splits cells <= c from > c) of largest gain, given ``chosen``."""
+    edges = [-1, *sorted(chosen), len(counts) - 1]
+    best, best_gain, fallback, most = -1, 0.0, -1, -1.0
+    for a, b in itertools.pairwise(edges):
+        seg = counts[a + 1:b + 1]
+        total = seg.sum()
+        if total > most and b - a > 1:
+            cum = np.cumsum(seg.sum(axis=1))
+            fallback, most = a + 1 + int(np.searchsorted(cum, total / 2.0)), total
+            fallback = min(fallback, b - 1)
+        left = np.cumsum(seg, axis=0)[:-1]
+        right = seg.sum(axis=0) - left
+        gain = _entropy(seg.sum(axis=0)[None, :]) * total - _entropy(left) * left.sum(axis=1) \
+            - _entropy(right) * right.sum(axis=1)
+        for j in np.argsort(-gain, kind="stable")[:1]:
+            if gain[j] > best_gain + 1e-9 and a + 1 + j not in chosen:
+                best, best_gain = a + 1 + int(j), float(gain[j])
+    if best >= 0:
+        return best
+    free = [c for c in range(len(counts) - 1) if c not in chosen]
+    return fallback if fallback >= 0 and fallback not in chosen else free[len(free) // 2]
+
+
+def _entropy(counts: FloatArray) -> FloatArray:
+    total = counts.sum(axis=1, keepdims=True)
+    p = np.divide(counts, total, out=np.zeros_like(counts), where=total > 0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        terms = np.where(p > 0, -p * np.log2(p), 0.0)
+    return np.asarray(terms.sum(axis=1))

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import copy
 import dataclasses
+import itertools
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -23,7 +24,8 @@ from fuzzynav.fuzzy.model import RuleBase
 from fuzzynav.rulebase.loader import rulebase_from_document
 from fuzzynav.yamlsource import Document, load_document
 
-__all__ = ["MAX_TERMS", "Template", "load_template", "partition_terms", "term_names"]
+__all__ = ["MAX_TERMS", "Template", "centre_points", "input_partition", "load_template",
+           "output_partition", "term_names"]
 
 #: The most terms ``terms: N`` may ask for (a rule grid grows as N ** inputs).
 MAX_TERMS = 9
@@ -48,28 +50,37 @@ def term_names(n: int) -> list[str]:
     return ["near", "mid", "far"] if n == 3 else [f"t{k + 1}" for k in range(n)]
 
 
-def partition_terms(centres: list[float], lo: float, hi: float, *, shoulders: bool
+def input_partition(points: list[float], lo: float, hi: float
                     ) -> dict[str, dict[str, list[float]]]:
-    """Terms of a strong partition peaking at ``centres`` (increasing, inside [lo, hi]).
+    """N trapezoids of a strong partition from 2(N-1) increasing ``points`` in [lo, hi].
 
-    With ``shoulders`` (inputs) the first and last terms are trapezoids that hold 1 to the
-    ends of the range; without (outputs) every term is a triangle, the outer ones as wide
-    on the outside as on the inside (cut at the range), so that a lone consequent's
-    centroid stays near its peak.
+    Points 2k and 2k+1 (from 0) bound the k-th crossover: term k falls from 1 to 0 over it
+    while term k+1 rises; the first and last terms hold 1 to the ends of the range. With
+    points 2k+1 and 2k+2 equal the terms between are triangles.
     """
+    p = [lo, lo, *(float(v) for v in points), hi, hi]
+    names = term_names(len(points) // 2 + 1)
+    return {name: {"trapezoid": [_tidy(v) for v in p[2 * k:2 * k + 4]]}
+            for k, name in enumerate(names)}
+
+
+def output_partition(centres: list[float], lo: float, hi: float
+                     ) -> dict[str, dict[str, list[float]]]:
+    """Triangles peaking at ``centres`` (increasing, inside [lo, hi]), each reaching to its
+    neighbours' peaks; the outer ones as wide outside as inside (cut at the range), so that
+    a lone consequent's centroid stays near its peak."""
     c = [float(v) for v in centres]
-    names = term_names(len(c))
     out: dict[str, dict[str, list[float]]] = {}
-    for k, name in enumerate(names):
+    for k, name in enumerate(term_names(len(c))):
         left = c[k - 1] if k > 0 else max(lo, 2 * c[0] - c[1])
         right = c[k + 1] if k + 1 < len(c) else min(hi, 2 * c[-1] - c[-2])
-        if shoulders and k == 0:
-            out[name] = {"trapezoid": [lo, lo, c[0], right]}
-        elif shoulders and k == len(c) - 1:
-            out[name] = {"trapezoid": [left, c[k], hi, hi]}
-        else:
-            out[name] = {"triangle": [left, c[k], right]}
-    return {n: {k: [_tidy(v) for v in p] for k, p in spec.items()} for n, spec in out.items()}
+        out[name] = {"triangle": [_tidy(v) for v in (left, c[k], right)]}
+    return out
+
+
+def centre_points(centres: list[float]) -> list[float]:
+    """The points of `input_partition` whose terms peak at ``centres`` (triangles)."""
+    return [float(v) for a, b in itertools.pairwise(centres) for v in (a, b)]
 
 
 def _tidy(value: float) -> float:
@@ -140,8 +151,9 @@ def _placed_terms(doc: Document, data: dict[str, Any]) -> tuple[dict[str, int], 
             lo, hi = _range(spec)
             if lo is None or hi is None:
                 continue        # the loader reports the range
-            centres = list(np.linspace(lo, hi, terms))
-            spec["terms"] = partition_terms(centres, lo, hi, shoulders=section == "inputs")
+            centres = [float(v) for v in np.linspace(lo, hi, terms)]
+            spec["terms"] = (input_partition(centre_points(centres), lo, hi)
+                             if section == "inputs" else output_partition(centres, lo, hi))
             placed[str(name)] = terms
     return placed, problems
 

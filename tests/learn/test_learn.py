@@ -131,33 +131,34 @@ def test_layout_feasible_is_exactly_the_order_constraints(tmp_path: Path) -> Non
     tpl.write_text(TEMPLATE, encoding="utf-8")
     rb = load_template(tpl).rulebase
     gaps = {"left": 0.1, "right": 0.1, "turn": 1.0}
-    layout = Layout(rb, {"left": [0.5, 1.5, 2.5, 3.5], "right": [1, 2, 3],
+    # inputs: 2 (N - 1) crossover points; the output: N peaks
+    layout = Layout(rb, {"left": [0.5, 1.0, 1.5, 2.0, 2.5, 3.0], "right": [1, 1.5, 2.5, 3],
                          "turn": [-20, 0, 20]}, gaps)
-    assert layout.size == 4 + 3 + 3          # no rules yet: centres only
-    bounds = [("left", 0, 4, 0, 4), ("right", 4, 7, 0, 4), ("turn", 7, 10, -40, 40)]
+    assert layout.size == 6 + 4 + 3          # no rules yet: no weights
 
     def keeps_order(theta: np.ndarray) -> bool:       # written out, not the layout's code
-        for name, i, j, lo, hi in bounds:
-            c = theta[i:j]
-            if c[0] < lo or c[-1] > hi or any(b - a < gaps[name] for a, b in
-                                              itertools.pairwise(c)):
+        for name, i, j in (("left", 0, 6), ("right", 6, 10)):
+            p = theta[i:j]
+            if p[0] < 0 or p[-1] > 4 or any(b < a for a, b in itertools.pairwise(p)) \
+                    or any(p[k + 1] - p[k] < gaps[name] for k in range(0, len(p), 2)):
                 return False
-        return True
+        c = theta[10:]
+        return bool(c[0] >= -40 and c[-1] <= 40
+                    and all(b - a >= 1.0 for a, b in itertools.pairwise(c)))
 
     rng = np.random.default_rng(0)
     seen = {True: 0, False: 0}
     for _ in range(400):
-        theta = layout.initial + np.r_[rng.normal(0, 0.4, 7), np.zeros(3)]
-        theta[7:] += rng.normal(0, 8, 3)
+        theta = layout.initial + np.r_[rng.normal(0, 0.15, 10), rng.normal(0, 8, 3)]
         ok = layout.feasible(theta)
         assert ok == keeps_order(theta)
         seen[ok] += 1
         if ok:                                   # and the terms it builds are in order
             built = layout.rulebase(theta)
-            for var in built.inputs.values():
-                tops = [mf.breakpoints()[1] if mf.kind == "triangle" else
-                        mf.breakpoints()[2] if k == 0 else mf.breakpoints()[1]
-                        for k, mf in enumerate(var.terms.values())]
+            for var in [*built.inputs.values(), *built.outputs.values()]:
+                points = [mf.breakpoints() for mf in var.terms.values()]
+                assert all(list(p) == sorted(p) and p[0] < p[-1] for p in points)
+                tops = [(p[1] + p[-2]) / 2 for p in points]
                 assert tops == sorted(tops)
     assert seen[True] > 20 and seen[False] > 20
 
@@ -209,3 +210,10 @@ def test_bad_templates_and_methods(files: tuple[Path, Path], tmp_path: Path) -> 
     r = _cli("learn", str(files[0]), "--template", str(files[1]), "--out",
              str(tmp_path / "o.yaml"), "--set", "goal=1")
     assert r.exit_code == 2 and "expected goal=X,Y" in r.output
+
+
+@pytest.mark.parametrize("name", ["wall_follow_right.yaml", "wall_follow_left.yaml"])
+def test_benchmark_templates_load(name: str) -> None:
+    tpl = load_template(Path(__file__).resolve().parents[2] / "benchmarks" / "templates" / name)
+    assert tpl.placed == {**dict.fromkeys(tpl.rulebase.inputs, 4), "turn_rate": 4}
+    assert not tpl.has_rules and tpl.rulebase.rules == ()
