@@ -63,6 +63,8 @@ def learn(examples: str, *, template_file: str, out_file: str, method: str | Non
     except OSError as exc:
         raise click.FileError(out_file, hint=exc.strerror or str(exc)) from None
     _summary(result, out_file)
+    if result.search is not None and result.search.interrupted:
+        click.echo("interrupted: wrote the best rule base found so far", err=True)
 
 
 def _command(p: dict[str, Any]) -> str:

@@ -68,5 +68,6 @@ def _rule_lines(result: LearnResult) -> list[str]:
         lines.append(f"Fit: coordinate search, {s.evaluations} evaluations in {s.passes} "
                      f"passes; training loss {s.initial_loss:.4g} -> {s.loss:.4g} (mean "
                      f"squared error over output ranges; class outputs: distance outside "
-                     f"the right cell).")
+                     f"the right cell)."
+                     + (" Interrupted (Ctrl-C): the best so far." if s.interrupted else ""))
     return lines
