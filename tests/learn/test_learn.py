@@ -217,3 +217,10 @@ def test_benchmark_templates_load(name: str) -> None:
     tpl = load_template(Path(__file__).resolve().parents[2] / "benchmarks" / "templates" / name)
     assert tpl.placed == {**dict.fromkeys(tpl.rulebase.inputs, 4), "turn_rate": 4}
     assert not tpl.has_rules and tpl.rulebase.rules == ()
+
+
+def test_help_names_the_methods() -> None:
+    r = _cli("learn", "--help")
+    assert r.exit_code == 0
+    for word in ("wang-mendel:", "wang-mendel+fit:", "fit:", "--holdout", "--seed"):
+        assert word in r.output

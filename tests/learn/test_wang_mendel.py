@@ -91,3 +91,19 @@ def test_rules_do_not_depend_on_row_order() -> None:
     assert [(r.antecedent, r.consequent) for r in first] == \
         [(r.antecedent, r.consequent) for r in again]
     assert [r.support for r in first] == pytest.approx([r.support for r in again])
+
+
+def test_least_supported_rules_make_way_on_a_small_board(tmp_path: Path) -> None:
+    tpl = tmp_path / "tpl.yaml"
+    tpl.write_text(TEMPLATE.replace("engine: {mode: float}", "engine: {mode: board}\n"
+                                    "board: {rules_per_chip: 2, chips: 1}"), encoding="utf-8")
+    (tmp_path / "ex.csv").write_text(EXAMPLES, encoding="utf-8")
+    result = learn_rulebase(tmp_path / "ex.csv", tpl, method="wang-mendel")
+    assert result.generated is not None
+    # supports about .98, .50 and .76 (board grades): the (hi, lo) rule goes
+    assert result.generated.dropped == ("if a is hi and b is lo then y is big",)
+    rules = [line.strip()[2:] for line in result.text.splitlines()
+             if line.strip().startswith("- if")]
+    assert [r.split(" with ")[0] for r in rules] == [
+        "if a is lo and b is lo then y is small", "if a is hi and b is hi then y is small"]
+    assert "Dropped to fit the board (least supported): 1." in result.text
