@@ -11,9 +11,13 @@ Each template input comes from, in this order of preference:
   base sees exactly what it will see when it drives.
 
 Targets are columns named after the template's outputs, or ``out_<output>`` (a run's
-trace). A fuzzynav trace (it has an ``inference`` column) gives one example per inference:
-the targets of the row flagged ``inference`` and the inputs of the row before, which is
-what the rule base saw (`fuzzynav.sim.navtrace`). Rows stay in time order.
+trace), or, for the navigator's outputs in a trace, its commands (``cmd_speed_m_s``,
+``cmd_theta_rad``, ``cmd_psidot_rad_s``, in file units: m/s, deg, deg/s). A fuzzynav trace
+(it has an ``inference`` column) gives one example per inference: the targets of the row
+flagged ``inference`` and the inputs of the row before, which is what the rule base saw
+(`fuzzynav.sim.navtrace`); a teleoperated run (no inference: a person drove) gives one per
+step once every reading it uses has arrived, the command of that step and the readings
+the operator had. Rows stay in time order.
 """
 
 from __future__ import annotations
@@ -35,6 +39,9 @@ ESTIMATE_COLUMNS = ("est_x_m", "est_y_m", "est_psi_rad")
 _GOAL_KINDS = (SourceKind.GOAL_BEARING, SourceKind.GOAL_DISTANCE, SourceKind.GOAL_RANGE,
                SourceKind.GOAL_FREE)
 _N_SONAR = 24
+#: A trace's commands that stand for the navigator's outputs, and the factor to file units.
+_COMMANDS = {"speed": ("cmd_speed_m_s", 1.0), "heading": ("cmd_theta_rad", 180.0 / np.pi),
+             "turn_rate": ("cmd_psidot_rad_s", 180.0 / np.pi)}
 
 
 @dataclass(frozen=True)
@@ -65,6 +72,7 @@ def read_examples(path: str | Path, rb: RuleBase, *,
     wanted = sorted({c for cols in plan.values() for c in cols} | set(_target_columns(rb, names))
                     | ({"inference"} if is_trace else set()))
     columns = _read(Path(path), wanted)
+    _commands_to_file_units(columns)
     rows_in, rows_out = _rows(columns, is_trace)
     if len(rows_out) == 0:
         raise ExamplesError([Problem(file, None, None, "", "no example rows (an empty file, "
@@ -121,7 +129,8 @@ def _plan(file: str, names: Sequence[str], rb: RuleBase,
                                     " needs the goal: give it (--set goal=X,Y)"))
         plan[name] = need
     for out in rb.outputs:
-        if out not in have and f"out_{out}" not in have:
+        if out not in have and f"out_{out}" not in have \
+                and _COMMANDS.get(out, ("", 1.0))[0] not in have:
             problems.append(Problem(file, None, None, out, f"missing target column '{out}' "
                                     f"(or 'out_{out}') for output '{out}'"
                                     + did_you_mean(out, names)))
@@ -136,7 +145,19 @@ def _missing(file: str, name: str, missing: Sequence[str], names: Sequence[str])
 
 
 def _target_columns(rb: RuleBase, names: Sequence[str]) -> list[str]:
-    return [o if o in names else f"out_{o}" for o in rb.outputs]
+    """Per output its column: its name, else ``out_<name>``, else a trace's command."""
+    out = []
+    for o in rb.outputs:
+        command = _COMMANDS.get(o, ("", 1.0))[0]
+        out.append(o if o in names else f"out_{o}" if f"out_{o}" in names or
+                   command not in names else command)
+    return out
+
+
+def _commands_to_file_units(columns: dict[str, FloatArray]) -> None:
+    for name, factor in _COMMANDS.values():
+        if name in columns:
+            columns[name] = columns[name] * factor
 
 
 def _read(path: Path, wanted: Sequence[str]) -> dict[str, FloatArray]:
@@ -173,12 +194,16 @@ def _check_finite(file: str, columns: dict[str, FloatArray], rows_in: IntArray,
 def _rows(columns: dict[str, FloatArray], is_trace: bool) -> tuple[IntArray, IntArray]:
     """Row numbers of the inputs and of the targets of each example."""
     n = len(next(iter(columns.values()))) if columns else 0
-    if not is_trace:
-        every = np.arange(n)
-        return every, every
-    flagged = np.flatnonzero(columns["inference"] != 0)
-    flagged = flagged[flagged > 0]
-    return flagged - 1, flagged
+    flagged = np.flatnonzero(columns["inference"] != 0) if is_trace else np.arange(0)
+    if len(flagged):
+        flagged = flagged[flagged > 0]
+        return flagged - 1, flagged
+    every = np.arange(n)
+    if is_trace:            # teleoperated: from the step every reading used has arrived
+        sonar = [v for name, v in columns.items() if name.startswith("sonar_")]
+        ready = np.all(np.isfinite(np.vstack(sonar)), axis=0) if sonar else np.ones(n, bool)
+        every = every[np.maximum.accumulate(ready)] if n else every
+    return every, every
 
 
 def _inputs(rb: RuleBase, plan: dict[str, tuple[str, ...]], columns: dict[str, FloatArray],

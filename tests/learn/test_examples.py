@@ -101,3 +101,35 @@ def test_missing_sonar_columns_are_listed(tmp_path: Path) -> None:
     assert "input 'right', or the columns it is computed from: sonar_17_m, sonar_18_m, " \
            "sonar_19_m" in text
     assert "'front'" not in text
+
+
+def test_a_teleoperated_run_gives_the_operators_commands(tmp_path: Path) -> None:
+    joystick = tmp_path / "joy.csv"
+    joystick.write_text("t,vx,vy,psidot_deg_s\n0,0.2,0,0\n2,0.2,0,20\n4,0.3,0.1,-10\n",
+                        encoding="utf-8")
+    out = tmp_path / "tele"
+    r = CliRunner().invoke(main, ["teleop", str(ROOT / "worlds" / "office.yaml"), "--script",
+                                  str(joystick), "--duration", "5", "--out", str(out),
+                                  "--quiet"])
+    assert r.exit_code == 0, r.output
+    tpl = tmp_path / "tpl.yaml"
+    tpl.write_text("""\
+name: tele
+engine: {mode: board}
+inputs:
+  front: {range: [0, 4], source: {sonar: [0, 1], reduce: min}, terms: 3}
+outputs:
+  speed: {range: [0, 0.5], default: 0, terms: 3}
+  turn_rate: {range: [-30, 30], default: 0, terms: 3}
+""", encoding="utf-8")
+    ex = read_examples(out / "trace.parquet", load_template(tpl).rulebase)
+    table = pq.read_table(out / "trace.parquet").to_pandas()
+    first = int(np.flatnonzero(np.isfinite(table["sonar_00_m"]) &
+                               np.isfinite(table["sonar_01_m"]))[0])
+    assert ex.rows == len(table) - first
+    np.testing.assert_array_equal(ex.targets[:, 0], table["cmd_speed_m_s"].to_numpy()[first:])
+    np.testing.assert_allclose(ex.targets[:, 1],
+                               np.degrees(table["cmd_psidot_rad_s"].to_numpy()[first:]))
+    np.testing.assert_array_equal(ex.inputs[:, 0], np.minimum(
+        table["sonar_00_m"].to_numpy(), table["sonar_01_m"].to_numpy())[first:])
+    assert set(np.round(ex.targets[:, 1], 9)) <= {0.0, 20.0, -10.0}
