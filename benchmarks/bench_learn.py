@@ -29,13 +29,12 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+from wallfollow_logs import ACTIONS, build  # the script's own folder is on sys.path
 
 from fuzzynav import learn_rulebase
 from fuzzynav.learn.examples import read_examples
 
 HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE))
-from wallfollow_logs import ACTIONS, build  # noqa: E402
 
 UCI_RATES = {"Move-Forward": 0.0, "Slight-Right-Turn": -18.0, "Sharp-Right-Turn": -41.0,
              "Slight-Left-Turn": 18.0}
