@@ -95,18 +95,15 @@ def learn_rulebase(examples: str | Path, template: str | Path | Template, *,
         raise ParameterError(f"holdout: expected 0 <= F < 1, but got {holdout}")
     ex = read_examples(examples, tpl.rulebase, goal=goal)
     split = _split(ex, holdout)
-    rb, centres, gaps = _placed(tpl, split)
+    rb, placed, gaps = _placed(tpl, split)
     generated = None
     if chosen is not Method.FIT:
         generated = generate_rules(rb, split.x, _term_targets(rb, split.x, split.y))
         rb = dataclasses.replace(rb, rules=generated.rules)
-    search = None
-    if chosen is not Method.WANG_MENDEL:
-        layout = Layout(rb, centres, gaps)
-        search = _fit(layout, split, seed, max_evaluations, progress)
-        rb = layout.rulebase(search.theta)
-    else:
-        rb = Layout(rb, centres, gaps).rulebase(Layout(rb, centres, gaps).initial)
+    layout = Layout(rb, placed, gaps)
+    search = (_fit(layout, split, seed, max_evaluations, progress)
+              if chosen is not Method.WANG_MENDEL else None)
+    rb = layout.rulebase(layout.initial if search is None else search.theta)
     result = _result(rb, chosen, split, generated, search)
     text = _checked_text(rb, header_text(result, ex, tpl, seed=seed, holdout=holdout,
                                                    command=command))
