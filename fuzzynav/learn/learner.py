@@ -66,6 +66,7 @@ class LearnResult:
     holdout_rmse: dict[str, float]
     train_accuracy: dict[str, float]      # class outputs: rows nearest their own value
     holdout_accuracy: dict[str, float]
+    no_rule_rows: tuple[int, int]          # training, hold-out rows where no rule fires
     generated: GeneratedRules | None
     search: SearchResult | None
 
@@ -228,9 +229,14 @@ def _steps(layout: Layout) -> tuple[FloatArray, FloatArray]:
 
 
 def _predict(rb: RuleBase, x: FloatArray) -> FloatArray:
-    engine = rb.engine()
-    result = engine.infer_batch({n: x[:, k] for k, n in enumerate(rb.inputs)})
-    return np.column_stack([result[o] for o in rb.outputs])
+    return _infer(rb, x)[0]
+
+
+def _infer(rb: RuleBase, x: FloatArray) -> tuple[FloatArray, int]:
+    """The outputs (rows, outputs) in the rule base's arithmetic; the rows no rule reached."""
+    result = rb.engine().infer_batch({n: x[:, k] for k, n in enumerate(rb.inputs)})
+    empty = np.any([result.no_rule_fired[o] for o in rb.outputs], axis=0)
+    return np.column_stack([result[o] for o in rb.outputs]), int(np.count_nonzero(empty))
 
 
 def _result(rb: RuleBase, method: Method, split: _Split, generated: GeneratedRules | None,
@@ -239,16 +245,18 @@ def _result(rb: RuleBase, method: Method, split: _Split, generated: GeneratedRul
     objective = _objective(rb, split)
     names = list(rb.outputs)
     figures: list[dict[str, float]] = []
-    for x, y in ((split.x, split.y), (split.x_hold, split.y_hold)):
+    empty = [0, 0]
+    for k, (x, y) in enumerate(((split.x, split.y), (split.x_hold, split.y_hold))):
         if len(y) == 0:
             figures += [{}, {}]
             continue
-        predicted = _predict(rb, x)
+        predicted, empty[k] = _infer(rb, x)
         rmse = np.sqrt(np.mean((predicted - y) ** 2, axis=0))
         figures.append({o: float(e) for o, e in zip(names, rmse, strict=True)})
         figures.append({names[j]: a for j, a in objective.accuracy(predicted, y).items()})
     return LearnResult(rb, "", method, len(split.y), len(split.y_hold), figures[0],
-                       figures[2], figures[1], figures[3], generated, search)
+                       figures[2], figures[1], figures[3], (empty[0], empty[1]), generated,
+                       search)
 
 
 def _checked_text(rb: RuleBase, header: str) -> str:

@@ -43,6 +43,10 @@ def header_text(result: LearnResult, ex: Examples, tpl: Template, *, seed: int,
                      + _shares(result.train_accuracy)
                      + (f"; hold-out: {_shares(result.holdout_accuracy)}"
                         if result.holdout_accuracy else "") + ".")
+    train_empty, hold_empty = result.no_rule_rows
+    lines.append(f"Rows where no rule fires (the outputs take their defaults): training "
+                 f"{train_empty}" + (f", hold-out {hold_empty}" if result.holdout_rows else "")
+                 + ".")
     lines += _rule_lines(result)
     if command:
         lines.append(f"Command: {command}")

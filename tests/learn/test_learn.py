@@ -82,7 +82,11 @@ def test_reported_errors_are_the_board_engines(files: tuple[Path, Path]) -> None
     data = np.genfromtxt(files[0], delimiter=",", names=True)
     hold = slice(300, 400)
     engine = result.rulebase.engine("board")
-    turn = engine.infer_batch({"left": data["left"][hold], "right": data["right"][hold]})["turn"]
+    batch = engine.infer_batch({"left": data["left"][hold], "right": data["right"][hold]})
+    turn = batch["turn"]
+    assert result.no_rule_rows[1] == int(batch.no_rule_fired["turn"].sum())
+    assert f"no rule fires (the outputs take their defaults): training " \
+           f"{result.no_rule_rows[0]}, hold-out {result.no_rule_rows[1]}." in result.text
     rmse = float(np.sqrt(np.mean((turn - data["turn"][hold]) ** 2)))
     assert result.holdout_rmse["turn"] == pytest.approx(rmse, rel=1e-12)
     # three target values: a class output, scored by nearest value
