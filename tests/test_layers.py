@@ -2,9 +2,9 @@
 
 L0 errors, _types, geometry | L1 fuzzy, robot | L2 rulebase, world, sensors, yamlsource,
 yamlbounds, csvsource, filekind, interop
-L3 control | L4 sim, batch, bench, learn | L5 cli, viz, gym. Extra rules: fuzzy and robot are numpy-level
-(no shapely, matplotlib, YAML, pandas); control never sees a World; only cli and viz print
-or draw.
+L3 control | L4 sim, batch, bench, learn | L5 cli, viz, gym. Extra rules: fuzzy and robot
+are numpy-level (no shapely, matplotlib, YAML, pandas); control never sees a World; only cli
+and viz print or draw.
 """
 
 from __future__ import annotations
