@@ -9,22 +9,20 @@ at the thresholds that best separate the classes along it instead (`class_thresh
 greedy binary splits by information gain, as a decision tree grows on one input), each
 crossover ``min_gap`` wide: the terms start where the classes change.
 
-`memberships` grades examples the way the chosen arithmetic does: in board mode the value
-is quantised to its element and the grade rounded to the chip's levels, as
-`fuzzynav.fuzzy.board` does (its formulas are imported, not re-typed).
+`memberships` grades examples the way the chosen arithmetic does, by asking the engine
+(in board mode the value is quantised to its element and the grade rounded to the chip's
+levels).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
-from collections.abc import Mapping
 
 import numpy as np
 
 from fuzzynav._types import FloatArray, IntArray
-from fuzzynav.fuzzy.arithmetic import round_half_up
-from fuzzynav.fuzzy.membership import MembershipFunction
-from fuzzynav.fuzzy.model import BoardConfig, Mode
+from fuzzynav.fuzzy.model import BoardConfig, Consequent, Is, Mode, Rule, RuleBase
 
 __all__ = ["class_thresholds", "kmeans_centres", "memberships", "min_gap", "spread"]
 
@@ -67,17 +65,17 @@ def spread(centres: list[float], lo: float, hi: float, gap: float) -> list[float
     return c
 
 
-def memberships(x: FloatArray, lo: float, hi: float, terms: Mapping[str, MembershipFunction],
-                *, mode: Mode, board: BoardConfig) -> FloatArray:
-    """(rows, terms) grades of the values ``x`` in ``terms``, in ``mode``'s arithmetic."""
-    xc = np.clip(np.asarray(x, dtype=np.float64), lo, hi)
-    if mode is not Mode.BOARD:
-        return np.column_stack([mf(xc) for mf in terms.values()])
-    last = board.elements - 1
-    k = np.floor((xc - lo) * last / (hi - lo) + 0.5)
-    xq = np.linspace(lo, hi, board.elements)[np.clip(k, 0, last).astype(np.int64)]
-    top = board.max_grade
-    return np.column_stack([round_half_up(mf(xq) * top) / top for mf in terms.values()])
+def memberships(x: FloatArray, name: str, rb: RuleBase) -> FloatArray:
+    """(rows, terms) grades of input ``name`` of ``rb`` at the values ``x``, exactly as
+    ``rb``'s engine grades them in its own arithmetic (on the board: quantised input,
+    rounded grade): the firing strengths of a probe rule base of one rule per term."""
+    var = rb.inputs[name]
+    out = next(iter(rb.outputs.values()))
+    then = (Consequent(out.name, next(iter(out.terms))),)
+    probe = dataclasses.replace(
+        rb, inputs={name: var}, rules=tuple(Rule(Is(name, t), then) for t in var.terms),
+        outputs={out.name: dataclasses.replace(out, relative_to=None)}, blocks=())
+    return probe.engine().firing_batch({name: np.asarray(x, dtype=np.float64)})
 
 
 def class_thresholds(values: FloatArray, labels: IntArray, n: int, lo: float, hi: float, *,

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
+
 from fuzzynav._types import FloatArray
 from fuzzynav.fuzzy.model import And, Consequent, Is, Mode, Rule, RuleBase
 from fuzzynav.learn.partition import memberships
@@ -26,9 +28,9 @@ class GeneratedRules:
 def generate_rules(rb: RuleBase, x: FloatArray, y: FloatArray) -> GeneratedRules:
     """Wang-Mendel rules for ``rb``'s terms from inputs ``x`` and targets ``y`` (as the
     output terms see them: after ``relative_to``), graded in ``rb.mode``'s arithmetic."""
-    grade_in = [memberships(x[:, k], v.lo, v.hi, v.terms, mode=rb.mode, board=rb.board)
-                for k, v in enumerate(rb.inputs.values())]
-    grade_out = [memberships(y[:, k], v.lo, v.hi, v.terms, mode=Mode.FLOAT, board=rb.board)
+    grade_in = [memberships(x[:, k], name, rb) for k, name in enumerate(rb.inputs)]
+    # the targets are examples, not engine inputs: their grades are the terms' own
+    grade_out = [np.column_stack([mf(np.clip(y[:, k], v.lo, v.hi)) for mf in v.terms.values()])
                  for k, v in enumerate(rb.outputs.values())]
     learnt, conflicts = wang_mendel(grade_in, grade_out)
     kept, dropped = _fit_board(rb, learnt)

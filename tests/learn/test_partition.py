@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
-from fuzzynav.fuzzy.membership import Triangle
-from fuzzynav.fuzzy.model import BoardConfig, Mode
+from fuzzynav import rulebase_from_dict
+from fuzzynav.fuzzy.model import Mode
 from fuzzynav.learn.partition import class_thresholds, kmeans_centres, memberships, spread
 from fuzzynav.learn.template import input_partition, output_partition
 
@@ -41,11 +43,20 @@ def test_partitions_are_strong() -> None:
 
 
 def test_board_memberships_are_the_chips_grades() -> None:
-    board = BoardConfig()
-    x = np.array([0.0, 0.03, 1.0, 1.9, 4.0])
-    g = memberships(x, 0.0, 4.0, {"a": Triangle(0, 1, 2)}, mode=Mode.BOARD, board=board)
-    # x -> nearest of 64 elements, mu -> round(15 mu) / 15
+    rb = rulebase_from_dict({
+        "name": "probe", "engine": {"mode": "board"},
+        "inputs": {"a": {"range": [0, 4], "terms": {"t": {"triangle": [0, 1, 2]},
+                                                   "u": {"triangle": [1, 2, 3]}}}},
+        "outputs": {"y": {"range": [0, 1], "default": 0, "terms": {"z": {"triangle": [0, 0, 1]}}}},
+        "rules": ["if a is t then y is z"]})
+    x = np.array([-1.0, 0.0, 0.03, 1.0, 1.9, 2.49, 4.0, 7.0])
+    g = memberships(x, "a", rb)
+    # written out (SPEC 5): x clipped, to the nearest of 64 elements, mu -> round(15 mu) / 15
     elements = np.linspace(0, 4, 64)
-    xq = elements[np.floor(x * 63 / 4 + 0.5).astype(int)]
-    mu = np.clip(1 - np.abs(xq - 1), 0, 1)
-    np.testing.assert_array_equal(g[:, 0], np.floor(mu * 15 + 0.5) / 15)
+    xq = elements[np.floor(np.clip(x, 0, 4) * 63 / 4 + 0.5).astype(int)]
+    for k, peak in enumerate((1.0, 2.0)):
+        mu = np.clip(1 - np.abs(xq - peak), 0, 1)
+        np.testing.assert_array_equal(g[:, k], np.floor(mu * 15 + 0.5) / 15)
+    float_rb = dataclasses.replace(rb, mode=Mode.FLOAT)
+    np.testing.assert_array_equal(memberships(x, "a", float_rb)[:, 1],
+                                  np.clip(1 - np.abs(np.clip(x, 0, 4) - 2), 0, 1))
