@@ -204,4 +204,4 @@ def test_a_controller_that_does_not_load_exits_1(tmp_path: Path, spec: str,
 def test_controller_with_a_rule_base_is_a_usage_error(tmp_path: Path) -> None:
     r = _run(str(WORLDS / "empty.yaml"), "--controller", "a:b", "--rulebase", AVOID,
              "--out", str(tmp_path / "o"))
-    assert r.exit_code == 2 and "without --rulebase and --mode" in r.output
+    assert r.exit_code == 2 and "without --rulebase, --mode and --map" in r.output
