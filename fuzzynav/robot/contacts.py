@@ -219,6 +219,7 @@ def _may_switch(sector: int, w_from: float, w_end: float, phi_end: float) -> boo
 def split_cycle(
     pose: list[float], sectors: list[int], tables: Sequence[Sequence[float]], *, phi0: Triple,
     shafts: tuple[Triple, Triple, Triple, Triple], drive: Triple,
+    events: list[tuple[float, int]] | None = None,
 ) -> int:
     """Move ``pose`` (x, y, ψ first) over one cycle with contact switches, piece by piece
     between their exact instants; returns the contact state at the end.
@@ -227,7 +228,8 @@ def split_cycle(
     matrices (v = F⁻¹ Δφ) by contact state, ``shafts`` the start speeds, targets, end speeds
     and end angles, ``drive`` (tau [s], period h [s], tau (1 - e^(-h/tau)) [s]). The shafts
     run independently of the contacts, so each shaft's next switch is found once and looked
-    for again only after it switched and can still switch back or on.
+    for again only after it switched and can still switch back or on. ``events``, when
+    given, gets (instant [s], shaft) of every switch: the photosensor edges' time stamps.
     """
     w_start, target, w_end, phi_end = shafts
     tau, h, lag_h = drive
@@ -250,6 +252,8 @@ def split_cycle(
             return state
         sectors[i] += exits[i][1]
         state = contact_state_scalar(sectors)
+        if events is not None:
+            events.append((t_next, i))
         w_now = target[i] + (w_start[i] - target[i]) * drives.decay(t_next, tau)
         if _may_switch(sectors[i], w_now, w_end[i], phi_end[i]):
             exits[i] = first_exit(phi0[i], w_start[i], target[i], tau, sector=sectors[i],

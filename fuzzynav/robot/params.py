@@ -76,11 +76,18 @@ class SwitchTiming(Enum):
     ``LOOP`` is the paper's: at the first loop instant after the photosensors report the
     switch (up to one period late). ``PREDICTIVE`` steps the command within the cycle, at
     the instant the controller predicts from the shaft's angle in its contact window and the
-    drive's response to the command (`Platform`). Lateral assemblies have no step to time.
+    drive's response to the command (`Platform`); its dead reckoning splits the cycle at
+    those predicted instants. ``STAMPED`` steps the commands as ``PREDICTIVE`` does, and its
+    dead reckoning uses what the photosensor edges and the drive model tell after the fact:
+    each cycle is split at the edges' time stamps (not at the predictions, which carry the
+    tachometer's scale error), and every piece between two tachometer readings is integrated
+    along the drive's first-order response (`switch_timing.drive_weights`) instead of by the
+    end reading alone. Lateral assemblies have no step to time.
     """
 
     LOOP = "loop"
     PREDICTIVE = "predictive"
+    STAMPED = "stamped"
 
 
 def _triple(value: object, name: str, *, positive: bool) -> Triple:

@@ -25,15 +25,12 @@ import numpy as np
 from fuzzynav.errors import ParameterError
 from fuzzynav.robot import drives
 from fuzzynav.robot.contacts import (
-    SWITCH_TOLERANCE_RAD,
-    contact_sector_scalar,
     contact_state_scalar,
     contact_tables,
     detected_state,
     split_cycle,
-    wheels_of_state,
 )
-from fuzzynav.robot.odometry import Estimate, PoseRecord, chord_factor
+from fuzzynav.robot.odometry import Estimate, chord_factor
 from fuzzynav.robot.params import (
     AssemblyKind,
     OdometryScheme,
@@ -41,15 +38,20 @@ from fuzzynav.robot.params import (
     SwitchTiming,
     Wheel,
 )
-from fuzzynav.robot.switch_timing import Split, advance_timed, predict_switches, split_reckoning
+from fuzzynav.robot.switch_timing import (
+    Split,
+    advance_timed,
+    drive_weights,
+    predict_switches,
+    split_reckoning,
+    stamped_split,
+)
+from fuzzynav.robot.truth import TrueState, sector_bounds
 
 __all__ = ["Platform", "TrueState"]
 
 _NOISE_BLOCK = 3 * 2048  # tachometer noise drawn in blocks: one Generator call per 2048 cycles
 _Q = math.pi / 4.0
-_S = math.pi / 2.0
-_TOL = SWITCH_TOLERANCE_RAD
-_SPAN = _S + 2.0 * _TOL
 _INV_S = 2.0 / math.pi
 Triple = tuple[float, float, float]
 Flat9 = tuple[float, float, float, float, float, float, float, float, float]
@@ -57,49 +59,6 @@ Flat9 = tuple[float, float, float, float, float, float, float, float, float]
 
 def _flat(table: np.ndarray) -> tuple[Flat9, ...]:
     return tuple(tuple(float(v) for v in m.ravel()) for m in table)  # type: ignore[misc]
-
-
-def _sector_bounds(sectors: list[int]) -> tuple[float, ...]:
-    """(low, high) of each shaft's contact sector, widened by the switch tolerance [rad]."""
-    out: list[float] = []
-    for k in sectors:
-        low = _Q + k * _S - _TOL
-        out += (low, low + _SPAN)
-    return tuple(out)
-
-
-class TrueState(PoseRecord):
-    """What only the simulator knows: true pose, shaft angles and speeds, true contacts.
-
-    The platform writes the values into one list (fast per-step code); read them through
-    the properties. ``sectors`` are the contact sectors of the shafts (contacts.py).
-    """
-
-    __slots__ = ("sectors", "state")
-
-    def __init__(self, pose: Triple, phi_rad: Triple, w_rad_s: Triple) -> None:
-        # x, y, psi, t, phi1, phi2, phi3, w1, w2, w3
-        self._v: list[float] = [*pose, 0.0, *phi_rad, *w_rad_s]
-        self.sectors = [contact_sector_scalar(p) for p in phi_rad]
-        self.state = contact_state_scalar(self.sectors)
-
-    @property
-    def phi_rad(self) -> Triple:
-        """Shaft angles [rad]."""
-        v = self._v
-        return (v[4], v[5], v[6])
-
-    @property
-    def w_rad_s(self) -> Triple:
-        """Actual shaft speeds [rad/s]."""
-        v = self._v
-        return (v[7], v[8], v[9])
-
-    @property
-    def contacts(self) -> tuple[Wheel, Wheel, Wheel]:
-        """The wheels over the ground (a lateral assembly has both on its constrained line)."""
-        sectors = [contact_sector_scalar(p) for p in self.phi_rad]
-        return wheels_of_state(contact_state_scalar(sectors))
 
 
 class Platform:
@@ -113,8 +72,8 @@ class Platform:
     __slots__ = (
         "_bounds", "_counts", "_cpr_scale", "_detected", "_drive", "_ev", "_fwd_nom", "_gain",
         "_h", "_inv_cpr", "_inv_nom", "_inv_true", "_longitudinal", "_noise", "_noise_at",
-        "_predictive", "_rng", "_sense", "_tau", "_tv", "_w_max", "_window", "command",
-        "estimate", "params", "truth",
+        "_predictive", "_quad", "_rng", "_sense", "_stamped", "_tau", "_tv", "_w_max",
+        "_window", "command", "estimate", "params", "truth",
     )  # fmt: skip
 
     def __init__(
@@ -140,11 +99,14 @@ class Platform:
         self._inv_true = _flat(contact_tables(p.true_geometry, p.kind)[1])  # the truth
         bias = sensors.tach_scale_bias
         self._predictive = (self._longitudinal
-                            and p.switch_timing is SwitchTiming.PREDICTIVE)
+                            and p.switch_timing is not SwitchTiming.LOOP)
+        self._stamped = self._predictive and p.switch_timing is SwitchTiming.STAMPED
         self._gain = (1.0 + bias[0], 1.0 + bias[1], 1.0 + bias[2])
         self._w_max = p.drives.w_max_rad_s
         self._tau = p.drives.tau_s
         self._h = h = p.loop_period_s
+        # the reading weights of a cycle's integral (stamped: along the drive's response)
+        self._quad = drive_weights(h, self._tau) if self._stamped else (0.0, h)
         self._drive = (
             self._w_max, 1.0 / (1.0 + bias[0]), 1.0 / (1.0 + bias[1]), 1.0 / (1.0 + bias[2]),
             h, drives.decay(h, self._tau), drives.lag_integral(h, self._tau),
@@ -159,7 +121,7 @@ class Platform:
         self._cpr_scale = 0.0 if cpr is None else 2.0 * math.pi / cpr  # [rad/count]
         self._inv_cpr = 0.0 if cpr is None else cpr / (2.0 * math.pi)  # [count/rad]
         self.truth = TrueState(pose, shaft_angles_rad, shaft_speeds_rad_s)
-        self._bounds = _sector_bounds(self.truth.sectors)
+        self._bounds = sector_bounds(self.truth.sectors)
         self._counts = tuple(self._count(v) for v in self.truth.phi_rad)
         reading = tuple((1.0 + b) * w for b, w in zip(bias, shaft_speeds_rad_s, strict=True))
         window = sensors.contact_window_error_rad
@@ -285,11 +247,20 @@ class Platform:
                 w0 * we0 < 0.0 or w1 * we1 < 0.0 or w2 * we2 < 0.0  # a shaft reverses
                 or not lo0 <= q0 <= hi0 or not lo1 <= q1 <= hi1 or not lo2 <= q2 <= hi2
             ):
-                self._advance_switching(
-                    (w0, w1, w2), (s0, s1, s2), w_end=(we0, we1, we2), phi_end=(q0, q1, q2))
+                old = self._detected[0]
+                events: list[tuple[float, int]] | None = [] if self._stamped else None
+                tr.state = split_cycle(v, tr.sectors, self._inv_true, phi0=(p0, p1, p2),
+                                       shafts=((w0, w1, w2), (s0, s1, s2), (we0, we1, we2),
+                                               (q0, q1, q2)), drive=(self._tau, h, lag),
+                                       events=events)
                 v[3:10] = (v[3] + h, q0, q1, q2, we0, we1, we2)
-                self._bounds = _sector_bounds(tr.sectors)
-                self._sense_and_reckon(we0, we1, we2)
+                self._bounds = sector_bounds(tr.sectors)
+                split = None  # stamped: a switch not predicted still has its edge's stamp
+                if events:
+                    held = (s0, s1, s2)
+                    split = stamped_split(old, events, (w0, w1, w2), targets=(held, held, (
+                        h, h, h)), gain=self._gain, tau_s=self._tau, h_s=h)
+                self._sense_and_reckon(we0, we1, we2, split=split)
                 return
             m = self._inv_true[tr.state]
         else:  # lateral: contacts leave the kinematics alone, but are kept for the record
@@ -335,25 +306,23 @@ class Platform:
         v = self._tv
         tr = self.truth
         samples = sorted(t for t in due if t < h)
+        targets = ((clip[0], clip[1], clip[2]), (clip_after[0], clip_after[1], clip_after[2]),
+                   due)
+        w_start = (v[7], v[8], v[9])
+        events: list[tuple[float, int]] | None = [] if self._stamped else None
         tr.state, speeds = advance_timed(
-            v, tr.sectors, self._inv_true, before=(clip[0], clip[1], clip[2]),
-            after=(clip_after[0], clip_after[1], clip_after[2]), steps=due, samples=samples,
-            tau_s=self._tau, h_s=h)
+            v, tr.sectors, self._inv_true, before=targets[0], after=targets[1], steps=due,
+            samples=samples, tau_s=self._tau, h_s=h, events=events)
         v[3] += h
-        self._bounds = _sector_bounds(tr.sectors)
+        self._bounds = sector_bounds(tr.sectors)
         g = self._gain
-        readings = [(t, (g[0] * w[0], g[1] * w[1], g[2] * w[2]))
-                    for t, w in zip(samples, speeds, strict=True)]
-        self._sense_and_reckon(v[7], v[8], v[9], split=(detected, due, readings))
-
-    def _advance_switching(
-        self, w_start: Triple, target: Triple, *, w_end: Triple, phi_end: Triple
-    ) -> None:
-        """Move the truth over a cycle with contact switches, split at their exact instants."""
-        tr = self.truth
-        tr.state = split_cycle(tr._v, tr.sectors, self._inv_true, phi0=tr.phi_rad,
-                               shafts=(w_start, target, w_end, phi_end),
-                               drive=(self._tau, self._h, self._drive[6]))
+        if events is not None:  # stamped: cut where the edges were, not where predicted
+            split = stamped_split(detected, events, w_start, targets=targets, gain=g,
+                                  tau_s=self._tau, h_s=h)
+        else:
+            split = (detected, due, [(t, (g[0] * w[0], g[1] * w[1], g[2] * w[2]))
+                                     for t, w in zip(samples, speeds, strict=True)])
+        self._sense_and_reckon(v[7], v[8], v[9], split=split)
 
     def _photosensors(self) -> int:
         """The contact state the photosensors report now (the true one unless miscalibrated)."""
@@ -369,8 +338,9 @@ class Platform:
         """Read the sensors at the loop instant and advance the dead reckoning.
 
         ``split`` (predictive switch timing): the contact state the cycle began with and
-        the predicted switch instants; a shaft whose reported contact changed is reckoned
-        with its old lever arm up to its instant, with the new one after it.
+        the predicted (stamped: observed) switch instants; a shaft whose reported contact
+        changed is reckoned with its old lever arm up to its instant, with the new one after
+        it.
         """
         b0, b1, b2, sigma, h, chord = self._sense
         m0 = b0 * we0
@@ -402,10 +372,11 @@ class Platform:
             d1 = (n1 - k1) * scale
             d2 = (n2 - k2) * scale
             self._counts = (n0, n1, n2)
-        else:
-            d0 = m0 * h
-            d1 = m1 * h
-            d2 = m2 * h
+        else:  # (0, h) for the paper's end reading
+            a0, a1 = self._quad
+            d0 = a0 * ev[4] + a1 * m0
+            d1 = a0 * ev[5] + a1 * m1
+            d2 = a0 * ev[6] + a1 * m2
         if split is None:
             a0, a1, a2, a3, a4, a5, a6, a7, a8 = self._inv_nom[state]
             dxb = a0 * d0 + a1 * d1 + a2 * d2
@@ -414,7 +385,8 @@ class Platform:
         else:
             dxb, dyb, dpsi = split_reckoning(
                 self._inv_nom, state, split, increments=(d0, d1, d2), start=ev[4:7],
-                end=(m0, m1, m2), h_s=h, encoders=bool(self._cpr_scale))
+                end=(m0, m1, m2), h_s=h, encoders=bool(self._cpr_scale),
+                tau_s=self._tau if self._stamped else None)
         x, y, psi, t = ev[0:4]
         f = chord_factor(dpsi) if chord else 1.0
         mid = psi + 0.5 * dpsi

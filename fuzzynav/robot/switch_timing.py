@@ -24,6 +24,21 @@ the instant the switch is predicted instead:
   predicted instant and with the new one after it, the tachometers read at that instant
   too (the edge's interrupt), each piece integrated by the trapezoidal rule.
 
+`SwitchTiming.STAMPED` steps the commands the same way; its dead reckoning uses what is
+known after the fact instead of the predictions:
+
+- the photosensor edges' time stamps: the cycle is cut at the observed switch instants
+  (`stamped_split`; the tachometers read there, the edge's interrupt), so the prediction's
+  error (the tachometer's scale error over the window) no longer moves the cut;
+- the drive model: between two readings m0, m1 a dt apart with the command held, the
+  speed is a first-order response, so its integral is a0 m0 + a1 m1 with weights that
+  depend on dt / τ only (`drive_weights`: 4.59 and 5.41 ms for τ = 20 ms, h = 10 ms),
+  exact whatever the command was. The paper's end reading times h (10 ms on m1) is off by
+  about 4.6 ms times the cycle's change of speed; that telescopes while the lever arms stay,
+  but not across a contact switch, where the speed steps by ψ̇ d / R and the lever arm with
+  it: a one-signed heading error at every switch (+0.8 deg on the spin line with ideal
+  sensors), the spin-line drift's largest part.
+
 A shaft switches at most once a cycle here (a window is π/2 of shaft angle, at least
 157 ms at w_max = 10 rad/s).
 """
@@ -37,7 +52,8 @@ from collections.abc import Sequence
 from fuzzynav.robot import drives
 from fuzzynav.robot.contacts import SECTOR_RAD, first_exit, split_cycle
 
-__all__ = ["Split", "advance_timed", "predict_switches", "split_reckoning"]
+__all__ = ["Split", "advance_timed", "drive_weights", "predict_switches", "speeds_at",
+           "split_reckoning", "stamped_split"]
 
 Triple = tuple[float, float, float]
 #: (contact state at the cycle's start, predicted switch instants, tachometer readings at
@@ -69,12 +85,64 @@ def predict_switches(phi: Sequence[float], sectors: Sequence[int], *,
     return (out[0], out[1], out[2])
 
 
+def drive_weights(dt_s: float, tau_s: float) -> tuple[float, float]:
+    """Weights (a0, a1) [s] with ∫0^dt w = a0 w(0) + a1 w(dt) for every first-order
+    response w(t) = s + (w(0) - s) e^(-t/τ) (any target s); the trapezoid's (dt/2, dt/2)
+    in the limit dt << τ, the end reading's (0, dt) for an ideal drive (τ = 0).
+
+    From w(dt) = s + (w(0) - s) e: s = (w(dt) - e w(0)) / (1 - e), and the integral is
+    s dt + (w(0) - s) τ (1 - e), with e = e^(-dt/τ).
+    """
+    e = drives.decay(dt_s, tau_s)
+    if e >= 1.0:  # dt = 0 (or below rounding against tau): nothing to integrate
+        return 0.5 * dt_s, 0.5 * dt_s
+    a1 = (dt_s - drives.lag_integral(dt_s, tau_s)) / (1.0 - e)
+    return dt_s - a1, a1
+
+
+def speeds_at(t_s: float, w0: Triple, *, before: Triple, after: Triple, steps: Triple,
+              tau_s: float) -> Triple:
+    """Shaft speeds ``t_s`` into a cycle that began at speeds ``w0`` with drive targets
+    ``before``, stepped to ``after`` at ``steps`` [s] (as `advance_timed` moves them)."""
+    out = []
+    for i in range(3):
+        if t_s <= steps[i]:
+            out.append(before[i] + (w0[i] - before[i]) * drives.decay(t_s, tau_s))
+        else:
+            w_step = before[i] + (w0[i] - before[i]) * drives.decay(steps[i], tau_s)
+            out.append(after[i] + (w_step - after[i]) * drives.decay(t_s - steps[i], tau_s))
+    return (out[0], out[1], out[2])
+
+
+def stamped_split(state: int, events: Sequence[tuple[float, int]], w0: Triple, *,
+                  targets: tuple[Triple, Triple, Triple], gain: Triple, tau_s: float,
+                  h_s: float) -> Split:
+    """The `Split` of a cycle from its photosensor edges: ``events`` (instant [s], shaft)
+    as `contacts.split_cycle` reports them, ``state`` the contact state the cycle began
+    with, ``w0`` the shaft speeds then, ``targets`` (before, after, steps) of
+    `advance_timed`, ``gain`` 1 + b of each tachometer. The tachometers are read at the
+    edges (their interrupt) and at the command steps inside the cycle (the controller
+    times those), so that every piece is one drive response, which `drive_weights`
+    integrates exactly."""
+    seen = [math.inf, math.inf, math.inf]
+    for t, i in events:
+        seen[i] = t
+    before, after, steps = targets
+    readings = []  # at the edges and at the command steps: one drive response per piece
+    for t in sorted({t for t in (*seen, *steps) if 0.0 < t < h_s}):
+        w = speeds_at(t, w0, before=before, after=after, steps=steps, tau_s=tau_s)
+        readings.append((t, (gain[0] * w[0], gain[1] * w[1], gain[2] * w[2])))
+    return state, (seen[0], seen[1], seen[2]), readings
+
+
 def advance_timed(v: list[float], sectors: list[int], tables: Sequence[Sequence[float]], *,
                   before: Triple, after: Triple, steps: Triple, samples: Sequence[float],
-                  tau_s: float, h_s: float) -> tuple[int, list[Triple]]:
+                  tau_s: float, h_s: float, events: list[tuple[float, int]] | None = None,
+                  ) -> tuple[int, list[Triple]]:
     """Move the truth over one cycle in which shaft i's drive target is ``before[i]`` until
     ``steps[i]`` [s] and ``after[i]`` from then on; returns the contact state at the end and
-    the shaft speeds at the instants ``samples`` (sorted, in (0, h)).
+    the shaft speeds at the instants ``samples`` (sorted, in (0, h)). ``events``, when
+    given, gets (instant [s], shaft) of every true switch (`contacts.split_cycle`).
 
     ``v`` is the platform's truth list (x, y, ψ, t, φ1..3, w1..3; t is left alone),
     ``sectors`` its contact sectors (updated), ``tables`` the true inverse matrices.
@@ -98,8 +166,12 @@ def advance_timed(v: list[float], sectors: list[int], tables: Sequence[Sequence[
         d = [s[i] * dt + (w0[i] - s[i]) * lag for i in range(3)]
         phi1 = (phi0[0] + d[0], phi0[1] + d[1], phi0[2] + d[2])
         w1 = (s[0] + (w0[0] - s[0]) * e, s[1] + (w0[1] - s[1]) * e, s[2] + (w0[2] - s[2]) * e)
+        piece: list[tuple[float, int]] = []
         state = split_cycle(v, sectors, tables, phi0=phi0,
-                            shafts=(w0, (s[0], s[1], s[2]), w1, phi1), drive=(tau_s, dt, lag))
+                            shafts=(w0, (s[0], s[1], s[2]), w1, phi1), drive=(tau_s, dt, lag),
+                            events=piece)
+        if events is not None:
+            events += [(start + t, i) for t, i in piece]
         v[4:10] = (*phi1, *w1)
         start = end
     return state, speeds
@@ -107,21 +179,24 @@ def advance_timed(v: list[float], sectors: list[int], tables: Sequence[Sequence[
 
 def split_reckoning(tables: Sequence[Sequence[float]], state: int, split: Split, *,
                     increments: Triple, start: Sequence[float], end: Triple, h_s: float,
-                    encoders: bool) -> Triple:
-    """Body displacement of a cycle cut at the predicted switch instants.
+                    encoders: bool, tau_s: float | None = None) -> Triple:
+    """Body displacement of a cycle cut at the switch instants of ``split``.
 
     Each piece by the trapezoidal rule on the tachometer readings at its ends (``start`` at
-    the last loop instant, those at the switch instants, ``end`` now), scaled to the cycle's
-    ``increments`` when they come from encoders; with the nominal inverse matrices
-    ``tables`` of the contacts each piece had. A switch not predicted within the cycle counts
-    from its start. ``state`` is the contact state now.
+    the last loop instant, those at the switch instants, ``end`` now), or along the drive's
+    response when ``tau_s`` is given (`drive_weights`, `SwitchTiming.STAMPED`), scaled to the
+    cycle's ``increments`` when they come from encoders; with the nominal inverse matrices
+    ``tables`` of the contacts each piece had. A switch not within the cycle counts from
+    its start. ``state`` is the contact state now.
     """
     old, due, readings = split
     changed = old ^ state
     at = [due[i] if changed >> i & 1 and due[i] < h_s else 0.0 for i in range(3)]
     points = [(0.0, (start[0], start[1], start[2])), *readings, (h_s, end)]
-    pieces = [(t0, [0.5 * (r0[i] + r1[i]) * (t1 - t0) for i in range(3)])
-              for (t0, r0), (t1, r1) in itertools.pairwise(points)]
+    pieces = []
+    for (t0, r0), (t1, r1) in itertools.pairwise(points):
+        a0, a1 = (0.5 * (t1 - t0),) * 2 if tau_s is None else drive_weights(t1 - t0, tau_s)
+        pieces.append((t0, [a0 * r0[i] + a1 * r1[i] for i in range(3)]))
     if encoders:  # the counts give each shaft's total
         for i in range(3):
             total = sum(p[1][i] for p in pieces)

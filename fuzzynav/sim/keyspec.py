@@ -134,8 +134,8 @@ FIELD_SPECS: dict[tuple[str, str], FieldSpec] = {
                                                    Bound(0.0, 1.0, lo_open=True)),
     ("PlatformParams", "odometry"): FieldSpec("", "dead-reckoning scheme"),
     ("PlatformParams", "switch_timing"): FieldSpec(
-        "", "when a longitudinal shaft's command steps at a contact switch (track's "
-            "realistic platform: predictive)"),
+        "", "when a longitudinal shaft's command steps at a contact switch, and where the "
+            "dead reckoning cuts the cycle (track's realistic platform: stamped)"),
     ("PlatformParams", "v_max_m_s"): FieldSpec(
         "m/s", "preset speed limit: every command is clipped to it", _POS,
         note="at most what the drives give (R w_max / cos 30 deg: 1.155 m/s)"),

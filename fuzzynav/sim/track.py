@@ -92,9 +92,12 @@ def realistic_platform(kind: AssemblyKind) -> PlatformParams:
     distances 350.5, 349.5, 350.3 mm against 350 mm; assembly 2 mounted 0.1 deg off.
     Random (per seed): tachometer noise 0.02 rad/s per reading (~0.5 % of a typical
     4 rad/s), the start shaft phase and, for longitudinal assemblies, the contact switches.
-    Their commands step at the predicted switch instants (`SwitchTiming.PREDICTIVE`);
-    ``replace(realistic_platform(kind), switch_timing=SwitchTiming.LOOP)`` is the paper's
-    timing, at the 100 Hz loop instant after the photosensors report the switch.
+    Their commands step at the predicted switch instants and the dead reckoning cuts each
+    cycle at the photosensor edges' time stamps, integrating along the drives' response
+    (`SwitchTiming.STAMPED`); ``replace(realistic_platform(kind),
+    switch_timing=SwitchTiming.LOOP)`` is the paper's timing, at the 100 Hz loop instant
+    after the photosensors report the switch (``PREDICTIVE``: the dead reckoning cut at the
+    predicted instants).
     """
     true = PlatformGeometry(
         wheel_radius_m=(0.10010, 0.09995, 0.10005),
@@ -103,7 +106,7 @@ def realistic_platform(kind: AssemblyKind) -> PlatformParams:
     )
     sensors = SensorParams(tach_scale_bias=(0.0015, -0.0010, 0.0020), tach_noise_std_rad_s=0.02)
     return PlatformParams(kind=kind, true=true, sensors=sensors,
-                          switch_timing=SwitchTiming.PREDICTIVE)
+                          switch_timing=SwitchTiming.STAMPED)
 
 
 def default_time_limit(path: ViaPointPath) -> float:

@@ -95,3 +95,68 @@ def test_batch_refuses_predictive_timing_and_the_key_is_settable() -> None:
     PlatformBatch(replace(params, kind=AssemblyKind.LATERAL), 2, np.random.default_rng(0))
     config = RunConfig().with_overrides({"platform.switch_timing": "predictive"})
     assert config.platform.switch_timing is SwitchTiming.PREDICTIVE
+
+
+# -- stamped: the dead reckoning cut at the edges' stamps, integrated along the drive ------
+
+def test_drive_weights_integrate_a_first_order_response_exactly() -> None:
+    from scipy.integrate import quad
+
+    from fuzzynav.robot.switch_timing import drive_weights
+
+    for dt, w0, s in ((0.01, 2.0, 6.0), (0.004, -3.0, 1.5), (0.0107, 5.0, 5.0), (0.03, 0.0, -9.0)):
+        def w(t: float, w0: float = w0, s: float = s) -> float:
+            return s + (w0 - s) * math.exp(-t / TAU)
+        a0, a1 = drive_weights(dt, TAU)
+        assert a0 * w(0.0) + a1 * w(dt) == pytest.approx(quad(w, 0.0, dt)[0], abs=1e-14)
+    a0, a1 = drive_weights(H, TAU)
+    assert (a0, a1) == (pytest.approx(4.585e-3, abs=1e-6), pytest.approx(5.415e-3, abs=1e-6))
+    assert drive_weights(H, 0.0) == (0.0, H)  # an ideal drive: the end reading is the speed
+    assert drive_weights(1e-6, TAU) == (pytest.approx(5e-7, rel=1e-4),) * 2  # trapezoid
+
+
+def test_speeds_at_follow_the_timed_cycle() -> None:
+    from fuzzynav.robot.switch_timing import speeds_at
+
+    tables = contact_tables(PlatformGeometry(), AssemblyKind.LONGITUDINAL)[1]
+    flat = [tuple(float(x) for x in m.ravel()) for m in tables]
+    before, after, steps = (2.0, 3.0, -1.0), (6.0, 3.0, 4.0), (0.004, H, 0.0071)
+    v = [0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0, 2.5, 3.0, -2.0]
+    samples = [0.002, 0.005, 0.0085]
+    _, speeds = advance_timed(v, [0, 0, 0], flat, before=before, after=after, steps=steps,
+                              samples=samples, tau_s=TAU, h_s=H)
+    for t, got in zip(samples, speeds, strict=True):
+        assert speeds_at(t, (2.5, 3.0, -2.0), before=before, after=after, steps=steps,
+                         tau_s=TAU) == pytest.approx(got, abs=1e-12)
+    assert speeds_at(H, (2.5, 3.0, -2.0), before=before, after=after, steps=steps,
+                     tau_s=TAU) == pytest.approx((v[7], v[8], v[9]), abs=1e-12)
+
+
+def _spin_estimate(timing: SwitchTiming, bias: float) -> tuple[float, float]:
+    """(position error [m], heading estimate over true heading - 1) after a 4 s spin while
+    translating, ideal geometry and noise-free tachometers reading (1 + bias) w."""
+    sensors = SensorParams(tach_scale_bias=(bias,) * 3, tach_noise_std_rad_s=0.0)
+    robot = Platform(PlatformParams(sensors=sensors, switch_timing=timing), None,
+                     shaft_angles_rad=(0.3, 1.1, 2.0))
+    for _ in range(400):
+        robot.step(0.2, 0.0, 1.0)
+    (tx, ty, tpsi), (ex, ey, epsi) = robot.true_pose, robot.estimate.pose
+    return math.hypot(tx - ex, ty - ey), epsi / tpsi - 1.0
+
+
+def test_stamped_dead_reckoning_is_exact_over_contact_switches() -> None:
+    # exact readings: the heading is exact to rounding (every piece one drive response, with
+    # the lever arm it had); the position only keeps the midpoint rotation's O(dψ^2) error
+    stamped, predictive = _spin_estimate(SwitchTiming.STAMPED, 0.0), _spin_estimate(
+        SwitchTiming.PREDICTIVE, 0.0)
+    assert abs(stamped[1]) < 1e-12 and stamped[0] < 3e-6
+    assert predictive[0] == pytest.approx(1.29e-3, abs=0.01e-3)  # golden: cut at predictions
+    assert predictive[1] == pytest.approx(0.694e-3, abs=0.005e-3)
+    # a tachometer gain of 1 + b makes the predicted instants wrong, but not the stamps: the
+    # heading estimate is (1 + b) times the truth's exactly, switches missed by the
+    # prediction included (b < 0: predicted late)
+    for bias in (0.03, -0.03):
+        assert _spin_estimate(SwitchTiming.STAMPED, bias)[1] == pytest.approx(bias, abs=1e-12)
+        assert abs(_spin_estimate(SwitchTiming.PREDICTIVE, bias)[1] - bias) > 1e-3
+    lateral = [_spin(t, AssemblyKind.LATERAL) for t in SwitchTiming]
+    assert lateral[0] == lateral[2]  # the lateral assembly's dead reckoning is left alone
