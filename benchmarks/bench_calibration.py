@@ -1,11 +1,13 @@
 """Benchmark the calibration (issue 18): dead-reckoning end errors before and after.
 
     python benchmarks/bench_calibration.py [--platforms N] [--seeds S] [--noise RAD_S] [--quick]
+                                           [--assembly {longitudinal,lateral}]
+                                           [--switch-timing {stamped,predictive,loop}]
 
 For N platforms per assembly drawn with random systematic errors (uniform: wheel radii
 +-0.2 %, centre distances and wheel spacings +-0.3 %, mountings +-0.2 deg, tachometer gains
-+-0.3 %; tachometer noise --noise, default `SensorParams`' 0.01 rad/s; predictive switch
-timing), `fuzzynav.calibrate` runs
++-0.3 %; tachometer noise --noise, default `SensorParams`' 0.01 rad/s; switch timing
+--switch-timing, default stamped as the realistic platform's), `fuzzynav.calibrate` runs
 its procedure in worlds/lab.yaml on seed 0. Then paths the procedure never drove, on seeds
 1..S: a ~30 m meander of straight legs (open, heading held), the lawnmower (open, 22 m), a
 star (closed, heading held); reported, not targeted: the handwriting note (closed) and the
@@ -70,8 +72,8 @@ def star() -> ViaPointPath:
     return ViaPointPath("star 19 m (closed)", np.asarray(tips), FOLLOW)
 
 
-def draw_platform(kind: AssemblyKind, rng: np.random.Generator,
-                  noise_rad_s: float = 0.01) -> PlatformParams:
+def draw_platform(kind: AssemblyKind, rng: np.random.Generator, noise_rad_s: float = 0.01,
+                  timing: SwitchTiming = SwitchTiming.STAMPED) -> PlatformParams:
     def u(scale: float) -> tuple[float, float, float]:
         a, b, c = rng.uniform(-scale, scale, 3)
         return (float(a), float(b), float(c))
@@ -87,8 +89,7 @@ def draw_platform(kind: AssemblyKind, rng: np.random.Generator,
         direction_error_rad=u(math.radians(0.2)),
     )
     sensors = SensorParams(tach_scale_bias=u(0.003), tach_noise_std_rad_s=noise_rad_s)
-    return PlatformParams(kind=kind, true=true, sensors=sensors,
-                          switch_timing=SwitchTiming.PREDICTIVE)
+    return PlatformParams(kind=kind, true=true, sensors=sensors, switch_timing=timing)
 
 
 def _share(vectors: list[list[float]]) -> float:
@@ -103,7 +104,13 @@ def main() -> None:
     parser.add_argument("--noise", type=float, default=SensorParams().tach_noise_std_rad_s,
                         help="tachometer noise [rad/s] (default: %(default)s)")
     parser.add_argument("--quick", action="store_true", help="2 platforms, 2 seeds")
+    parser.add_argument("--assembly", choices=[k.value for k in AssemblyKind],
+                        help="one assembly only (default: both)")
+    parser.add_argument("--switch-timing", choices=[t.value for t in SwitchTiming],
+                        default=SwitchTiming.STAMPED.value,
+                        help="longitudinal contact-switch timing (default: %(default)s)")
     args = parser.parse_args()
+    timing = SwitchTiming(args.switch_timing)
     n_platforms, n_seeds = (2, 2) if args.quick else (args.platforms, args.seeds)
     if hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {0})
@@ -112,11 +119,13 @@ def main() -> None:
              star(), text_path("ornl"), meander(90.0)]
     rows, walls = [], []
     for kind in (AssemblyKind.LONGITUDINAL, AssemblyKind.LATERAL):
+        if args.assembly not in (None, kind.value):
+            continue
         rng = np.random.default_rng(18 if kind is AssemblyKind.LONGITUDINAL else 81)
         errors: dict[tuple[str, str], list[float]] = {}
         shares: dict[tuple[str, str], list[float]] = {}
         for _ in range(n_platforms):
-            real = draw_platform(kind, rng, args.noise)
+            real = draw_platform(kind, rng, args.noise, timing)
             started = time.perf_counter()
             calibrated = calibrate(real, world, seed=0).calibration.apply(real)
             walls.append(time.perf_counter() - started)
@@ -139,7 +148,7 @@ def main() -> None:
                          f"{100 * np.mean(shares[path.name, 'before']):.0f} %",
                          f"{100 * np.mean(shares[path.name, 'after']):.0f} %"))
     print(f"{n_platforms} platforms per assembly, evaluation seeds 1..{n_seeds}, tachometer "
-          f"noise {args.noise:g} rad/s")
+          f"noise {args.noise:g} rad/s, switch timing {timing.value}")
     print_table(("assembly", "path", "DR end error before [mm]", "after [mm]", "ratio",
                  "perfect [mm]", "systematic before", "after"), rows)
     print(f"calibration wall time: mean {np.mean(walls):.1f} s, max {max(walls):.1f} s "

@@ -2,17 +2,21 @@
 
     python benchmarks/paper_figures.py --figure {note,translation,systematic,rotation,spin,all}
                                        [--seeds N] [--window-error DEG]
-                                       [--switch-timing {predictive,loop}]
+                                       [--switch-timing {stamped,predictive,loop}]
+                                       [--first-seed K] [--calibrated]
 
 Every run uses `fuzzynav.sim.track.realistic_platform` (a calibrated platform whose real
 wheel radii, lever arms, mounting and tachometer gains differ slightly from the nominal
 values the controller uses; tachometer noise; contact switches of longitudinal assemblies
-seen at 100 Hz only), with seeds 0..N-1. Prints one markdown table row per figure:
-paper against fuzzynav. The single-run rows match ``fuzzynav track`` with the same seed.
+seen at 100 Hz only), with seeds K..K+N-1 (K = 0 unless ``--first-seed``: the README's
+figures use 0..19; 1000..1019 are seeds held out, never looked at while choosing). Prints
+one markdown table row per figure: paper against fuzzynav. The single-run rows match
+``fuzzynav track`` with the same seed.
 
 ``--switch-timing loop`` runs the paper's contact-switch timing (commands step at the loop
-instant after a switch is seen) instead of the predictive one (`SwitchTiming`), for the
-figures as they were before it.
+instant after a switch is seen), ``predictive`` the predicted-instant steps with a dead
+reckoning cut at the predictions, instead of the default ``stamped`` (`SwitchTiming`), for
+the figures as they were before them.
 
 ``--calibrated`` calibrates the realistic platforms first (`fuzzynav.calibrate`, seed 0,
 worlds/lab.yaml) and runs every figure with the calibration applied.
@@ -43,7 +47,8 @@ from fuzzynav.viz.handwriting import text_path
 TRAJECTORIES = Path(__file__).resolve().parents[1] / "worlds" / "trajectories"
 LAT, LON = AssemblyKind.LATERAL, AssemblyKind.LONGITUDINAL
 NOTE_TEXT = "ornl"
-TIMING = [SwitchTiming.PREDICTIVE]  # set by --switch-timing
+TIMING = [SwitchTiming.STAMPED]  # set by --switch-timing
+SEEDS = [0]  # the first seed, set by --first-seed
 CALIBRATED: dict[AssemblyKind, PlatformParams] = {}  # filled by --calibrated
 
 
@@ -67,7 +72,8 @@ def _calibrate_all() -> None:
 def _runs(path: ViaPointPath, kind: AssemblyKind, seeds: int,
           platform: PlatformParams | None = None) -> list[dict[str, Any]]:
     params = realistic_platform(kind) if platform is None else platform
-    return [run_tracking(path, params, seed=s).summary for s in range(seeds)]
+    return [run_tracking(path, params, seed=s).summary
+            for s in range(SEEDS[0], SEEDS[0] + seeds)]
 
 
 def _systematic_share(vectors: list[list[float]]) -> tuple[float, float, float]:
@@ -85,16 +91,17 @@ def _row(figure: str, paper: str, ours: str, command: str) -> None:
 def note(seeds: int) -> None:
     path = text_path(NOTE_TEXT)
     spacing = np.hypot(*np.diff(path.points[:, :2], axis=0).T)
-    one = run_tracking(path, realistic_platform(LON), seed=0).summary
+    one = run_tracking(path, realistic_platform(LON), seed=SEEDS[0]).summary
     many = _runs(path, LON, seeds)
     ends = [r["end_error_m"] for r in many]
     _row("handwriting note (longitudinal)",
          "~6 m, points ~3 cm apart, end error ~2 cm",
          f"{path.length_m:.2f} m, {len(path.points)} points {100 * spacing.mean():.1f} cm "
          f"apart (max {100 * spacing.max():.1f}), end error {100 * one['end_error_m']:.2f} cm "
-         f"(seed 0; {100 * min(ends):.2f}-{100 * max(ends):.2f} cm over {seeds} seeds), of "
+         f"(seed {SEEDS[0]}; {100 * min(ends):.2f}-{100 * max(ends):.2f} cm over {seeds} "
+         f"seeds), of "
          f"which dead reckoning {100 * one['odometry_error_m']:.2f} cm",
-         f"fuzzynav track --text {NOTE_TEXT} --seed 0")
+         f"fuzzynav track --text {NOTE_TEXT} --seed {SEEDS[0]}")
 
 
 def translation(seeds: int) -> None:
@@ -110,7 +117,7 @@ def translation(seeds: int) -> None:
                  "always much less than 1 % of the length",
                  f"dead reckoning at most {100 * worst:.2f} %, end error at most "
                  f"{100 * end:.2f} % ({seeds} seeds)",
-                 f"{command} --assembly {kind.value} --seed 0..{seeds - 1}")
+                 f"{command} --assembly {kind.value} --seed {SEEDS[0]}..{SEEDS[0] + seeds - 1}")
 
 
 def systematic(seeds: int) -> None:
@@ -190,15 +197,19 @@ def main() -> None:
     parser.add_argument("--window-error", type=float, default=0.0, metavar="DEG",
                         help="rotation figure: also run with photosensor windows DEG degrees "
                              "of shaft angle wider than the contact windows (default: off)")
+    parser.add_argument("--first-seed", type=int, default=0, metavar="K",
+                        help="run seeds K..K+N-1 (default 0; 1000: the held-out seeds)")
     parser.add_argument("--switch-timing", choices=[t.value for t in SwitchTiming],
-                        default=SwitchTiming.PREDICTIVE.value,
-                        help="when longitudinal commands step at a contact switch (default: "
-                             "predictive; loop: the paper's, at the next loop instant)")
+                        default=SwitchTiming.STAMPED.value,
+                        help="when longitudinal commands step at a contact switch and how the "
+                             "dead reckoning cuts the cycle (default: stamped; predictive: cut "
+                             "at the predictions; loop: the paper's, at the next loop instant)")
     parser.add_argument("--calibrated", action="store_true",
                         help="calibrate the realistic platforms first (fuzzynav calibrate, "
                              "seed 0, worlds/lab.yaml) and run every figure calibrated")
     args = parser.parse_args()
     TIMING[0] = SwitchTiming(args.switch_timing)
+    SEEDS[0] = args.first_seed
     if args.calibrated:
         _calibrate_all()
     figures = dict(FIGURES)
