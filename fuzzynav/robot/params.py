@@ -209,6 +209,9 @@ class PlatformParams:
     loop_period_s: float = 0.01  # [s], 100 Hz
     odometry: OdometryScheme = OdometryScheme.MIDPOINT
     switch_timing: SwitchTiming = SwitchTiming.LOOP
+    # Pre-emphasis of a timed contact-switch step (predictive or stamped timing), as a share
+    # of the drive lag's missing shaft angle τ Δ (0: off; `switch_timing.boost_steps`).
+    switch_boost: float = 0.0
     # Preset limits: the simulator clips every command (joystick, navigator, follower)
     # to them, at most what the drives can give (`drive_limits`).
     v_max_m_s: float = 0.5  # [m/s]
@@ -222,6 +225,14 @@ class PlatformParams:
         if not isinstance(self.switch_timing, SwitchTiming):
             raise ParameterError(f"switch_timing: expected a SwitchTiming, but got "
                                  f"{self.switch_timing!r}")
+        boost = self.switch_boost
+        if not (isinstance(boost, int | float) and math.isfinite(boost) and 0.0 <= boost <= 2.0):
+            raise ParameterError(f"switch_boost: expected 0 <= value <= 2 (a share of the "
+                                 f"drive lag's missing shaft angle), but got {boost!r}")
+        if boost and self.switch_timing is SwitchTiming.LOOP:
+            raise ParameterError(f"switch_boost: shapes a step timed within the cycle, so it "
+                                 f"needs switch_timing predictive or stamped, but "
+                                 f"switch_timing is 'loop' (switch_boost {boost})")
         for name in ("loop_period_s", "v_max_m_s", "psidot_max_rad_s"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0.0):

@@ -41,6 +41,7 @@ from fuzzynav.robot.params import (
 from fuzzynav.robot.switch_timing import (
     Split,
     advance_timed,
+    boost_steps,
     drive_weights,
     predict_switches,
     split_reckoning,
@@ -70,10 +71,10 @@ class Platform:
     """
 
     __slots__ = (
-        "_bounds", "_counts", "_cpr_scale", "_detected", "_drive", "_ev", "_fwd_nom", "_gain",
-        "_h", "_inv_cpr", "_inv_nom", "_inv_true", "_longitudinal", "_noise", "_noise_at",
-        "_predictive", "_quad", "_rng", "_sense", "_stamped", "_tau", "_tv", "_w_max",
-        "_window", "command", "estimate", "params", "truth",
+        "_boost", "_bounds", "_counts", "_cpr_scale", "_detected", "_drive", "_ev", "_fwd_nom",
+        "_gain", "_h", "_inv_cpr", "_inv_nom", "_inv_true", "_longitudinal", "_noise",
+        "_noise_at", "_pending", "_predictive", "_quad", "_rng", "_sense", "_stamped", "_tau",
+        "_tv", "_w_max", "_window", "command", "estimate", "params", "truth",
     )  # fmt: skip
 
     def __init__(
@@ -101,6 +102,8 @@ class Platform:
         self._predictive = (self._longitudinal
                             and p.switch_timing is not SwitchTiming.LOOP)
         self._stamped = self._predictive and p.switch_timing is SwitchTiming.STAMPED
+        self._boost = p.switch_boost * p.drives.tau_s if self._predictive else 0.0
+        self._pending = (0.0, 0.0, 0.0)  # the boost's next-cycle extra [rad/s, targets]
         self._gain = (1.0 + bias[0], 1.0 + bias[1], 1.0 + bias[2])
         self._w_max = p.drives.w_max_rad_s
         self._tau = p.drives.tau_s
@@ -199,6 +202,11 @@ class Platform:
             c2 *= k
         else:
             k = 1.0
+        if self._boost:  # the rest of the last cycle's pre-emphasis, in command units
+            e0, e1, e2 = self._pending
+            self._pending = (0.0, 0.0, 0.0)
+            g = self._gain
+            c0, c1, c2 = c0 + e0 * g[0], c1 + e1 * g[1], c2 + e2 * g[2]
         if self._predictive:
             due = predict_switches(self._tv[4:7], self.truth.sectors, readings=self._ev[4:7],
                                    commands=(c0, c1, c2), tach_gain=self._gain,
@@ -215,6 +223,7 @@ class Platform:
 
     def step_shaft_speeds(self, w1: float, w2: float, w3: float) -> None:
         """One control cycle with raw shaft-speed commands [rad/s] (clipped by the drives)."""
+        self._pending = (0.0, 0.0, 0.0)  # raw commands: no pre-emphasis
         self._advance(w1, w2, w3)
 
     # -- the cycle ---------------------------------------------------------------------------
@@ -302,6 +311,9 @@ class Platform:
         clip = [(min(max(c * scale * g, -lim), lim)) for c, g in zip(before, gains, strict=True)]
         clip_after = [(min(max(c * scale * g, -lim), lim))
                       for c, g in zip(after, gains, strict=True)]
+        if self._boost:
+            clip_after, self._pending = boost_steps(clip, clip_after, due, area_s=self._boost,
+                                                    h_s=h, w_max=lim)
         self.command = (before[0] * scale, before[1] * scale, before[2] * scale)
         v = self._tv
         tr = self.truth

@@ -52,8 +52,8 @@ from collections.abc import Sequence
 from fuzzynav.robot import drives
 from fuzzynav.robot.contacts import SECTOR_RAD, first_exit, split_cycle
 
-__all__ = ["Split", "advance_timed", "drive_weights", "predict_switches", "speeds_at",
-           "split_reckoning", "stamped_split"]
+__all__ = ["Split", "advance_timed", "boost_steps", "drive_weights", "predict_switches",
+           "speeds_at", "split_reckoning", "stamped_split"]
 
 Triple = tuple[float, float, float]
 #: (contact state at the cycle's start, predicted switch instants, tachometer readings at
@@ -98,6 +98,27 @@ def drive_weights(dt_s: float, tau_s: float) -> tuple[float, float]:
         return 0.5 * dt_s, 0.5 * dt_s
     a1 = (dt_s - drives.lag_integral(dt_s, tau_s)) / (1.0 - e)
     return dt_s - a1, a1
+
+
+def boost_steps(before: Sequence[float], after: Sequence[float], due: Triple, *,
+                area_s: float, h_s: float, w_max: float) -> tuple[list[float], Triple]:
+    """Pre-emphasis of the steps of one cycle (`PlatformParams.switch_boost`).
+
+    A first-order drive stepped by Δ at t falls short of the ideal step's shaft angle by
+    τ Δ; driving k Δ more from t until one full cycle after the next loop instant, with
+    k (2h - t) = ``area_s`` (switch_boost τ; 1 τ makes up all of it), under the new lever
+    arm only (the switch is behind). Returns this cycle's targets after the steps
+    (``after`` with the extra, clipped at ±w_max) and the extra of each shaft for the next
+    cycle [rad/s, drive target units]. ``before``, ``after`` are the drive targets, ``due``
+    the step instants.
+    """
+    out = list(after)
+    extra = [0.0, 0.0, 0.0]
+    for i in range(3):
+        if due[i] < h_s:
+            extra[i] = area_s / (2.0 * h_s - due[i]) * (after[i] - before[i])
+            out[i] = min(max(after[i] + extra[i], -w_max), w_max)
+    return out, (extra[0], extra[1], extra[2])
 
 
 def speeds_at(t_s: float, w0: Triple, *, before: Triple, after: Triple, steps: Triple,

@@ -136,6 +136,9 @@ FIELD_SPECS: dict[tuple[str, str], FieldSpec] = {
     ("PlatformParams", "switch_timing"): FieldSpec(
         "", "when a longitudinal shaft's command steps at a contact switch, and where the "
             "dead reckoning cuts the cycle (track's realistic platform: stamped)"),
+    ("PlatformParams", "switch_boost"): FieldSpec(
+        "", "pre-emphasis of a timed contact-switch step, share of the drive lag's missing "
+            "shaft angle", Bound(0.0, 2.0), note="needs switch_timing predictive or stamped"),
     ("PlatformParams", "v_max_m_s"): FieldSpec(
         "m/s", "preset speed limit: every command is clipped to it", _POS,
         note="at most what the drives give (R w_max / cos 30 deg: 1.155 m/s)"),

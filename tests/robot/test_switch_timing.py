@@ -160,3 +160,47 @@ def test_stamped_dead_reckoning_is_exact_over_contact_switches() -> None:
         assert abs(_spin_estimate(SwitchTiming.PREDICTIVE, bias)[1] - bias) > 1e-3
     lateral = [_spin(t, AssemblyKind.LATERAL) for t in SwitchTiming]
     assert lateral[0] == lateral[2]  # the lateral assembly's dead reckoning is left alone
+
+
+# -- switch_boost: a pre-emphasis of the timed step ------------------------------------------
+
+def _lag_deficit(boost: float, t_step: float) -> float:
+    """Shaft angle [rad] an ideal (instant) step from 2 to 6 rad/s at ``t_step`` runs ahead
+    of the first-order drive after 0.3 s, the drive's input shaped by `boost_steps`;
+    integrated by scipy.signal.lsim (an independent solver of the lag)."""
+    from scipy.signal import lsim
+
+    from fuzzynav.robot.switch_timing import boost_steps
+
+    after, extra = boost_steps((2.0, 0.0, 0.0), (6.0, 0.0, 0.0), (t_step, H, H),
+                               area_s=boost * TAU, h_s=H, w_max=100.0)  # never clipped
+    t = np.linspace(0.0, 0.3, 300_001)
+    u = np.where(t < t_step, 2.0, np.where(t < H, after[0], np.where(t < 2 * H,
+                                                                    6.0 + extra[0], 6.0)))
+    _, w, _ = lsim(([1.0], [TAU, 1.0]), u, t, X0=[2.0 * TAU])
+    ideal = np.where(t < t_step, 2.0, 6.0)
+    return float(np.trapezoid(ideal - w, t))
+
+
+def test_boost_makes_up_the_lag_deficit_of_a_step() -> None:
+    for t_step in (0.001, 0.0063):
+        assert _lag_deficit(0.0, t_step) == pytest.approx(TAU * 4.0, rel=1e-3)  # τ Δ
+        assert _lag_deficit(1.0, t_step) == pytest.approx(0.0, abs=1e-4)
+        assert _lag_deficit(0.5, t_step) == pytest.approx(TAU * 2.0, rel=1e-3)
+    from fuzzynav.robot.switch_timing import boost_steps
+
+    after, extra = boost_steps((9.0, 0.0, 0.0), (9.8, 0.0, 0.0), (0.005, H, H), area_s=TAU,
+                               h_s=H, w_max=10.0)
+    assert after[0] == 10.0 and extra == pytest.approx((0.8 * TAU / 0.015, 0.0, 0.0))
+
+
+def test_switch_boost_is_checked_and_needs_a_timed_step() -> None:
+    with pytest.raises(ParameterError, match=r"switch_boost: expected 0 <= value <= 2"):
+        PlatformParams(switch_timing=SwitchTiming.STAMPED, switch_boost=2.5)
+    with pytest.raises(ParameterError, match="needs switch_timing predictive or stamped"):
+        PlatformParams(switch_boost=1.0)
+    from fuzzynav.sim.runconfig import RunConfig
+
+    config = RunConfig().with_overrides({"platform.switch_timing": "stamped",
+                                         "platform.switch_boost": 0.5})
+    assert config.platform.switch_boost == 0.5

@@ -41,7 +41,7 @@ def _beyond(k: SettableKey) -> Any:
 
 def test_the_list_is_every_leaf_of_a_run_config_once() -> None:
     names = [k.key for k in KEYS]
-    assert len(names) == len(set(names)) == 42
+    assert len(names) == len(set(names)) == 43
     flat = RunConfig().to_dict()
     assert set(names) - {n for n in names if n.startswith("platform.true.")} == \
         set(flat) - {"platform.true"}

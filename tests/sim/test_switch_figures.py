@@ -56,3 +56,18 @@ def test_fast_spin_rotation_error_not_worse_than_predictive() -> None:
     stamped, predictive = errors(SwitchTiming.STAMPED), errors(SwitchTiming.PREDICTIVE)
     assert stamped == pytest.approx([0.0817, 0.0809, 0.0878], abs=5e-4)  # golden [%]
     assert stamped.mean() <= predictive.mean() and stamped.max() <= predictive.max()
+
+
+def test_switch_boost_cuts_the_followers_part_of_the_drift_with_ideal_sensors() -> None:
+    from fuzzynav.robot.params import SensorParams
+
+    path = load_via_points(TRAJECTORIES / "spin-line.yaml")
+
+    def drift(boost: float) -> float:
+        params = replace(realistic_platform(LON), sensors=SensorParams.ideal(), true=None,
+                         switch_boost=boost)
+        return 100.0 * max(run_tracking(path, params, seed=s).summary["max_tracking_error_m"]
+                           for s in range(5)) / path.length_m
+
+    off, on = drift(0.0), drift(1.0)
+    assert off == pytest.approx(0.785, abs=0.005) and on == pytest.approx(0.455, abs=0.005)
