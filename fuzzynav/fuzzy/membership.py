@@ -305,16 +305,13 @@ class Binary(Term):
 
 # The smooth shapes and the Takagi-Sugeno consequents import the helpers above.
 from fuzzynav.fuzzy.consequents import Constant, Function, Linear  # noqa: E402
+from fuzzynav.fuzzy.shapes import Concave, Cosine, GaussianProduct, Spike  # noqa: E402
 from fuzzynav.fuzzy.smooth import (  # noqa: E402
     Bell,
-    Concave,
-    Cosine,
-    GaussianProduct,
     PiShape,
     Sigmoid,
     SigmoidDifference,
     SigmoidProduct,
-    Spike,
     SShape,
     ZShape,
 )
