@@ -118,13 +118,15 @@ def _unique(conjunctions: list[_Conjunction]) -> list[_Conjunction]:
     return list(dict.fromkeys(conjunctions))
 
 
-def _check_rulebase(rb: RuleBase) -> None:
+def _check_rulebase(rb: RuleBase, general: bool = False) -> None:
+    """``general``: for the general float engine, where an input may have no terms (one
+    that only Takagi-Sugeno consequents read)."""
     for kind, variables in (("input", rb.inputs), ("output", rb.outputs)):
         for name, var in variables.items():
             if not (math.isfinite(var.lo) and math.isfinite(var.hi) and var.lo < var.hi):
                 raise ParameterError(f"{kind} '{name}': expected a range lo < hi, "
                                      f"but got [{var.lo}, {var.hi}]")
-            if not var.terms:
+            if not var.terms and not (general and kind == "input"):
                 raise ParameterError(f"{kind} '{name}': expected at least one term")
     if not rb.outputs:
         raise ParameterError("a rule base needs at least one output")
@@ -171,7 +173,7 @@ def compile_rulebase(rb: RuleBase) -> CompiledRuleBase:
 def compile_outline(rb: RuleBase) -> CompiledRuleBase:
     """Names, terms, weights and consequents of ``rb`` without the max-min DNF tables (no
     literals, no chip rules): what results report for the general float engine."""
-    _check_rulebase(rb)
+    _check_rulebase(rb, general=True)
     comp = _Compiler(rb)
     inputs = {n: k for k, n in enumerate(rb.inputs)}
     return CompiledRuleBase(

@@ -3,7 +3,8 @@
 Python's own parser (``ast.parse(..., mode="eval")``) turns the text into a tree; only a
 whitelist of node types is accepted (numbers, names, + - * / % ** and ``^`` for power as in
 fuzzylite and MATLAB, with power's precedence; unary minus, comparisons, ``and``/``or``/
-``not``, calls of the functions in `FUNCTIONS`), and our own walker evaluates the checked
+``not``, calls of the functions in `FUNCTIONS`, among them fuzzylite's ``eq``, ``neq``, ``lt``,
+``le``, ``gt``, ``ge``), and our own walker evaluates the checked
 tree with numpy, so it works on one value and on columns alike. Anything else (attributes,
 subscripts, lambdas, strings, keyword arguments...) is refused with its column.
 """
@@ -22,7 +23,22 @@ from fuzzynav.errors import ParameterError, did_you_mean
 
 __all__ = ["CONSTANTS", "FUNCTIONS", "Expression", "parse_expression"]
 
+_EPS = 1e-6     # fuzzylite's comparison tolerance (two values within it are equal)
+
+
+def _eq(a: Any, b: Any) -> Any:
+    return np.where(np.abs(np.subtract(a, b)) < _EPS, 1.0, 0.0)
+
+
+def _gt(a: Any, b: Any) -> Any:
+    return np.where((np.abs(np.subtract(a, b)) >= _EPS) & np.greater(a, b), 1.0, 0.0)
+
+
+#: fuzzylite's comparison functions (1 or 0, equal within 1e-6) beside numpy's functions.
 FUNCTIONS: dict[str, tuple[Callable[..., Any], int]] = {
+    "eq": (_eq, 2), "neq": (lambda a, b: 1.0 - _eq(a, b), 2), "gt": (_gt, 2),
+    "lt": (lambda a, b: _gt(b, a), 2), "ge": (lambda a, b: 1.0 - _gt(b, a), 2),
+    "le": (lambda a, b: 1.0 - _gt(a, b), 2),
     "sin": (np.sin, 1), "cos": (np.cos, 1), "tan": (np.tan, 1), "asin": (np.arcsin, 1),
     "acos": (np.arccos, 1), "atan": (np.arctan, 1), "atan2": (np.arctan2, 2),
     "sinh": (np.sinh, 1), "cosh": (np.cosh, 1), "tanh": (np.tanh, 1), "exp": (np.exp, 1),

@@ -15,8 +15,8 @@ Outputs, per defuzzifier:
 * otherwise the aggregate is sampled at the ``resolution`` midpoints of the universe: each
   entry's term cut by its block's implication, entries joined by the block's aggregation,
   blocks by the output's; then centroid, bisector (the half-area point, linear inside a
-  sample's cell), or smallest / mean / largest of maximum (fuzzylite's: the maximum within
-  1e-6, the mean of the first plateau);
+  sample's cell), or smallest / mean / largest of maximum (the samples exactly at the
+  maximum; mean: the mean of all of them, as MATLAB, scikit-fuzzy and pyfuzzylite 8);
 * weighted average / sum: each entry's crisp value (constant, linear or function of the
   clipped inputs; a monotonic term's inverse at the activation, Tsukamoto) weighed by its
   activation, one entry per rule as in MATLAB and fuzzylite.
@@ -46,7 +46,7 @@ from fuzzynav.fuzzy.operators import (
 
 __all__ = ["MAX_TOLERANCE", "GeneralArithmetic"]
 
-MAX_TOLERANCE = 1e-6    # "equal to the maximum" for the of-maximum defuzzifiers (fuzzylite's)
+MAX_TOLERANCE = 0.0     # "equal to the maximum": exactly, as MATLAB, skfuzzy, pyfuzzylite 8
 _SAMPLED_ROWS = 256     # rows per sampled aggregate: (256, resolution) floats stay in cache
 
 _Node = tuple[Any, ...]
@@ -360,9 +360,7 @@ def _sampled(defuzzifier: Defuzzifier, xs: FloatArray, y: FloatArray
             value = xs[first]
         elif defuzzifier is Defuzzifier.LARGEST_OF_MAXIMUM:
             value = xs[last]
-        else:        # the mean of the first plateau at the maximum
-            after = ~at_max & (np.arange(xs.size)[None, :] > first[:, None])
-            end = np.where(after.any(axis=1), np.argmax(after, axis=1) - 1, xs.size - 1)
-            value = 0.5 * (xs[first] + xs[end])
+        else:        # the mean of every sample at the maximum (MATLAB's, pyfuzzylite 8's)
+            value = (at_max * xs[None, :]).sum(axis=1) / np.maximum(at_max.sum(axis=1), 1)
     ones = fired.astype(np.float64)
     return ones, np.where(fired, value, 0.0)

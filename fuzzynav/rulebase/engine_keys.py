@@ -82,7 +82,8 @@ def output_term_problems(out: OutputVariable) -> list[tuple[KeyPath, str]]:
     """Terms the output's defuzzifier cannot use, as (path inside the output, message)."""
     problems: list[tuple[KeyPath, str]] = []
     for name, term in out.terms.items():
-        sugeno = isinstance(term, Constant | Linear | Function)
+        sugeno = isinstance(term, Constant | Linear) or (
+            isinstance(term, Function) and out.defuzzifier.weighted)
         if out.defuzzifier.weighted and not (sugeno or isinstance(term, MONOTONIC)):
             problems.append((("terms", name), f"a {term.kind.replace('_', ' ')} term cannot "
                              f"give a crisp value to {out.defuzzifier.value}: expected "

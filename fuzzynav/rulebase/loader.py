@@ -65,7 +65,8 @@ def _loader_schema() -> dict[str, Any]:
     the key and in words ("not a valid name") rather than as a regular expression."""
     schema = rulebase_schema()
     for part in (schema["properties"]["inputs"], schema["properties"]["outputs"],
-                 schema["definitions"]["terms"], schema["definitions"]["rules"]["else"]):
+                 schema["definitions"]["terms"], schema["definitions"]["input_terms"],
+                 schema["definitions"]["rules"]["else"]):
         del part["propertyNames"]
     return schema
 
@@ -267,7 +268,7 @@ class _Builder:
 
     def terms(self, path: KeyPath, spec: dict[str, Any],
               universe: tuple[float, float] | None) -> dict[str, Any] | None:
-        specs = spec.get("terms")
+        specs = spec.get("terms", {} if path[0] == "inputs" else None)
         if not isinstance(specs, dict):
             return None
         inputs = self.data.get("inputs")
@@ -281,7 +282,7 @@ class _Builder:
             kind, params = next(iter(term_spec.items()))
             try:
                 mf = _membership(kind, params, names)
-                sugeno = _check_role(mf, path[0] == "outputs", names)
+                sugeno = _check_role(mf, path[0] == "outputs", _weighted(spec), names)
             except ParameterError as exc:
                 self.add((*where, kind), str(exc).removeprefix(f"{kind}: "))
                 continue
@@ -344,18 +345,25 @@ def _membership(kind: str, params: Any, inputs: list[str]) -> OutputTerm:
     return cls(*(float(v) for v in values))  # type: ignore[return-value]
 
 
-def _check_role(term: OutputTerm, on_output: bool, inputs: list[str]) -> bool:
+def _weighted(spec: Mapping[str, Any]) -> bool:
+    """Does an output's spec name a weighted defuzzifier (its terms give crisp values)?"""
+    return spec.get("defuzzifier") in ("weighted_average", "weighted_sum")
+
+
+def _check_role(term: OutputTerm, on_output: bool, weighted: bool, inputs: list[str]) -> bool:
     """Is ``term`` a Takagi-Sugeno consequent? Refuses one on an input, and a function that
-    reads names it cannot (an input's reads only x; an output's reads the inputs)."""
-    sugeno = isinstance(term, Constant | Linear) or (on_output and isinstance(term, Function))
+    reads names it cannot (a membership function reads only x; a weighted output's
+    function reads the inputs)."""
+    sugeno = isinstance(term, Constant | Linear) or (
+        on_output and weighted and isinstance(term, Function))
     if sugeno and not on_output:
         raise ParameterError(f"{term.kind}: a Takagi-Sugeno consequent belongs to an output; "
                              "an input's terms are membership functions")
     if isinstance(term, Function):
-        allowed = set(inputs) if on_output else {"x"}
+        allowed = set(inputs) if sugeno else {"x"}
         extra = sorted(term.names - allowed)
         if extra:
-            what = (f"the inputs ({', '.join(inputs)})" if on_output else "x (the input value)")
+            what = (f"the inputs ({', '.join(inputs)})" if sugeno else "x (the value)")
             raise ParameterError(f"function: unknown variable '{extra[0]}'"
                                  f"{did_you_mean(extra[0], allowed)}; it may read {what}")
     return sugeno

@@ -131,6 +131,11 @@ _TERMS: dict[str, Any] = {
     "additionalProperties": {"$ref": "#/definitions/membership"},
 }
 
+#: An input's terms may be none: an input read only by linear or function consequents.
+_INPUT_TERMS: dict[str, Any] = {
+    **_TERMS, "minProperties": 0,
+    "description": "Linguistic terms of the input: name -> membership function (none for "
+                   "an input that only Takagi-Sugeno consequents read)"}
 _RANGE: dict[str, Any] = _numbers(2, "[lo, hi]: the universe of discourse (lo < hi); "
                                      "angles in degrees")
 
@@ -192,9 +197,9 @@ _INPUT: dict[str, Any] = {
     "properties": {
         "range": {"$ref": "#/definitions/range"},
         "source": {"$ref": "#/definitions/source"},
-        "terms": {"$ref": "#/definitions/terms"},
+        "terms": {"$ref": "#/definitions/input_terms"},
     },
-    "required": ["range", "terms"],
+    "required": ["range"],
     "additionalProperties": False,
 }
 
@@ -341,6 +346,7 @@ _SCHEMA: dict[str, Any] = {
         "source": _SOURCE,
         "membership": _MEMBERSHIP,
         "terms": _TERMS,
+        "input_terms": _INPUT_TERMS,
         "input": _INPUT,
         "output": _OUTPUT,
     },

@@ -178,7 +178,14 @@ def test_weighted_defuzzifier_refuses_a_triangle_and_centroid_a_constant() -> No
     with pytest.raises(RuleBaseError, match=r"outputs\.z\.terms\.k: a triangle term cannot"):
         rulebase_from_dict(data)
     with pytest.raises(RuleBaseError, match=r"a constant term is a Takagi-Sugeno consequent"):
-        rulebase_from_dict(_sugeno("centroid"))
+        centroid = _sugeno("centroid")
+        centroid["outputs"]["z"]["terms"]["f"] = {"function": "x / 10"}
+        rulebase_from_dict(centroid)
+    # on a fuzzy-set output a function is a membership function of the value x
+    centroid["outputs"]["z"]["terms"]["f"] = {"function": "x + y"}
+    with pytest.raises(RuleBaseError, match=r"terms\.f\.function: unknown variable 'y'; it "
+                                            r"may read x \(the value\)"):
+        rulebase_from_dict(centroid)
 
 
 def _dimmer(**extra: Any) -> dict[str, Any]:

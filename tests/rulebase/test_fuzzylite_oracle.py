@@ -35,80 +35,33 @@ if not available():
     pytest.skip("pyfuzzylite is not installed: pip install --no-deps pyfuzzylite==8.0.6",
                 allow_module_level=True)
 
-_TS = "aggregation none"              # Takagi-Sugeno outputs: no aggregation, weighted average
 _TERM = "terms are not supported"
-#: file -> (text that its refusal must contain, the missing feature)
-EXPECTED_REFUSALS: dict[str, tuple[str, str]] = {
-    "hybrid/obstacle_avoidance": ("WeightedAverage", "Takagi-Sugeno outputs beside Mamdani"),
-    "hybrid/tipper": (_TS, "Takagi-Sugeno outputs beside Mamdani"),
-    "mamdani/all_terms": ("Sigmoid " + _TERM, "every term kind"),
-    "mamdani/laundry": ("MeanOfMaximum", "mean-of-maximum defuzzifier"),
-    "mamdani/matlab/mam21": ("Bell " + _TERM, "generalized bell term"),
-    "mamdani/matlab/mam22": ("Bell " + _TERM, "generalized bell term"),
-    "mamdani/matlab/tank": ("AlgebraicProduct", "product conjunction"),
-    "mamdani/matlab/tank2": ("AlgebraicProduct", "product conjunction"),
-    "mamdani/obstacle_avoidance": ("AlgebraicProduct", "product implication"),
-    "mamdani/octave/investment_portfolio": ("ZShape " + _TERM, "S/Z/Pi terms"),
-    "mamdani/octave/mamdani_tip_calculator": ("AlgebraicSum", "probabilistic-sum aggregation"),
-    "mamdani/simple_dimmer_chained": ("Cosine " + _TERM, "cosine term, chained outputs"),
-    "mamdani/simple_dimmer_inverse": ("Cosine " + _TERM, "cosine term"),
-    "takagi_sugeno/approximation": (_TS, "Takagi-Sugeno"),
-    "takagi_sugeno/matlab/fpeaks": ("Bell " + _TERM, "bell term, Takagi-Sugeno"),
-    "takagi_sugeno/matlab/invkine1": ("Bell " + _TERM, "bell term, Takagi-Sugeno"),
-    "takagi_sugeno/matlab/invkine2": ("Bell " + _TERM, "bell term, Takagi-Sugeno"),
-    "takagi_sugeno/matlab/juggler": ("Bell " + _TERM, "bell term, Takagi-Sugeno"),
-    "takagi_sugeno/matlab/membrn1": ("Bell " + _TERM, "bell term, Takagi-Sugeno"),
-    "takagi_sugeno/matlab/membrn2": ("Bell " + _TERM, "bell term, Takagi-Sugeno"),
-    "takagi_sugeno/matlab/slbb": ("Bell " + _TERM, "bell term, Takagi-Sugeno"),
-    "takagi_sugeno/matlab/slcp": ("Bell " + _TERM, "bell term, Takagi-Sugeno"),
-    "takagi_sugeno/matlab/slcp1": (_TS, "Takagi-Sugeno"),
-    "takagi_sugeno/matlab/slcpp1": ("ZShape " + _TERM, "S/Z terms, Takagi-Sugeno"),
-    "takagi_sugeno/matlab/sltbu_fl": ("ZShape " + _TERM, "S/Z terms, Takagi-Sugeno"),
-    "takagi_sugeno/matlab/sugeno1": (_TS, "Takagi-Sugeno"),
-    "takagi_sugeno/matlab/tanksg": (_TS, "Takagi-Sugeno"),
-    "takagi_sugeno/matlab/tippersg": (_TS, "Takagi-Sugeno"),
-    "takagi_sugeno/obstacle_avoidance": ("WeightedAverage", "Takagi-Sugeno"),
-    "takagi_sugeno/octave/cubic_approximator": (_TS, "Takagi-Sugeno"),
-    "takagi_sugeno/octave/heart_disease_risk": (_TS, "Takagi-Sugeno"),
-    "takagi_sugeno/octave/linear_tip_calculator": (_TS, "Takagi-Sugeno"),
-    "takagi_sugeno/octave/sugeno_tip_calculator": (_TS, "Takagi-Sugeno"),
-    "takagi_sugeno/simple_dimmer": (_TS, "Takagi-Sugeno"),
-    "terms/arc": ("Arc " + _TERM, "arc term (fuzzylite 8)"),
-    "terms/bell": ("Bell " + _TERM, "generalized bell term"),
-    "terms/binary": ("-inf", "binary term"),
-    "terms/concave": ("Concave " + _TERM, "concave term"),
-    "terms/constant": (_TS, "constant terms (Takagi-Sugeno)"),
-    "terms/cosine": ("Cosine " + _TERM, "cosine term"),
-    "terms/function": ("expected numbers", "function terms"),
-    "terms/gaussian_product": ("GaussianProduct " + _TERM, "gaussian product term"),
-    "terms/linear": (_TS, "linear terms (Takagi-Sugeno)"),
-    "terms/pi_shape": ("PiShape " + _TERM, "Pi term"),
-    "terms/semi_ellipse": ("SemiEllipse " + _TERM, "semi-ellipse term (fuzzylite 8)"),
-    "terms/sigmoid": ("Sigmoid " + _TERM, "sigmoid term"),
-    "terms/sigmoid_difference": ("SigmoidDifference " + _TERM, "difference of sigmoids"),
-    "terms/sigmoid_product": ("SigmoidProduct " + _TERM, "product of sigmoids"),
-    "terms/spike": ("Spike " + _TERM, "spike term"),
-    "terms/zs_shape": ("ZShape " + _TERM, "S/Z terms"),
-    "tsukamoto/tsukamoto": ("Bell " + _TERM, "bell term, Tsukamoto"),
+#: file -> (status, text its detail must contain, why): what still does not agree.
+EXPECTED: dict[str, tuple[str, str, str]] = {
+    "takagi_sugeno/approximation": ("refused", "unknown variable 'outputFx'",
+                                    "a function consequent reading other outputs"),
+    "takagi_sugeno/octave/sugeno_tip_calculator": ("refused", "but got 'Low'",
+                                                   "hedges in consequents (is extremely Low)"),
+    "terms/arc": ("refused", "Arc " + _TERM, "arc term (fuzzylite 8)"),
+    "terms/semi_ellipse": ("refused", "SemiEllipse " + _TERM, "semi-ellipse term (fuzzylite 8)"),
+    # X = -10: 'small' is 1, and the sigmoid's inverse at 1 is infinite: fuzzylite answers
+    # inf, fuzzynav keeps Tsukamoto values finite (the inverse at 1 - 1e-16)
+    "tsukamoto/tsukamoto": ("mismatch", "Sigmoids at row 0", "infinite Tsukamoto value"),
 }
 
 
-def test_every_example_agrees_with_fuzzylite_or_is_an_expected_refusal() -> None:
+def test_every_example_agrees_with_fuzzylite_or_is_expected() -> None:
     outcomes = [run_example(name, path) for name, path in example_files()]
     assert len(outcomes) == 61                        # pyfuzzylite 8.0.6 ships 61 with tables
     wrong = []
     for o in outcomes:
-        expected = EXPECTED_REFUSALS.get(o.name)
-        if expected is None and o.status != "pass":
-            wrong.append(f"{o.name}: {o.status}: {o.detail}")
-        elif expected is not None and o.status != "refused":
-            wrong.append(f"{o.name}: now {o.status} ({o.detail or 'agrees'}): remove it from "
-                         "EXPECTED_REFUSALS")
-        elif expected is not None and expected[0] not in o.detail:
-            wrong.append(f"{o.name}: refused, but not for '{expected[0]}': {o.detail}")
+        status, text, _ = EXPECTED.get(o.name, ("pass", "", ""))
+        if o.status != status or text not in o.detail:
+            wrong.append(f"{o.name}: {o.status} ({o.detail or 'agrees'}), expected {status}"
+                         f"{' for ' + repr(text) if text else ''}: update EXPECTED")
     assert wrong == []
     passed = [o for o in outcomes if o.status == "pass"]
-    assert len(passed) == len(outcomes) - len(EXPECTED_REFUSALS) == 10
+    assert len(passed) == len(outcomes) - len(EXPECTED) == 56
     assert all(o.rows > 100 and o.worst <= TOLERANCE for o in passed)
 
 
@@ -133,7 +86,7 @@ def _compare_on_fresh_inputs(text: str, name: str, seed: int) -> None:
 
 
 def test_fuzzylite_and_fuzzynav_agree_on_fresh_inputs() -> None:
-    passing = [(n, p) for n, p in example_files() if n not in EXPECTED_REFUSALS]
+    passing = [(n, p) for n, p in example_files() if n not in EXPECTED]
     for k, (name, path) in enumerate(passing):
         _compare_on_fresh_inputs(path.read_text(encoding="utf-8"), f"{name}.fll", k)
 

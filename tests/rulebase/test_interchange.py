@@ -70,8 +70,9 @@ def test_fis_tipper_gives_matlabs_documented_value() -> None:
 def test_fll_tipper_agrees_with_fuzzylites_centroid() -> None:
     rb, warnings = read_any(DATA / "tipper.fll")
     assert warnings == [f"{DATA / 'tipper.fll'}:27: output 'tip': default nan (fuzzylite's "
-                        "no-rule value) has no counterpart; using the middle of the range, 15"]
-    assert rb.resolution == 100
+                        "no-rule value): where no rule fires, no_rule_fired says so and the "
+                        "value is the middle of the range, 15"]
+    assert rb.outputs["tip"].resolution == 100
     # fuzzylite's Centroid(100) integrates at 100 midpoints, and so does the converted file
     # (engine.integration: midpoint): fuzzylite's numbers.
     assert rb.integration.value == "midpoint"
@@ -91,11 +92,16 @@ def test_fll_obstacle_avoidance_with_min_implication() -> None:
     np.testing.assert_allclose(got, 1 - got[::-1], atol=1e-12)      # the example's symmetry
 
 
-def test_fll_product_implication_is_refused() -> None:
-    path = DATA / "obstacle_avoidance.fll"
-    with pytest.raises(RuleBaseError, match=rf"{path}:25:16: implication AlgebraicProduct is "
-                       r"not supported: fuzzynav runs Mamdani max-min \(expected Minimum\)"):
-        read_any(path)
+def test_fll_product_implication_reads_and_runs_as_fuzzylite() -> None:
+    rb, _ = read_any(DATA / "obstacle_avoidance.fll")
+    assert rb.blocks[0].operators.implication.value == "algebraic_product"
+    xs = np.linspace(0, 1, 41)
+    got = rb.engine("float").infer_batch({"obstacle": xs}).outputs["mSteer"]
+    ys = (np.arange(100) + 0.5) / 100          # fuzzylite's midpoints
+    # left (1 - x) -> steer right (y), right (x) -> steer left (1 - y): sets scaled, max
+    sets = [np.maximum((1 - x) * ys, x * (1 - ys)) for x in xs]
+    want = [float(y @ ys / y.sum()) for y in sets]
+    np.testing.assert_allclose(got, want, rtol=0, atol=1e-12)
 
 
 def test_fcl_tipper_points_not_and_weight() -> None:
@@ -150,11 +156,13 @@ RuleBlock: r
 
 
 @pytest.mark.parametrize(("body", "where", "message"), [
-    ("  rule: if x is loo then y is a\n", "10:17", "rules[0]: unknown term 'loo' for input "
+    ("  rule: if x is loo then y is a\n", "10:17", "rules.r.rules[0]: unknown term 'loo' for input "
                                                    "'x'; did you mean 'lo'?"),
-    ("  rule: if x is very lo then y is a\n", "10:17", "hedge 'very' is not supported"),
-    ("  conjunction: AlgebraicProduct\n  rule: if x is lo then y is a\n", "10:16",
-     "conjunction AlgebraicProduct is not supported"),
+    ("  activation: Highest\n  rule: if x is lo then y is a\n", "10:15",
+     "activation Highest is not supported"),
+    ("  conjunction: Product\n  rule: if x is lo then y is a\n", "10:16",
+     "conjunction Product is not a fuzzylite t-norm; expected one of: Minimum, "
+     "AlgebraicProduct"),
     ("  rule if x is lo then y is a\n", "10:3", "expected 'key: value', but got"),
 ])
 def test_fll_problems_point_into_the_file(body: str, where: str, message: str) -> None:
@@ -164,13 +172,12 @@ def test_fll_problems_point_into_the_file(body: str, where: str, message: str) -
 
 def test_fll_bad_terms_and_ranges() -> None:
     text = FLL_HEAD.replace("range: 0 10", "range: 0 x").replace(
-        "term: a Triangle 0 0 1", "term: a Bell 0 1 2") + "  rule: if x is lo then y is a\n"
+        "term: a Triangle 0 0 1", "term: a Bell 0 1 2 0.5") + "  rule: if x is lo then y is a\n"
     with pytest.raises(RuleBaseError) as info:
         read_fll(text, "f.fll")
     assert str(info.value).splitlines() == [
         "f.fll:3:10: expected 'range: LO HI', but got '0 x'",
-        "f.fll:8:11: term 'a': Bell terms are not supported (expected one of: Discrete, "
-        "Triangle, Trapezoid, Gaussian, Rectangle, Ramp)"]
+        "f.fll:8:11: term 'a': Bell: height 0.5 is not supported (our terms have height 1)"]
 
 
 def test_fis_and_fcl_syntax_errors() -> None:

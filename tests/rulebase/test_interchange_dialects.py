@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from fuzzynav.errors import RuleBaseError
-from fuzzynav.fuzzy.membership import Gaussian, Points, Trapezoid, Triangle
+from fuzzynav.fuzzy.membership import Gaussian, Points, Ramp, Rectangle, Triangle
 from fuzzynav.rulebase.interchange import read_fcl, read_fis, read_fll
 
 # The shape of what fuzzylite 6 exports (its first line is a comment), our own content.
@@ -127,8 +127,8 @@ def test_fcl_in_fuzzylites_dialect_reads_as_its_fll() -> None:
     light = rb.inputs["light"].terms
     assert light["dark"] == Triangle(0.0, 0.25, 0.5)
     assert light["dim"] == Gaussian(0.5, 0.1)
-    assert isinstance(light["bright"], Points)
-    assert rb.outputs["power"].terms["mid"] == Trapezoid(0.25, 0.25, 0.75, 0.75)
+    assert light["bright"] == Ramp(0.5, 1.0)
+    assert rb.outputs["power"].terms["mid"] == Rectangle(0.25, 0.75)
     assert rb.outputs["power"].default == 0.5
     assert any("DEFAULT := nan" in w and "0.5" in w for w in warnings)
     assert [r.text for r in rb.rules] == [r.text for r in same.rules]
@@ -212,12 +212,12 @@ def test_fll_discrete_keeps_its_end_grades_beyond_the_ends() -> None:
 
 
 def test_fll_reading_and_building_problems_come_together() -> None:
-    text = FLL_SAME.replace("term: dim Gaussian 0.5 0.1", "term: dim Bell 0.5 0.1 2").replace(
+    text = FLL_SAME.replace("term: dim Gaussian 0.5 0.1", "term: dim Arc 0.5 0.1").replace(
         "then power is high", "then power is hihg")
     with pytest.raises(RuleBaseError) as err:
         read_fll(text, "f.fll")
     lines = str(err.value).splitlines()
     assert len(lines) == 2
-    assert lines[0].startswith("f.fll:5:13: term 'dim': Bell terms are not supported")
-    assert lines[1] == ("f.fll:15:40: rules[0]: unknown term 'hihg' for output 'power'; did "
-                        "you mean 'high'?")
+    assert lines[0].startswith("f.fll:5:13: term 'dim': Arc terms are not supported")
+    assert lines[1] == ("f.fll:15:40: rules.r.rules[0]: unknown term 'hihg' for output "
+                        "'power'; did you mean 'high'?")

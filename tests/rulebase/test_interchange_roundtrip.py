@@ -130,7 +130,10 @@ def test_random_rule_bases_survive_fll(seed: int) -> None:
     back, _ = read_fll(text, "r.fll")
     _same_meaning(rb, back, modes=("float",))
     again = _load(write_yaml(back))
-    assert (again.inputs, again.outputs) == (rb.inputs, rb.outputs)
+    assert again.inputs == rb.inputs
+    # FLL states each output's resolution and aggregation, which the original left implicit
+    assert {n: o.terms for n, o in again.outputs.items()} == {n: o.terms
+                                                              for n, o in rb.outputs.items()}
 
 
 def test_shipped_tipping_round_trips_through_fll_and_fcl() -> None:
@@ -138,7 +141,9 @@ def test_shipped_tipping_round_trips_through_fll_and_fcl() -> None:
     for write, read in ((write_fll, read_fll), (write_fcl, read_fcl)):
         back, _ = read(write(rb)[0], "t")
         _same_meaning(rb, back)
-        assert back.inputs == rb.inputs and back.outputs == rb.outputs
+        assert back.inputs == rb.inputs
+        assert {n: o.terms for n, o in back.outputs.items()} == {
+            n: o.terms for n, o in rb.outputs.items()}
 
 
 def test_what_formats_cannot_hold() -> None:

@@ -1,56 +1,52 @@
-"""fuzzylite's FLL format (``.fll``), read and written.
+"""fuzzylite's FLL format (``.fll``), read (the writer is `fll_write`).
 
 FLL is line based: a section line (``Engine:``, ``InputVariable: name``,
 ``OutputVariable: name``, ``RuleBlock: name``) and its properties (``range: 0 10``,
 ``term: poor Triangle 0 0 5``, ``rule: if ... then ...``); ``#`` starts a comment. Its rule
-text is our grammar (without hedges), so rules pass through unchanged and their problems
-point at the exact column.
+text is our grammar (hedges, ``any``, ``with`` weights, outputs tested by later rules), so
+rules pass through unchanged and their problems point at the exact column.
 
-What we run is Mamdani min/max with centroid. Read: conjunction Minimum (or none),
-disjunction Maximum (or none), implication Minimum, aggregation Maximum, activation General,
-defuzzifier Centroid N (N becomes engine.resolution; a bare Centroid takes fuzzylite's
-default, 1000); terms Triangle, Trapezoid, Gaussian, Rectangle, Ramp, Discrete (height 1;
-like fuzzylite's, its first and last grades hold beyond its first and last points).
-Anything else is refused with what it is, every problem at once.
-fuzzylite's ``default: nan`` (its answer when no rule fires) has no counterpart: our
-outputs need a number, so the middle of the range is taken, with a warning.
+Everything fuzzylite 7's examples use is read onto the float engine: every term of
+`fll_terms` (height 1), each RuleBlock as a named rule block with its conjunction,
+disjunction and implication (``none``: ours, unused; General activation fires above 0),
+each output's aggregation (``none``: fuzzylite sums a term's
+activations where a later rule reads them), defuzzifier (Centroid, Bisector,
+Mean/Smallest/LargestOfMaximum with their resolution, default 1000; WeightedAverage,
+WeightedSum of any type) and lock-previous. The centroid rule is fuzzylite's (midpoints).
+fuzzylite's ``default: nan`` (its answer when no rule fires) is said by our
+``no_rule_fired`` flag; the default value taken is the middle of the range, with a warning.
 ``lock-range`` is not read: fuzzynav always clips an input to its range (and flags it).
-Written: inputs with ``lock-range: true``, which makes fuzzylite clip too.
 """
 
 from __future__ import annotations
 
-import math
 import re
 from typing import Any
 
-from fuzzynav.fuzzy.membership import Gaussian, MembershipFunction, Points, Trapezoid, Triangle
-from fuzzynav.fuzzy.model import RuleBase, SourceKind
-from fuzzynav.rulebase.fmt import rule_text
-from fuzzynav.rulebase.interchange._common import (
-    ConversionError,
-    Draft,
-    build,
-    common_limits,
-    feed,
-    num,
-    number,
-    points_or_shape,
-)
-from fuzzynav.rulebase.interchange._lossy import relative_note, source_note
+from fuzzynav.fuzzy.model import RuleBase
+from fuzzynav.fuzzy.operators import SNorm, TNorm
+from fuzzynav.rulebase.interchange._common import Draft, build, feed, num, number
+from fuzzynav.rulebase.interchange.fll_terms import fll_norm, term_spec
 
-__all__ = ["FUZZYLITE_RESOLUTION", "read_fll", "term_spec", "write_fll"]
+__all__ = ["FUZZYLITE_RESOLUTION", "FUZZYLITE_THRESHOLD", "read_fll", "term_spec"]
 
 #: fuzzylite's centroid resolution where a file gives none (pyfuzzylite 8's default).
 FUZZYLITE_RESOLUTION = 1000
+#: pyfuzzylite 8, which computed the examples' tables, fires every activation above 0
+#: (fuzzylite 7's C++ ignored those <= 1e-6: invkine1's table row 990 tells them apart).
+FUZZYLITE_THRESHOLD = 0.0
 
 _SECTIONS = ("Engine", "InputVariable", "OutputVariable", "RuleBlock")
-_ALLOWED = {"conjunction": ("Minimum", "none", ""), "disjunction": ("Maximum", "none", ""),
-            "implication": ("Minimum",), "activation": ("General", "none", ""),
-            "aggregation": ("Maximum",)}
 _IGNORED = ("enabled", "lock-range", "lock-valid", "description")
-_HEDGES = re.compile(r"\b(very|somewhat|seldom|extremely|any)\b")
-_ARITY = {"Triangle": 3, "Trapezoid": 4, "Gaussian": 2, "Rectangle": 2, "Ramp": 2}
+_NORMS: dict[str, type[TNorm] | type[SNorm]] = {
+    "conjunction": TNorm, "disjunction": SNorm, "implication": TNorm}
+_DEFUZZIFIERS = {"Centroid": "centroid", "Bisector": "bisector",
+                 "MeanOfMaximum": "mean_of_maximum", "SmallestOfMaximum": "smallest_of_maximum",
+                 "LargestOfMaximum": "largest_of_maximum",
+                 "WeightedAverage": "weighted_average", "WeightedSum": "weighted_sum"}
+_WEIGHTED_TYPES = ("TakagiSugeno", "Tsukamoto", "Automatic")
+_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+_THEN = re.compile(r"\bthen\b(.*?)(?:\bwith\b|$)")
 
 
 class _Reader:
@@ -58,7 +54,8 @@ class _Reader:
         self.d = draft
         self.section: tuple[str, str] | None = None
         self.data = draft.data
-        self.rules: list[str] = []
+        self.blocks: dict[str, dict[str, Any]] = {}
+        self.block_lines: dict[str, int] = {}
 
     def line(self, no: int, raw: str) -> None:
         text = raw.split("#", 1)[0].rstrip()
@@ -82,6 +79,11 @@ class _Reader:
             self.prop(no, value_col, key, value)
 
     def open(self, no: int, col: int, kind: str, name: str) -> None:
+        if kind == "RuleBlock":
+            name = self.block_name(name)
+            self.blocks[name] = {"rules": []}
+            self.block_lines[name] = no
+            self.d.at(("rules", name), no, col)
         self.section = (kind, name)
         if kind == "Engine":
             self.data["name"] = name or "fll"
@@ -90,41 +92,57 @@ class _Reader:
             self.data.setdefault(group, {})[name] = {"terms": {}}
             self.d.at((group, name), no, col)
 
+    def block_name(self, name: str) -> str:
+        """A block's name as our files need one: unnamed blocks are rules, rules_2..."""
+        base = name if _NAME.match(name) else "rules"
+        unique, k = base, 2
+        while unique in self.blocks:
+            unique, k = f"{base}_{k}", k + 1
+        return unique
+
     def prop(self, no: int, col: int, key: str, value: str) -> None:
         kind, name = self.section or ("", "")
         if kind == "Engine" and key == "description":
             self.data["description"] = value
         elif kind == "RuleBlock":
-            self.rule_block(no, col, key, value)
+            self.rule_block(no, col, name, key, value)
         elif kind in ("InputVariable", "OutputVariable"):
             group = "inputs" if kind == "InputVariable" else "outputs"
             self.variable(no, col, (group, name), key, value)
         elif key not in _IGNORED:
             self.d.error(no, col, f"unknown {kind} property '{key}'")
 
-    def rule_block(self, no: int, col: int, key: str, value: str) -> None:
+    def rule_block(self, no: int, col: int, name: str, key: str, value: str) -> None:
+        block = self.blocks[name]
         if key == "rule":
-            hedge = _HEDGES.search(value)
-            if hedge:
-                self.d.error(no, col + hedge.start(), f"hedge '{hedge.group(1)}' is not "
-                             "supported (fuzzynav rules have only 'not')")
-                self.d.unread(("rules", len(self.rules)))
-                return
-            self.d.at(("rules", len(self.rules)), no, col)
-            self.rules.append(value)
-        elif key in _ALLOWED:
-            self.check_allowed(no, col, key, value)
+            self.d.at(("rules", name, "rules", len(block["rules"])), no, col)
+            block["rules"].append(value)
+        elif key in _NORMS:
+            if value not in ("none", ""):
+                self.norm((no, col), block, key, value)
+        elif key == "activation":
+            if value not in ("General", "none", ""):
+                self.d.error(no, col, f"activation {value} is not supported: fuzzynav fires "
+                                      "every rule above the threshold (expected General)")
         elif key == "enabled" and value == "false":
             self.d.error(no, col, "a disabled rule block cannot be imported: remove it")
         elif key not in _IGNORED:
             self.d.error(no, col, f"unknown RuleBlock property '{key}'; expected one of: "
-                                  f"{', '.join(['rule', *_ALLOWED, 'enabled'])}")
+                                  "rule, conjunction, disjunction, implication, activation, "
+                                  "enabled")
 
-    def check_allowed(self, no: int, col: int, key: str, value: str) -> None:
-        allowed = _ALLOWED[key]
-        if value not in allowed:
-            self.d.error(no, col, f"{key} {value or 'none'} is not supported: fuzzynav runs "
-                                  f"Mamdani max-min (expected {allowed[0]})")
+    def norm(self, where: tuple[int, int], spec: dict[str, Any], key: str, value: str,
+             ) -> None:
+        no, col = where
+        kind = _NORMS[key]
+        ours = fll_norm(value, kind)
+        if ours is None:
+            names = ", ".join(_camel(m.value) for m in kind)
+            self.d.error(no, col, f"{key} {value} is not a fuzzylite "
+                                  f"{'t-norm' if kind is TNorm else 's-norm'}; expected one "
+                                  f"of: {names}")
+        else:
+            spec[key] = ours
 
     def variable(self, no: int, col: int, path: tuple[str, str], key: str, value: str) -> None:
         spec = self.data[path[0]][path[1]]
@@ -148,34 +166,35 @@ class _Reader:
 
     def output_prop(self, no: int, col: int, path: tuple[str, str], key: str,
                     value: str) -> None:
+        spec = self.data[path[0]][path[1]]
         if key == "aggregation":
-            self.check_allowed(no, col, key, value)
+            spec["_aggregation"] = (None if value in ("none", "") else value, no, col)
         elif key == "defuzzifier":
-            parts = value.split()
-            if not parts or parts[0] != "Centroid":
-                self.d.error(no, col, f"defuzzifier {value or 'none'} is not supported "
-                                      "(expected Centroid)")
-            elif len(parts) == 1:
-                self.resolution(no, FUZZYLITE_RESOLUTION)
-            elif len(parts) > 1:
-                resolution = number(parts[1])
-                if resolution is None or resolution < 2:
-                    self.d.error(no, col + len(parts[0]) + 1,
-                                 f"expected a resolution >= 2, but got '{parts[1]}'")
-                else:
-                    self.resolution(no, int(resolution))
+            self.defuzzifier(no, col, spec, value)
         elif key == "default":
             self.default(no, col, path, value)
-        elif key == "lock-previous" and value == "true":
-            self.d.warn(no, f"output '{path[1]}': lock-previous is not supported; where no "
-                            "rule fires the output takes its default")
+        elif key == "lock-previous":
+            spec["lock_previous"] = value == "true"
 
-    def resolution(self, no: int, resolution: int) -> None:
-        engine = self.data.setdefault("engine", {"mode": "float", "integration": "midpoint"})
-        if engine.get("resolution", resolution) != resolution:
-            self.d.warn(no, f"outputs have different centroid resolutions; using the "
-                            f"largest, {max(resolution, engine['resolution'])}")
-        engine["resolution"] = max(resolution, engine.get("resolution", resolution))
+    def defuzzifier(self, no: int, col: int, spec: dict[str, Any], value: str) -> None:
+        parts = value.split()
+        if not parts or parts[0] not in _DEFUZZIFIERS:
+            self.d.error(no, col, f"defuzzifier {value or 'none'} is not supported; expected "
+                                  f"one of: {', '.join(_DEFUZZIFIERS)}")
+            return
+        ours = _DEFUZZIFIERS[parts[0]]
+        spec["defuzzifier"] = ours
+        if ours.startswith("weighted"):
+            if len(parts) > 1 and parts[1] not in _WEIGHTED_TYPES:
+                self.d.error(no, col + len(parts[0]) + 1, f"expected a type ("
+                             f"{', '.join(_WEIGHTED_TYPES)}), but got '{parts[1]}'")
+            return
+        resolution = number(parts[1]) if len(parts) > 1 else FUZZYLITE_RESOLUTION
+        if resolution is None or resolution < 2 or resolution != int(resolution):
+            self.d.error(no, col + len(parts[0]) + 1,
+                         f"expected a resolution (an integer >= 2), but got '{parts[1]}'")
+        else:
+            spec["resolution"] = int(resolution)
 
     def default(self, no: int, col: int, path: tuple[str, str], value: str) -> None:
         spec = self.data[path[0]][path[1]]
@@ -197,13 +216,8 @@ class _Reader:
             self.d.incomplete = True
             return
         name, kind, raw = parts[0], parts[1], parts[2:]
-        params = [number(p) for p in raw]
         where = col + value.index(kind, len(name))
-        if None in params:
-            self.d.error(no, where, f"term '{name}': expected numbers, but got '{' '.join(raw)}'")
-            self.d.unread_term(*path, name)
-            return
-        spec = term_spec(kind, [p for p in params if p is not None])
+        spec = term_spec(kind, raw)
         if isinstance(spec, str):
             self.d.error(no, where, f"term '{name}': {spec}")
             self.d.unread_term(*path, name)
@@ -212,33 +226,67 @@ class _Reader:
         self.d.at((*path, "terms", name), no, col)
 
 
-def term_spec(kind: str, p: list[float]) -> dict[str, Any] | str:
-    """Our spec for an FLL term (also fuzzylite's FCL terms), or why it cannot be read."""
-    if kind == "Discrete":
-        if len(p) < 2 or len(p) % 2:
-            return f"Discrete: expected x y pairs, but got {len(p)} numbers"
-        xs, ys = p[0::2], p[1::2]
-        # fuzzylite keeps the end grades beyond the ends, as our points do: a shape is used
-        # only where it is the same function everywhere (no shoulders made from end grades)
-        return points_or_shape(xs, ys, -math.inf, math.inf)
-    if kind not in _ARITY:
-        return (f"{kind} terms are not supported (expected one of: Discrete, "
-                f"{', '.join(_ARITY)})")
-    n = _ARITY[kind]
-    if len(p) not in (n, n + 1):
-        return f"{kind}: expected {n} parameters, but got {len(p)}"
-    if len(p) == n + 1 and p[-1] != 1.0:
-        return f"{kind}: term height {num(p[-1])} is not supported (only 1)"
-    p = p[:n]
-    if kind == "Gaussian":
-        return {"gaussian": {"mean": p[0], "sigma": p[1]}}
-    if kind == "Rectangle":
-        return {"trapezoid": [p[0], p[0], p[1], p[1]]}
-    if kind == "Ramp":      # 0 at start, 1 at end, constant beyond: two points
-        start, end = p
-        return {"points": [[start, 0.0], [end, 1.0]] if start < end
-                else [[end, 1.0], [start, 0.0]]}
-    return {kind.lower(): p}
+def _camel(snake: str) -> str:
+    return "".join(part.capitalize() for part in snake.split("_"))
+
+
+def _outputs_of(rule: str) -> set[str]:
+    """The output names a rule's text concludes (``then A is x and B is y``)."""
+    match = _THEN.search(rule)
+    return set(re.findall(r"([A-Za-z_]\w*)\s+is\b", match.group(1))) if match else set()
+
+
+def _aggregations(reader: _Reader) -> None:
+    """fuzzylite aggregates per output, we per block and across blocks: each output takes
+    its own; each block that of the fuzzy-set outputs it concludes (they must agree)."""
+    outputs = reader.data.get("outputs", {})
+    per_output: dict[str, str] = {}
+    for name, spec in outputs.items():
+        value, no, col = spec.pop("_aggregation", (None, None, None))
+        weighted = str(spec.get("defuzzifier", "")).startswith("weighted")
+        if value is None:
+            # fuzzylite sums a term's activations where a later rule reads them
+            spec["aggregation"] = "unbounded_sum" if weighted else "maximum"
+            if not weighted and no is not None:
+                reader.d.error(no, col, f"output '{name}': aggregation none needs a "
+                               "weighted defuzzifier (fuzzylite aggregates fuzzy sets)")
+            continue
+        ours = fll_norm(value, SNorm)
+        if ours is None:
+            reader.d.error(no, col, f"aggregation {value} is not a fuzzylite s-norm")
+            continue
+        spec["aggregation"] = ours
+        if not weighted:
+            per_output[name] = ours
+    for block_name, block in reader.blocks.items():
+        used = {per_output[o] for r in block["rules"] for o in _outputs_of(r) if o in per_output}
+        if len(used) > 1:
+            reader.d.error(reader.block_lines[block_name], 1, f"rule block '{block_name}' "
+                           f"concludes outputs aggregated differently ({', '.join(sorted(used))})"
+                           ": fuzzynav aggregates one block by one s-norm; split the block")
+        elif used:
+            block["aggregation"] = used.pop()
+
+
+def _defaults(draft: Draft) -> None:
+    for name, spec in draft.data.get("outputs", {}).items():
+        line = spec.pop("_default_line", None)
+        rng = spec.get("range")
+        if (str(spec.get("defuzzifier", "")).startswith("weighted") and isinstance(rng, list)
+                and len(rng) == 2 and rng[0] == rng[1]):
+            # fuzzylite does not use a Takagi-Sugeno output's range; ours must not be empty
+            spec["range"] = [rng[0] - 1.0, rng[1] + 1.0]
+            draft.warn(line, f"output '{name}': range [{num(rng[0])}, {num(rng[1])}] is empty; "
+                             f"read as [{num(rng[0] - 1)}, {num(rng[1] + 1)}] (a weighted "
+                             "output's value is not kept in its range)")
+        if "range" not in spec or isinstance(spec.get("default"), float):
+            continue
+        lo, hi = spec["range"]
+        said = "default nan (fuzzylite's no-rule value)" if "default" in spec else \
+            "no default given"
+        spec["default"] = 0.5 * (lo + hi)
+        draft.warn(line, f"output '{name}': {said}: where no rule fires, no_rule_fired says "
+                         f"so and the value is the middle of the range, {num(0.5 * (lo + hi))}")
 
 
 def read_fll(text: str, file: str = "<fll>") -> tuple[RuleBase, list[str]]:
@@ -246,61 +294,10 @@ def read_fll(text: str, file: str = "<fll>") -> tuple[RuleBase, list[str]]:
     draft = Draft(file)
     reader = _Reader(draft)
     lines = feed(text, reader.line)
-    draft.data["rules"] = reader.rules
+    _aggregations(reader)
+    draft.data["rules"] = reader.blocks if reader.blocks else []
     draft.data.setdefault("name", "fll")
-    draft.data.setdefault("engine", {"mode": "float", "integration": "midpoint"})
-    for name, spec in draft.data.get("outputs", {}).items():
-        line = spec.pop("_default_line", None)
-        if spec.get("default") == "nan" and "range" in spec:
-            lo, hi = spec["range"]
-            spec["default"] = 0.5 * (lo + hi)
-            draft.warn(line, f"output '{name}': default nan (fuzzylite's no-rule value) has no "
-                             f"counterpart; using the middle of the range, {num(0.5 * (lo + hi))}")
-        elif "default" not in spec and "range" in spec:
-            lo, hi = spec["range"]
-            spec["default"] = 0.5 * (lo + hi)
-            draft.warn(None, f"output '{name}': no default given; using the middle of the "
-                             f"range, {num(0.5 * (lo + hi))}")
+    draft.data["engine"] = {"mode": "float", "integration": "midpoint",
+                          "resolution": FUZZYLITE_RESOLUTION}
+    _defaults(draft)
     return build(draft, lines), draft.warnings
-
-
-def _term_line(name: str, mf: MembershipFunction) -> str:
-    if isinstance(mf, Triangle):
-        return f"term: {name} Triangle {num(mf.a)} {num(mf.b)} {num(mf.c)}"
-    if isinstance(mf, Trapezoid):
-        return f"term: {name} Trapezoid {num(mf.a)} {num(mf.b)} {num(mf.c)} {num(mf.d)}"
-    if isinstance(mf, Gaussian):
-        return f"term: {name} Gaussian {num(mf.mean)} {num(mf.sigma)}"
-    assert isinstance(mf, Points)
-    pairs = " ".join(f"{num(x)} {num(m)}" for x, m in zip(mf.xs, mf.mus, strict=True))
-    return f"term: {name} Discrete {pairs}"
-
-
-def write_fll(rb: RuleBase, lossy: bool = False) -> tuple[str, list[str]]:
-    """FLL text of ``rb`` and warnings; `ConversionError` for what FLL cannot hold
-    (``lossy``: sources and relative_to are written as variable descriptions, and said)."""
-    reasons, warnings = common_limits(rb, "FLL", lossy, "its description")
-    if reasons:
-        raise ConversionError("FLL", reasons)
-    out = [f"Engine: {rb.name}"]
-    if rb.description:
-        out.append(f"  description: {' '.join(rb.description.split())}")
-    for v in rb.inputs.values():
-        out.append(f"InputVariable: {v.name}")
-        if v.source.kind is not SourceKind.NAMED:
-            out.append(f"  description: {source_note(v)}")
-        out += ["  enabled: true", f"  range: {num(v.lo)} {num(v.hi)}", "  lock-range: true"]
-        out += [f"  {_term_line(t, mf)}" for t, mf in v.terms.items()]
-    for o in rb.outputs.values():
-        out.append(f"OutputVariable: {o.name}")
-        if o.relative_to is not None:
-            out.append(f"  description: {relative_note(o)}")
-        out += ["  enabled: true",
-                f"  range: {num(o.lo)} {num(o.hi)}", "  lock-range: false",
-                "  aggregation: Maximum", f"  defuzzifier: Centroid {rb.resolution}",
-                f"  default: {num(o.default)}", "  lock-previous: false"]
-        out += [f"  {_term_line(t, mf)}" for t, mf in o.terms.items()]
-    out += ["RuleBlock: rules", "  enabled: true", "  conjunction: Minimum",
-            "  disjunction: Maximum", "  implication: Minimum", "  activation: General"]
-    out += [f"  rule: {rule_text(r)}" for r in rb.rules]
-    return "\n".join(out) + "\n", warnings

@@ -1,0 +1,105 @@
+"""fuzzylite's FLL format written (`fll` reads it).
+
+FLL holds nearly everything the float engine runs: every term (points as ``Discrete``),
+each rule block with its operators, each output's aggregation, defuzzifier, resolution and
+lock-previous, hedges and weights in the rules. What it cannot hold is refused, every
+reason at once and located (or with ``lossy`` written anyway, each loss said): input
+sources and ``relative_to`` (kept in a description), an activation threshold other than
+fuzzylite's own (General fires above 1e-6), and a block aggregating an output other than
+the output does (fuzzylite aggregates per output). Inputs are written with
+``lock-range: true``, which makes fuzzylite clip them as fuzzynav does.
+"""
+
+from __future__ import annotations
+
+from fuzzynav.fuzzy.model import Defuzzifier, OutputVariable, RuleBase, SourceKind
+from fuzzynav.fuzzy.operators import SNorm
+from fuzzynav.rulebase.fmt import rule_text
+from fuzzynav.rulebase.interchange._common import ConversionError, common_limits, num
+from fuzzynav.rulebase.interchange._lossy import LOSSY, relative_note, source_note
+from fuzzynav.rulebase.interchange.fll import FUZZYLITE_THRESHOLD
+from fuzzynav.rulebase.interchange.fll_terms import fll_norm_name, fll_term
+
+__all__ = ["write_fll"]
+
+_DEFUZZIFIER_NAMES = {
+    Defuzzifier.CENTROID: "Centroid", Defuzzifier.BISECTOR: "Bisector",
+    Defuzzifier.MEAN_OF_MAXIMUM: "MeanOfMaximum",
+    Defuzzifier.SMALLEST_OF_MAXIMUM: "SmallestOfMaximum",
+    Defuzzifier.LARGEST_OF_MAXIMUM: "LargestOfMaximum",
+    Defuzzifier.WEIGHTED_AVERAGE: "WeightedAverage", Defuzzifier.WEIGHTED_SUM: "WeightedSum"}
+
+
+def _aggregation(rb: RuleBase, o: OutputVariable) -> SNorm:
+    return o.aggregation or rb.operators.aggregation
+
+
+def block_limits(rb: RuleBase, fmt: str) -> list[tuple[str, str]]:
+    """(reason, what is written instead) for block settings a per-output format cannot hold:
+    a threshold other than 0 or fuzzylite's, a block aggregating an output otherwise than
+    the output does."""
+    found = []
+    for block in rb.rule_blocks:
+        ops = block.operators
+        if ops.threshold not in (0.0, FUZZYLITE_THRESHOLD):
+            found.append((f"rule block '{block.name}': threshold {num(ops.threshold)}: {fmt} "
+                          "fires every rule above 1e-6", "without it"))
+        concluded = {c.variable for r in block.rules for c in r.consequents}
+        for name in sorted(concluded):
+            out = rb.outputs[name]
+            if (not out.defuzzifier.weighted and ops.aggregation != _aggregation(rb, out)):
+                found.append((f"rule block '{block.name}' aggregates output '{name}' by "
+                              f"{ops.aggregation.value}, the output by "
+                              f"{_aggregation(rb, out).value}: {fmt} has one aggregation "
+                              "per output", f"the output's, {_aggregation(rb, out).value}"))
+    return found
+
+
+def _output_lines(rb: RuleBase, o: OutputVariable) -> list[str]:
+    out = [f"OutputVariable: {o.name}"]
+    if o.relative_to is not None:
+        out.append(f"  description: {relative_note(o)}")
+    defuzzifier = _DEFUZZIFIER_NAMES[o.defuzzifier]
+    if not o.defuzzifier.weighted:
+        defuzzifier += f" {o.resolution or rb.resolution}"
+    aggregation = "none" if o.defuzzifier.weighted and o.aggregation is SNorm.UNBOUNDED_SUM \
+        else fll_norm_name(_aggregation(rb, o))
+    out += ["  enabled: true", f"  range: {num(o.lo)} {num(o.hi)}", "  lock-range: false",
+            f"  aggregation: {aggregation}", f"  defuzzifier: {defuzzifier}",
+            f"  default: {num(o.default)}",
+            f"  lock-previous: {'true' if o.lock_previous else 'false'}"]
+    inputs = list(rb.inputs)
+    return out + [f"  term: {fll_term(t, mf, inputs)}" for t, mf in o.terms.items()]
+
+
+def write_fll(rb: RuleBase, lossy: bool = False) -> tuple[str, list[str]]:
+    """FLL text of ``rb`` and warnings; `ConversionError` for what FLL cannot hold
+    (``lossy``: written anyway, each loss a warning)."""
+    reasons, warnings = common_limits(rb, "FLL", lossy, "its description")
+    for why, instead in block_limits(rb, "FLL"):
+        if lossy:
+            warnings.append(f"{LOSSY}{why}; written {instead}")
+        else:
+            reasons.append(why)
+    if reasons:
+        raise ConversionError("FLL", reasons)
+    out = [f"Engine: {rb.name}"]
+    if rb.description:
+        out.append(f"  description: {' '.join(rb.description.split())}")
+    inputs = list(rb.inputs)
+    for v in rb.inputs.values():
+        out.append(f"InputVariable: {v.name}")
+        if v.source.kind is not SourceKind.NAMED:
+            out.append(f"  description: {source_note(v)}")
+        out += ["  enabled: true", f"  range: {num(v.lo)} {num(v.hi)}", "  lock-range: true"]
+        out += [f"  term: {fll_term(t, mf, inputs)}" for t, mf in v.terms.items()]
+    for o in rb.outputs.values():
+        out += _output_lines(rb, o)
+    for block in rb.rule_blocks:
+        ops = block.operators
+        out += [f"RuleBlock: {block.name}", "  enabled: true",
+                f"  conjunction: {fll_norm_name(ops.conjunction)}",
+                f"  disjunction: {fll_norm_name(ops.disjunction)}",
+                f"  implication: {fll_norm_name(ops.implication)}", "  activation: General"]
+        out += [f"  rule: {rule_text(r)}" for r in block.rules]
+    return "\n".join(out) + "\n", warnings
