@@ -1,75 +1,27 @@
 """What becomes of fuzzylite's own FIS and FCL exports of its examples (made at test time by
 Debian's fuzzylite 6 command line from the installed pyfuzzylite's FLL files), file by file.
 
-("refused", text): fuzzynav refuses it, and its reasons contain ``text`` (the feature it
-needs: Takagi-Sugeno ("Sugeno", singletons), other norms, more terms). ("mismatch", ""): it
-converts, but FIS carries no resolution and MATLAB's centroid samples 101 points with both ends,
-which fuzzynav's FIS reader keeps (``integration: samples``), where fuzzylite integrated 1000
-midpoints: up to ~4e-3 of the range off. FCL files are read with exact centroids and agree.
-terms/arc and terms/semi_ellipse: fuzzylite 6 has no such terms and writes an empty file.
-The lists shrink as the engine's features land.
+("refused", text): fuzzynav refuses it, and its reasons contain ``text``; ("mismatch",
+text): it converts and its worst row is ``text``. Every other file agrees to 1e-3 of the
+range. A FIS file that fuzzylite wrote says so on its first line and is read with
+fuzzylite's centroid (1000 midpoints; MATLAB's 101 samples would be ~4e-3 off).
+terms/arc and terms/semi_ellipse: fuzzylite 6 has no such terms and writes an empty file;
+fuzzylite writes a rule that tests an output (a chained engine) as one testing nothing.
 """
 
 from __future__ import annotations
 
+_CHAINED = "FIS cannot hold chained rules"
+_EMPTY = "the file is empty"
 FIS: dict[str, tuple[str, str]] = {
-    "hybrid/obstacle_avoidance": ("refused", "Sugeno"),
-    "hybrid/tipper": ("refused", "Sugeno"),
-    "mamdani/all_terms": ("refused", "sigmf"),
-    "mamdani/laundry": ("refused", "DefuzzMethod 'mom'"),
-    "mamdani/matlab/mam21": ("refused", "gbellmf"),
-    "mamdani/matlab/mam22": ("refused", "gbellmf"),
-    "mamdani/matlab/tank": ("refused", "AndMethod 'prod'"),
-    "mamdani/matlab/tank2": ("refused", "AndMethod 'prod'"),
-    "mamdani/obstacle_avoidance": ("refused", "ImpMethod 'prod'"),
-    "mamdani/octave/investment_portfolio": ("refused", "AndMethod 'einstein_product'"),
-    "mamdani/octave/mamdani_tip_calculator": ("refused", "AndMethod 'prod'"),
-    "mamdani/simple_dimmer_chained": ("refused", "cosinemf"),
-    "mamdani/simple_dimmer_inverse": ("refused", "cosinemf"),
-    "takagi_sugeno/approximation": ("refused", "Sugeno"),
-    "takagi_sugeno/matlab/fpeaks": ("refused", "Sugeno"),
-    "takagi_sugeno/matlab/invkine1": ("refused", "Sugeno"),
-    "takagi_sugeno/matlab/invkine2": ("refused", "Sugeno"),
-    "takagi_sugeno/matlab/juggler": ("refused", "Sugeno"),
-    "takagi_sugeno/matlab/membrn1": ("refused", "Sugeno"),
-    "takagi_sugeno/matlab/membrn2": ("refused", "Sugeno"),
-    "takagi_sugeno/matlab/slbb": ("refused", "Sugeno"),
-    "takagi_sugeno/matlab/slcp": ("refused", "Sugeno"),
-    "takagi_sugeno/matlab/slcp1": ("refused", "Sugeno"),
-    "takagi_sugeno/matlab/slcpp1": ("refused", "Sugeno"),
-    "takagi_sugeno/matlab/sltbu_fl": ("refused", "Sugeno"),
-    "takagi_sugeno/matlab/sugeno1": ("refused", "Sugeno"),
-    "takagi_sugeno/matlab/tanksg": ("refused", "Sugeno"),
-    "takagi_sugeno/matlab/tippersg": ("refused", "Sugeno"),
-    "takagi_sugeno/obstacle_avoidance": ("refused", "Sugeno"),
-    "takagi_sugeno/octave/cubic_approximator": ("refused", "Sugeno"),
-    "takagi_sugeno/octave/heart_disease_risk": ("refused", "Sugeno"),
-    "takagi_sugeno/octave/linear_tip_calculator": ("refused", "Sugeno"),
-    "takagi_sugeno/octave/sugeno_tip_calculator": ("refused", "Sugeno"),
-    "takagi_sugeno/simple_dimmer": ("refused", "Sugeno"),
-    "terms/arc": ("refused", "expected at least 1 items"),
-    "terms/bell": ("refused", "gbellmf"),
-    "terms/binary": ("refused", "expected 'name'"),
-    "terms/concave": ("refused", "concavemf"),
-    "terms/constant": ("refused", "Sugeno"),
-    "terms/cosine": ("refused", "cosinemf"),
-    "terms/discrete": ("mismatch", ""),
-    "terms/function": ("refused", "function"),
-    "terms/gaussian": ("mismatch", ""),
-    "terms/gaussian_product": ("refused", "gauss2mf"),
-    "terms/linear": ("refused", "Sugeno"),
-    "terms/pi_shape": ("refused", "pimf"),
-    "terms/ramp": ("mismatch", ""),
-    "terms/rectangle": ("mismatch", ""),
-    "terms/semi_ellipse": ("refused", "expected at least 1 items"),
-    "terms/sigmoid": ("refused", "sigmf"),
-    "terms/sigmoid_difference": ("refused", "dsigmf"),
-    "terms/sigmoid_product": ("refused", "psigmf"),
-    "terms/spike": ("refused", "spikemf"),
-    "terms/trapezoid": ("mismatch", ""),
-    "terms/triangle": ("mismatch", ""),
-    "terms/zs_shape": ("refused", "zmf"),
-    "tsukamoto/tsukamoto": ("refused", "Sugeno"),
+    "mamdani/laundry": ("refused", _CHAINED),           # fuzzylite writes 0s for an output
+    "mamdani/simple_dimmer_chained": ("refused", _CHAINED),   # tested by a rule
+    "mamdani/simple_dimmer_inverse": ("refused", _CHAINED),
+    "takagi_sugeno/approximation": ("refused", "unknown variable 'outputFx'"),
+    "takagi_sugeno/octave/sugeno_tip_calculator": ("refused", "hedged consequents"),
+    "terms/arc": ("refused", _EMPTY),
+    "terms/semi_ellipse": ("refused", _EMPTY),
+    "tsukamoto/tsukamoto": ("mismatch", "Sigmoids at row 0"),   # fuzzylite: inf
 }
 FCL: dict[str, tuple[str, str]] = {
     "hybrid/obstacle_avoidance": ("refused", "singleton"),

@@ -112,7 +112,5 @@ def test_fuzzylites_own_fis_and_fcl_exports_convert_or_are_expected(fmt: str) ->
                          f"{' for ' + repr(text) if text else ''}: update fuzzylite_exports.py")
     assert wrong == []
     passed = [o for o in outcomes if o.status == "pass"]
-    # FIS keeps MATLAB's sampled centroid (4 agree); FCL is read with exact centroids (10 agree).
-    assert len(passed) == {"fis": 4, "fcl": 10}[fmt] and all(o.worst <= TOLERANCE for o in passed)
-    # the mismatches are the end-sample bias only: within 5e-3 of the range
-    assert all(o.worst < 5e-3 for o in outcomes if o.status == "mismatch")
+    assert len(passed) == 61 - len(expected) == {"fis": 53, "fcl": 10}[fmt]
+    assert all(o.worst <= TOLERANCE for o in passed)

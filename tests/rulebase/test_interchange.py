@@ -126,20 +126,55 @@ def test_fcl_tipper_points_not_and_weight() -> None:
     _compare(DATA / "tipper.fcl", reference, ("service", "food"), atol=1e-7 * 30)
 
 
-def test_sugeno_fis_is_refused_with_every_reason() -> None:
-    path = DATA / "sugeno.fis"
-    with pytest.raises(RuleBaseError) as info:
-        read_any(path)
-    lines = str(info.value).splitlines()
-    assert lines[0] == (f"{path}:3:6: Sugeno (Takagi-Sugeno-Kang) systems cannot run in "
-                        "fuzzynav: it runs Mamdani max-min with centroid (expected "
-                        "Type='mamdani')")
-    assert f"{path}:8:11: AndMethod 'prod' cannot run in fuzzynav" in str(info.value)
-    assert f"{path}:12:14: DefuzzMethod 'wtaver' cannot run" in str(info.value)
-    assert lines[-1] == (f"{path}:24:5: term 'c': membership function 'constant' is not "
-                         "supported (expected one of: trimf, trapmf, gaussmf, rectmf, rampmf, "
-                         "discretemf)")
-    assert len(lines) == 7
+SUGENO_FIS = """\
+% a two-rule Takagi-Sugeno system, MATLAB's way
+[System]
+Name='sug'
+Type='sugeno'
+NumInputs=2
+NumOutputs=1
+NumRules=2
+AndMethod='prod'
+OrMethod='probor'
+ImpMethod='prod'
+AggMethod='sum'
+DefuzzMethod='wtaver'
+
+[Input1]
+Name='x'
+Range=[0 10]
+NumMFs=2
+MF1='lo':'trimf',[-10 0 10]
+MF2='hi':'trimf',[0 10 20]
+
+[Input2]
+Name='y'
+Range=[0 1]
+NumMFs=1
+MF1='all':'trapmf',[-1 0 1 2]
+
+[Output1]
+Name='z'
+Range=[0 30]
+NumMFs=2
+MF1='k':'constant',[2]
+MF2='l':'linear',[3 -1 1]
+
+[Rules]
+1 1, 1 (1) : 1
+2.2 1, 2 (0.5) : 1
+"""
+
+
+@pytest.mark.parametrize("method", ["wtaver", "wtsum"])
+def test_sugeno_fis_runs_as_matlab_defines_it(method: str) -> None:
+    rb, _ = read_fis(SUGENO_FIS.replace("wtaver", method), "s.fis")
+    x, y = np.linspace(0, 10, 11), np.linspace(0, 1, 11)
+    got = rb.engine("float").infer_batch({"x": x, "y": y})
+    w1, w2 = (10 - x) / 10, 0.5 * (x / 10) ** 2         # term 2.2: 'hi' with the hedge very
+    num = w1 * 2 + w2 * (3 * x - y + 1)
+    want = num / (w1 + w2) if method == "wtaver" else num
+    np.testing.assert_allclose(got.outputs["z"], want, rtol=0, atol=1e-12)
 
 
 FLL_HEAD = """\
@@ -182,9 +217,9 @@ def test_fll_bad_terms_and_ranges() -> None:
 
 def test_fis_and_fcl_syntax_errors() -> None:
     fis = (DATA / "tipper.fis").read_text().replace("MF2='good':'gaussmf',[1.5 5]",
-                                                    "MF2='good':'gbellmf',[2 4 6]")
+                                                    "MF2='good':'foomf',[2 4 6]")
     with pytest.raises(RuleBaseError, match=r"t\.fis:21:5: term 'good': membership function "
-                                            r"'gbellmf' is not supported"):
+                                            r"'foomf' is not supported"):
         read_fis(fis, "t.fis")
     bad_rule = (DATA / "tipper.fis").read_text().replace("2 0, 2 (1) : 1", "2 0 2 (1) : 1")
     with pytest.raises(RuleBaseError, match=r"t\.fis:41:1: expected a rule"):

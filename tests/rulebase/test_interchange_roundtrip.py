@@ -165,8 +165,8 @@ def test_what_formats_cannot_hold() -> None:
         write_fis(rich)
     # rule 0 is nested: it is split into one FIS rule per OR term, exactly (no reason)
     assert not any(r.startswith("rule 0") for r in info.value.reasons)
-    assert "input 'd', term 'far': points terms have no FIS counterpart (trimf, trapmf, " \
-           "gaussmf only)" in info.value.reasons
+    assert info.value.reasons == ("output 'v' has default 0.1: FIS has no default (MATLAB "
+                                  "returns the middle of the range, 0.25, where no rule fires)",)
     gauss = _load(RICH.replace("ahead: {triangle: [-30, 0, 30]}",
                                "ahead: {gaussian: [0, 15]}"))
     with pytest.raises(ConversionError, match="input 'b', term 'ahead': a gaussian is not "

@@ -18,7 +18,8 @@ from fuzzynav.fuzzy.model import RuleBase
 from fuzzynav.rulebase.interchange._common import ConversionError
 from fuzzynav.rulebase.interchange.fcl import read_fcl
 from fuzzynav.rulebase.interchange.fcl_write import write_fcl
-from fuzzynav.rulebase.interchange.fis import read_fis, write_fis
+from fuzzynav.rulebase.interchange.fis import read_fis
+from fuzzynav.rulebase.interchange.fis_write import write_fis
 from fuzzynav.rulebase.interchange.fll import read_fll
 from fuzzynav.rulebase.interchange.fll_write import write_fll
 from fuzzynav.rulebase.interchange.yamlfile import write_yaml

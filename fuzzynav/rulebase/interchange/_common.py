@@ -23,8 +23,7 @@ from fuzzynav.rulebase.loader import rulebase_from_document
 from fuzzynav.yamlsource import Document, KeyPath, dotted
 
 __all__ = ["ConversionError", "Draft", "as_points", "build", "common_limits", "feed", "leaves",
-           "num",
-           "number", "points_or_shape", "push_not"]
+           "num", "number", "points_or_shape", "push_not", "widen_empty_range"]
 
 
 class ConversionError(FuzzyNavError):
@@ -223,3 +222,17 @@ def as_points(mf: MembershipFunction, lo: float, hi: float) -> tuple[list[tuple[
     unique = [p for k, p in enumerate(pts) if k == 0 or p != pts[k - 1]]
     return unique, ""
 
+
+
+def widen_empty_range(draft: Draft, name: str, spec: dict[str, Any], line: int | None) -> None:
+    """A weighted output's empty range [v, v] (fuzzylite and MATLAB do not use it) read as
+    [v - 1, v + 1], said: ours may not be empty, and a weighted value is not kept in it."""
+    rng = spec.get("range")
+    if (str(spec.get("defuzzifier", "")).startswith("weighted") and isinstance(rng, list)
+            and len(rng) == 2 and rng[0] == rng[1]):
+        spec["range"] = [rng[0] - 1.0, rng[1] + 1.0]
+        if spec.get("default") == rng[0]:
+            spec["default"] = rng[0]
+        draft.warn(line, f"output '{name}': range [{num(rng[0])}, {num(rng[1])}] is empty; "
+                         f"read as [{num(rng[0] - 1)}, {num(rng[1] + 1)}] (a weighted "
+                         "output's value is not kept in its range)")

@@ -1,61 +1,62 @@
-"""MATLAB's Fuzzy Logic Toolbox format (``.fis``), read and written.
+"""MATLAB's Fuzzy Logic Toolbox format (``.fis``) read (`fis_write` writes it).
 
 Sections ``[System]``, ``[Input1]``..., ``[Output1]``..., ``[Rules]``; ``Key=value`` lines;
 membership functions ``MF1='poor':'gaussmf',[1.5 0]``; rules as indices
-``1 1, 1 (1) : 2``: one term index per input (0: not tested, negative: ``not``), a comma,
-one per output, the weight in parentheses, and 1 (AND) or 2 (OR) after the colon.
+``1 1, 1 (1) : 2``: one term index per input (0: not tested, negative: ``not``, Octave's
+decimals for hedges: .05 somewhat, .2 very, .3 extremely, .4 very very), a comma, one per
+output, the weight in parentheses, and 1 (AND) or 2 (OR) after the colon.
 
-What we run is Mamdani min/max with centroid: Type 'mamdani', AndMethod 'min', OrMethod 'max',
-ImpMethod 'min', AggMethod 'max', DefuzzMethod 'centroid'; trimf, trapmf, gaussmf
-([sigma mean], MATLAB's order). MATLAB has no output default: where no rule fires it returns
-the middle of the output range, so that is the default read, and a written rule base must
-have it. MATLAB defuzzifies over 101 points, so the engine resolution read is 101. Comment
-lines start with ``%`` (MATLAB) or ``#`` (fuzzylite writes ``#Code automatically generated
-with fuzzylite 6.0.`` first); fuzzylite's own MF names ``rectmf``, ``rampmf`` and
-``discretemf`` (its FIS export of Rectangle, Ramp, Discrete) are read as FLL reads them.
-A FIS rule is one AND or one OR of literals, each input at most
-once: a nested rule is written as one FIS rule per OR term of its expansion (exact under
-max-min with max aggregation).
+Read onto the float engine: Type mamdani, sugeno, tsukamoto and fuzzylite's hybrid; And/Or/
+Imp/AggMethod by MATLAB's names (min, prod, max, probor, sum) or fuzzylite's (einstein_product
+...); DefuzzMethod centroid, bisector, mom, som, lom, wtaver, wtsum (an output whose terms
+are all Takagi-Sugeno consequents, or of a sugeno/tsukamoto system, is weighted: wtaver
+unless wtsum is named); every membership function of `fis_terms`. MATLAB has no output
+default: where no rule fires it returns the middle of the output range, so that is the
+default read. MATLAB defuzzifies over 101 points, both ends included (``integration:
+samples``); a file fuzzylite wrote (its first line says so) is read with fuzzylite's
+centroid instead (1000 midpoints), with a warning, since that is what its numbers are.
+Comment lines start with ``%`` (MATLAB) or ``#`` (fuzzylite: ``#Code automatically
+generated with fuzzylite 6.0.`` first, ``# RuleBlock name`` among the rules).
 """
 
 from __future__ import annotations
 
 import re
-from collections.abc import Sequence
 from typing import Any
 
-from fuzzynav.fuzzy.membership import Gaussian, MembershipFunction, Trapezoid, Triangle
-from fuzzynav.fuzzy.model import (
-    Expr,
-    InputVariable,
-    Is,
-    Or,
-    OutputVariable,
-    Rule,
-    RuleBase,
-    SourceKind,
-)
+from fuzzynav.errors import ParameterError
+from fuzzynav.fuzzy.expression import parse_expression
+from fuzzynav.fuzzy.model import RuleBase
+from fuzzynav.fuzzy.operators import ALIASES, SNorm, TNorm
 from fuzzynav.rulebase.interchange._common import (
-    ConversionError,
     Draft,
     build,
-    common_limits,
     feed,
     num,
     number,
+    widen_empty_range,
 )
-from fuzzynav.rulebase.interchange._lossy import LOSSY, relative_note, source_note
-from fuzzynav.rulebase.interchange.fll import term_spec
+from fuzzynav.rulebase.interchange.fis_terms import fis_mf
+from fuzzynav.rulebase.interchange.fll import FUZZYLITE_RESOLUTION
 
-__all__ = ["MATLAB_POINTS", "read_fis", "write_fis"]
+__all__ = ["FIS_DEFUZZIFIERS", "FIS_HEDGES", "MATLAB_POINTS", "read_fis"]
 
 MATLAB_POINTS = 101       # evalfis' default NumSamplePoints
 _SECTION = re.compile(r"^\[(System|Input(\d+)|Output(\d+)|Rules)\]$")
-_MF = re.compile(r"^'([^']*)'\s*:\s*'([^']*)'\s*,\s*\[([^\]]*)\]$")
+# fuzzylite 6 writes 'left':'binarymf,[...] (no closing quote): read it too
+_MF = re.compile(r"^'([^']*)'\s*:\s*'([^',]*)'?\s*,\s*\[(.*)\]$")
 _RULE = re.compile(r"^([-\d\s.]+),([-\d\s.]+)\(([^)]*)\)\s*:\s*(\d+)$")
-_METHODS = {"Type": "mamdani", "AndMethod": "min", "OrMethod": "max", "ImpMethod": "min",
-            "AggMethod": "max", "DefuzzMethod": "centroid"}
-_ARITY = {"trimf": 3, "trapmf": 4, "gaussmf": 2}
+_TYPES = ("mamdani", "sugeno", "tsukamoto", "hybrid")
+_NORM_KEYS: dict[str, tuple[str, type[TNorm] | type[SNorm]]] = {
+    "AndMethod": ("conjunction", TNorm), "OrMethod": ("disjunction", SNorm),
+    "ImpMethod": ("implication", TNorm), "AggMethod": ("aggregation", SNorm)}
+#: FIS DefuzzMethod -> ours
+FIS_DEFUZZIFIERS = {"centroid": "centroid", "bisector": "bisector", "mom": "mean_of_maximum",
+                    "som": "smallest_of_maximum", "lom": "largest_of_maximum",
+                    "wtaver": "weighted_average", "wtsum": "weighted_sum"}
+#: Octave's hedge decimals of a term index (in hundredths) -> our hedge words
+FIS_HEDGES = {5: "somewhat", 20: "very", 30: "extremely", 40: "very very"}
+_FUZZYLITE_MARK = "generated with fuzzylite"
 
 
 def _value(text: str) -> Any:
@@ -74,10 +75,14 @@ class _Reader:
         self.vars: dict[tuple[str, int], dict[str, Any]] = {}
         self.rules: list[tuple[int, int, str]] = []   # (line, col, text)
         self.section: tuple[str, int] | None = None
+        self.by_fuzzylite = False
 
     def line(self, no: int, raw: str) -> None:
         text = raw.split("%", 1)[0].strip()
-        if not text or text.startswith("#"):    # fuzzylite writes a '#' comment first
+        if text.startswith("#"):    # fuzzylite writes a '#' comment first
+            self.by_fuzzylite = self.by_fuzzylite or (no == 1 and _FUZZYLITE_MARK in text)
+            return
+        if not text:
             return
         col = raw.index(text[0]) + 1
         head = _SECTION.match(text)
@@ -129,36 +134,80 @@ class _Reader:
                 self.d.error(no, col, f"NumMFs={_shown(value)}, but the section has "
                                       f"{len(spec['mfs'])} MF lines")
 
-    def check_system(self) -> None:
-        for key, expected in _METHODS.items():
-            value, no, col = self.system.get(key, (expected, None, None))
-            if str(value).lower() != expected:
-                what = ("Sugeno (Takagi-Sugeno-Kang) systems" if key == "Type"
-                        else f"{key} '{value}'")
-                self.d.error(no, col, f"{what} cannot run in fuzzynav: it runs Mamdani "
-                                      f"max-min with centroid (expected {key}='{expected}')")
+    def engine(self) -> dict[str, Any]:
+        """The engine keys: the system's methods as our operators, MATLAB's integration
+        (fuzzylite's for a file it wrote)."""
+        engine: dict[str, Any] = {"mode": "float"}
+        if self.by_fuzzylite:
+            engine.update(resolution=FUZZYLITE_RESOLUTION, integration="midpoint")
+            self.d.warn(1, "written by fuzzylite: read with fuzzylite's centroid (1000 "
+                           "midpoints), not MATLAB's 101 points")
+        else:
+            engine.update(resolution=MATLAB_POINTS, integration="samples")
+        for key, (ours, kind) in _NORM_KEYS.items():
+            value, no, col = self.system.get(key, (None, None, None))
+            if value is None:
+                continue
+            name = ALIASES.get(str(value).lower(), str(value).lower())
+            if name in {m.value for m in kind}:
+                engine[ours] = name
+            else:
+                known = sorted({*ALIASES, *(m.value for m in kind)})
+                self.d.error(no, col, f"{key} '{value}' is not supported (expected one of: "
+                                      f"{', '.join(known)})")
+        return engine
+
+    def system_type(self) -> str:
+        value, no, col = self.system.get("Type", ("mamdani", None, None))
+        if str(value).lower() not in _TYPES:
+            self.d.error(no, col, f"Type '{value}' is not supported (expected one of: "
+                                  f"{', '.join(_TYPES)})")
+        return str(value).lower()
+
+    def defuzzifier(self) -> tuple[str, int | None, int | None]:
+        value, no, col = self.system.get("DefuzzMethod", ("centroid", None, None))
+        if str(value).lower() not in FIS_DEFUZZIFIERS:
+            self.d.error(no, col, f"DefuzzMethod '{value}' is not supported (expected one "
+                                  f"of: {', '.join(FIS_DEFUZZIFIERS)})")
+            return "centroid", no, col
+        return FIS_DEFUZZIFIERS[str(value).lower()], no, col
 
 
 def _shown(value: Any) -> str:
     return num(value) if isinstance(value, float) else str(value)
 
 
-# fuzzylite's own FIS names for its FLL terms (what its FIS exporter writes)
-_FUZZYLITE_MF = {"rectmf": "Rectangle", "rampmf": "Ramp", "discretemf": "Discrete"}
+def _weighted_term(spec: dict[str, Any]) -> bool:
+    """Is a term spec a Takagi-Sugeno consequent (constant, linear, a function of inputs)?"""
+    if "constant" in spec or "linear" in spec:
+        return True
+    if "function" in spec:
+        try:
+            return bool(parse_expression(spec["function"]).names - {"x"})
+        except ParameterError:
+            return False
+    return False
 
 
-def _mf(kind: str, params: list[float | None]) -> dict[str, Any] | str:
-    if kind in _FUZZYLITE_MF and None not in params:
-        return term_spec(_FUZZYLITE_MF[kind], [float(v) for v in params if v is not None])
-    if kind not in _ARITY:
-        return f"membership function '{kind}' is not supported (expected one of: " \
-               f"{', '.join([*_ARITY, *_FUZZYLITE_MF])})"
-    if len(params) != _ARITY[kind] or None in params:
-        return f"{kind}: expected {_ARITY[kind]} numbers, but got {params}"
-    p = [float(v) for v in params if v is not None]
-    if kind == "gaussmf":
-        return {"gaussian": {"mean": p[1], "sigma": p[0]}}
-    return {"triangle" if kind == "trimf" else "trapezoid": p}
+def _terms(d: Draft, group: str, name: str, spec: dict[str, Any], out: dict[str, Any]
+           ) -> list[str]:
+    """Read a variable's MF lines into ``out["terms"]``; its term names by MF number."""
+    names: list[str] = []
+    for no, col, text in spec["mfs"]:
+        m = _MF.match(text)
+        names.append(m.group(1) if m else f"mf{len(names) + 1}")
+        if not m:
+            d.error(no, col, f"expected 'name':'kind',[parameters], but got {text}")
+            d.unread_term(group, name, names[-1])
+            continue
+        parsed = fis_mf(m.group(2), m.group(3))
+        if isinstance(parsed, str):
+            d.error(no, col, f"term '{m.group(1)}': {parsed}")
+            d.unread_term(group, name, names[-1])
+            continue
+        out["terms"][m.group(1)] = parsed
+        d.at((group, name, "terms", m.group(1)), no, col)
+    return names
 
 
 def _variable(reader: _Reader, kind: str, spec: dict[str, Any], data: dict[str, Any]
@@ -182,24 +231,47 @@ def _variable(reader: _Reader, kind: str, spec: dict[str, Any], data: dict[str, 
         d.at((group, name, "range"), no, col)
         if group == "outputs":
             out["default"] = 0.5 * (rng[0] + rng[1])
-    names: list[str] = []
-    for no, col, text in spec["mfs"]:
-        m = _MF.match(text)
-        names.append(m.group(1) if m else f"mf{len(names) + 1}")
-        if not m:
-            d.error(no, col, f"expected 'name':'kind',[parameters], but got {text}")
-            d.unread_term(group, name, names[-1])
-            continue
-        parsed = _mf(m.group(2), [number(p) for p in m.group(3).replace(",", " ").split()])
-        if isinstance(parsed, str):
-            d.error(no, col, f"term '{m.group(1)}': {parsed}")
-            d.unread_term(group, name, names[-1])
-            continue
-        out["terms"][m.group(1)] = parsed
-        d.at((group, name, "terms", m.group(1)), no, col)
+    names = _terms(d, group, name, spec, out)
     data.setdefault(group, {})[name] = out
     d.at((group, name), spec["line"], spec["col"])
     return name, names
+
+
+def _defuzzifiers(reader: _Reader, outputs: dict[str, Any]) -> None:
+    """Each output's defuzzifier: weighted for Takagi-Sugeno consequents (and every output
+    of a sugeno or tsukamoto system), else the system's DefuzzMethod."""
+    kind = reader.system_type()
+    method, no, col = reader.defuzzifier()
+    for name, spec in outputs.items():
+        terms = spec["terms"].values()
+        weighted = kind in ("sugeno", "tsukamoto") or (
+            bool(terms) and all(_weighted_term(t) for t in terms))
+        if weighted:
+            spec["defuzzifier"] = method if method.startswith("weighted") else \
+                "weighted_average"
+            spec["aggregation"] = "unbounded_sum"  # what a later rule reads (fuzzylite's)
+        elif method.startswith("weighted"):
+            reader.d.error(no, col, f"output '{name}' holds fuzzy sets: DefuzzMethod "
+                                    f"'{method}' needs Takagi-Sugeno terms")
+        else:
+            spec["defuzzifier"] = method
+        widen_empty_range(reader.d, name, spec, None)
+
+
+def _index(d: Draft, where: tuple[int, int], value: float, variable: str,
+           terms: list[str]) -> str | None:
+    """``variable is [not] [hedges] term`` for a FIS term index (Octave's hedge decimals)."""
+    k = abs(value)
+    whole, hundredths = int(k), round((k - int(k)) * 100)
+    if not 0 < whole <= len(terms):
+        d.error(*where, f"{variable!r} has {len(terms)} terms, but the rule uses {num(k)}")
+        return None
+    if hundredths and hundredths not in FIS_HEDGES:
+        d.error(*where, f"term index {num(k)}: expected a hedge decimal (.05 somewhat, .2 "
+                        "very, .3 extremely, .4 very very)")
+        return None
+    words = ["not"] * (value < 0) + ([FIS_HEDGES[hundredths]] if hundredths else [])
+    return f"{variable} is {' '.join([*words, terms[whole - 1]])}"
 
 
 def _rule(d: Draft, where: tuple[int, int], text: str, inputs: list[tuple[str, list[str]]],
@@ -220,28 +292,26 @@ def _rule(d: Draft, where: tuple[int, int], text: str, inputs: list[tuple[str, l
     if connection not in ("1", "2") or weight is None:
         d.error(no, col + text.index(":"), "expected a weight and a connection 1 (and) or 2 (or)")
         return None
-    words = []
-    for (name, terms), k in zip(inputs, ants, strict=True):
-        if k and 0 < abs(int(k or 0)) <= len(terms):
-            words.append(f"{name} is {'not ' if k < 0 else ''}{terms[abs(int(k)) - 1]}")
-        elif k:
-            d.error(no, col, f"input '{name}' has {len(terms)} terms, but the rule uses "
-                             f"{num(abs(k))}")
+    words = [_index(d, where, k, name, terms) for (name, terms), k in zip(inputs, ants,
+                                                                           strict=True) if k]
     then = []
     for (name, terms), k in zip(outputs, cons, strict=True):
-        if k and k < 0:
-            d.error(no, col, f"output '{name}': negated consequents are not supported")
-        elif k and k <= len(terms):
-            then.append(f"{name} is {terms[int(k) - 1]}")
+        if k and (k < 0 or k != int(k)):
+            d.error(no, col, f"output '{name}': negated or hedged consequents are not "
+                             "supported")
         elif k:
-            d.error(no, col, f"output '{name}' has {len(terms)} terms, but the rule uses "
-                             f"{num(k)}")
-    if not words or not then:
-        d.error(no, col, "a rule needs at least one input and one output index")
+            then.append(_index(d, where, k, name, terms))
+    if not then and len(cons) == len(outputs) and all(k == 0 for k in cons):
+        d.error(no, col, "the rule sets no output (every output index is 0)")
+    if not then or None in words + then:
+        return None
+    if not words:
+        d.error(no, col, "the rule tests no input (fuzzylite writes a rule that tests an "
+                         "output so: FIS cannot hold chained rules)")
         return None
     glue = " and " if connection == "1" else " or "
     tail = "" if weight == 1.0 else f" with {num(weight)}"
-    return f"if {glue.join(words)} then {' and '.join(then)}{tail}"
+    return f"if {glue.join(map(str, words))} then {' and '.join(map(str, then))}{tail}"
 
 
 def read_fis(text: str, file: str = "<fis>") -> tuple[RuleBase, list[str]]:
@@ -249,16 +319,19 @@ def read_fis(text: str, file: str = "<fis>") -> tuple[RuleBase, list[str]]:
     draft = Draft(file)
     reader = _Reader(draft)
     lines = feed(text, reader.line)
-    reader.check_system()
+    if not reader.system and not reader.vars:
+        draft.error(None, None, "no [System] section: the file is empty (fuzzylite 6 writes "
+                                "nothing for an engine with terms it does not know)")
+        draft.incomplete = True
     reader.check_counts()
     data = draft.data
     name = reader.system.get("Name", ("fis",))[0]
     data.update(name=name if isinstance(name, str) and name else "fis",
-                engine={"mode": "float", "resolution": MATLAB_POINTS,
-                        "integration": "samples"})
+                engine=reader.engine())
     declared: dict[str, list[tuple[str, list[str]]]] = {"Input": [], "Output": []}
     for (kind, _), spec in sorted(reader.vars.items()):
         declared[kind].append(_variable(reader, kind, spec, data))
+    _defuzzifiers(reader, data.get("outputs", {}))
     rules: list[str] = []
     for no, col, rule_line in reader.rules:
         rule = _rule(draft, (no, col), rule_line, declared["Input"], declared["Output"])
@@ -269,122 +342,3 @@ def read_fis(text: str, file: str = "<fis>") -> tuple[RuleBase, list[str]]:
             draft.unread(("rules", len(rules)))
     data["rules"] = rules
     return build(draft, lines), draft.warnings
-
-
-def _mf_text(term: str, mf: MembershipFunction) -> str | None:
-    if isinstance(mf, Triangle):
-        return f"'{term}':'trimf',[{num(mf.a)} {num(mf.b)} {num(mf.c)}]"
-    if isinstance(mf, Trapezoid):
-        return f"'{term}':'trapmf',[{num(mf.a)} {num(mf.b)} {num(mf.c)} {num(mf.d)}]"
-    if isinstance(mf, Gaussian):
-        return f"'{term}':'gaussmf',[{num(mf.sigma)} {num(mf.mean)}]"
-    return None
-
-
-_MAX_SPLIT = 64      # FIS lines one nested rule may become
-
-
-def _conjunctions(expr: Expr) -> list[tuple[Is, ...]]:
-    """The antecedent as an OR of ANDs of literals (exact under max-min: the OR terms of a
-    rule are rules of their own, as max aggregation combines them)."""
-    if isinstance(expr, Is):
-        return [(expr,)]
-    parts = [_conjunctions(op) for op in expr.operands]
-    if isinstance(expr, Or):
-        return list(dict.fromkeys(c for part in parts for c in part))
-    out: list[tuple[Is, ...]] = [()]
-    for part in parts:
-        out = [tuple(dict.fromkeys(a + b)) for a in out for b in part][:_MAX_SPLIT + 1]
-    return out
-
-
-def _line(rb: RuleBase, rule: Rule, literals: Sequence[Is], connection: str) -> str:
-    by_input = {x.variable: x for x in literals}
-    ants = []
-    for name, var in rb.inputs.items():
-        lit = by_input.get(name)
-        k = 0 if lit is None else list(var.terms).index(lit.term) + 1
-        ants.append(str(-k if lit is not None and lit.negated else k))
-    sets = {c.variable: c.term for c in rule.consequents}
-    cons = [str(list(o.terms).index(sets[n]) + 1) if n in sets else "0"
-            for n, o in rb.outputs.items()]
-    return f"{' '.join(ants)}, {' '.join(cons)} ({num(rule.weight)}) : {connection}"
-
-
-def _rule_indices(rb: RuleBase, r: int, rule: Rule) -> tuple[list[str], str]:
-    """(FIS rule lines, why not) of one rule: one line for a literal, an AND or an OR of
-    literals; a nested antecedent one line per OR term."""
-    expr: Expr = rule.antecedent
-    flat = [expr] if isinstance(expr, Is) else list(expr.operands)
-    if all(isinstance(x, Is) for x in flat):
-        literals = [x for x in flat if isinstance(x, Is)]
-        if len({x.variable for x in literals}) == len(literals):
-            return [_line(rb, rule, literals, "2" if isinstance(expr, Or) else "1")], ""
-    conjunctions = _conjunctions(expr)
-    if len(conjunctions) > _MAX_SPLIT:
-        return [], f"rule {r}: more than {_MAX_SPLIT} OR terms once its nesting is expanded"
-    for conj in conjunctions:
-        if len({x.variable for x in conj}) != len(conj):
-            return [], (f"rule {r}: FIS tests each input at most once in a rule (after its OR "
-                        "terms are split into rules of their own)")
-    return [_line(rb, rule, conj, "1") for conj in conjunctions], ""
-
-
-def _reasons(rb: RuleBase, lossy: bool) -> tuple[list[str], list[str]]:
-    reasons, warnings = common_limits(rb, "FIS", lossy, "a % comment line")
-    for o in rb.outputs.values():
-        mid = 0.5 * (o.lo + o.hi)
-        if o.default != mid:
-            why = (f"output '{o.name}' has default {num(o.default)}: FIS has no default "
-                   f"(MATLAB returns the middle of the range, {num(mid)}, where no rule fires)")
-            if lossy:
-                warnings.append(f"{LOSSY}{why}; where no rule fires it gives {num(mid)}, "
-                                f"{num(mid - o.default)} from the default")
-            else:
-                reasons.append(why)
-    for kind, variables in (("input", rb.inputs), ("output", rb.outputs)):
-        for v in variables.values():
-            reasons += [f"{kind} '{v.name}', term '{t}': points terms have no FIS "
-                        "counterpart (trimf, trapmf, gaussmf only)"
-                        for t, mf in v.terms.items() if _mf_text(t, mf) is None]
-    if rb.resolution != MATLAB_POINTS:
-        warnings.append(f"FIS has no resolution: MATLAB defuzzifies over {MATLAB_POINTS} "
-                        f"points, the rule base over {rb.resolution}")
-    return reasons, warnings
-
-
-def _note(v: InputVariable | OutputVariable) -> str:
-    """What FIS cannot say about a variable (written lossy, as a comment), or ""."""
-    if isinstance(v, InputVariable):
-        return source_note(v) if v.source.kind is not SourceKind.NAMED else ""
-    return relative_note(v) if v.relative_to is not None else ""
-
-
-def write_fis(rb: RuleBase, lossy: bool = False) -> tuple[str, list[str]]:
-    """FIS text of ``rb`` and warnings; `ConversionError` for what FIS cannot hold
-    (``lossy``: sources and relative_to become comment lines, defaults the middle of the
-    range, each said)."""
-    reasons, warnings = _reasons(rb, lossy)
-    indices = [_rule_indices(rb, r, rule) for r, rule in enumerate(rb.rules)]
-    reasons += [why for _, why in indices if why]
-    lines = [text for texts, _ in indices for text in texts]
-    if reasons:
-        raise ConversionError("FIS", reasons)
-    out = ["[System]", f"Name='{rb.name}'", "Type='mamdani'", "Version=2.0",
-           f"NumInputs={len(rb.inputs)}", f"NumOutputs={len(rb.outputs)}",
-           f"NumRules={len(lines)}", "AndMethod='min'", "OrMethod='max'", "ImpMethod='min'",
-           "AggMethod='max'", "DefuzzMethod='centroid'"]
-    blocks: list[tuple[str, list[InputVariable | OutputVariable]]] = [
-        ("Input", list(rb.inputs.values())), ("Output", list(rb.outputs.values()))]
-    for kind, variables in blocks:
-        for k, v in enumerate(variables, start=1):
-            out.append("")
-            note = _note(v)
-            if note:
-                out.append(f"% {kind.lower()} '{v.name}': {note}")
-            out += [f"[{kind}{k}]", f"Name='{v.name}'", f"Range=[{num(v.lo)} {num(v.hi)}]",
-                    f"NumMFs={len(v.terms)}"]
-            out += [f"MF{j}={_mf_text(t, mf)}" for j, (t, mf) in enumerate(v.terms.items(), 1)]
-    out += ["", "[Rules]", *lines]
-    return "\n".join(out) + "\n", warnings
-

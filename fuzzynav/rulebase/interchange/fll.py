@@ -25,7 +25,14 @@ from typing import Any
 
 from fuzzynav.fuzzy.model import RuleBase
 from fuzzynav.fuzzy.operators import SNorm, TNorm
-from fuzzynav.rulebase.interchange._common import Draft, build, feed, num, number
+from fuzzynav.rulebase.interchange._common import (
+    Draft,
+    build,
+    feed,
+    num,
+    number,
+    widen_empty_range,
+)
 from fuzzynav.rulebase.interchange.fll_terms import fll_norm, term_spec
 
 __all__ = ["FUZZYLITE_RESOLUTION", "FUZZYLITE_THRESHOLD", "read_fll", "term_spec"]
@@ -271,14 +278,7 @@ def _aggregations(reader: _Reader) -> None:
 def _defaults(draft: Draft) -> None:
     for name, spec in draft.data.get("outputs", {}).items():
         line = spec.pop("_default_line", None)
-        rng = spec.get("range")
-        if (str(spec.get("defuzzifier", "")).startswith("weighted") and isinstance(rng, list)
-                and len(rng) == 2 and rng[0] == rng[1]):
-            # fuzzylite does not use a Takagi-Sugeno output's range; ours must not be empty
-            spec["range"] = [rng[0] - 1.0, rng[1] + 1.0]
-            draft.warn(line, f"output '{name}': range [{num(rng[0])}, {num(rng[1])}] is empty; "
-                             f"read as [{num(rng[0] - 1)}, {num(rng[1] + 1)}] (a weighted "
-                             "output's value is not kept in its range)")
+        widen_empty_range(draft, name, spec, line)
         if "range" not in spec or isinstance(spec.get("default"), float):
             continue
         lo, hi = spec["range"]
