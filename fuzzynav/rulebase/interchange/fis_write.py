@@ -39,8 +39,8 @@ _MAX_SPLIT = 64      # FIS lines one nested rule may become
 _MATLAB_NAMES = {TNorm.MINIMUM: "min", TNorm.ALGEBRAIC_PRODUCT: "prod", SNorm.MAXIMUM: "max",
                  SNorm.ALGEBRAIC_SUM: "probor", SNorm.UNBOUNDED_SUM: "sum"}
 _DEFUZZ_NAMES = {v: k for k, v in FIS_DEFUZZIFIERS.items()}
-_HEDGE_DECIMALS = {(Hedge(w),): k / 100 for k, w in FIS_HEDGES.items() if " " not in w}
-_HEDGE_DECIMALS[(Hedge.VERY, Hedge.VERY)] = 0.4
+_HEDGE_DECIMALS: dict[tuple[Hedge, ...], float] = {
+    tuple(Hedge(w) for w in words.split()): k / 100 for k, words in FIS_HEDGES.items()}
 
 
 def _conjunctions(expr: Expr) -> list[tuple[Is, ...]]:
