@@ -112,5 +112,5 @@ def test_fuzzylites_own_fis_and_fcl_exports_convert_or_are_expected(fmt: str) ->
                          f"{' for ' + repr(text) if text else ''}: update fuzzylite_exports.py")
     assert wrong == []
     passed = [o for o in outcomes if o.status == "pass"]
-    assert len(passed) == 61 - len(expected) == {"fis": 53, "fcl": 10}[fmt]
+    assert len(passed) == 61 - len(expected) == {"fis": 53, "fcl": 56}[fmt]
     assert all(o.worst <= TOLERANCE for o in passed)

@@ -235,6 +235,7 @@ def test_fis_and_fcl_syntax_errors() -> None:
                                                     "TERM excellent := (6, 0) (9, 1)")
     with pytest.raises(RuleBaseError, match=r"t\.fcl:18:1: expected ';', but got 'END_FUZZIFY'"):
         read_fcl(fcl, "t.fcl")
-    cogs = (DATA / "tipper.fcl").read_text().replace("METHOD : COG", "METHOD : COGS")
-    with pytest.raises(RuleBaseError, match=r"t\.fcl:30:14: METHOD : COGS is not supported"):
+    cogs = (DATA / "tipper.fcl").read_text().replace("METHOD : COG", "METHOD : CENTRE")
+    with pytest.raises(RuleBaseError, match=r"t\.fcl:30:14: METHOD : CENTRE is not supported "
+                                            r"\(expected one of: COG, COA, MM"):
         read_fcl(cogs, "t.fcl")

@@ -3,13 +3,11 @@ parse-stage and build-stage problems in one pass."""
 
 from __future__ import annotations
 
-import dataclasses
-
 import numpy as np
 import pytest
 
 from fuzzynav.errors import RuleBaseError
-from fuzzynav.fuzzy.membership import Gaussian, Points, Ramp, Rectangle, Triangle
+from fuzzynav.fuzzy.membership import Gaussian, Ramp, Rectangle, Triangle
 from fuzzynav.rulebase.interchange import read_fcl, read_fis, read_fll
 
 # The shape of what fuzzylite 6 exports (its first line is a comment), our own content.
@@ -111,7 +109,7 @@ InputVariable: light
 OutputVariable: power
   range: 0 1
   default: nan
-  defuzzifier: Centroid 101
+  defuzzifier: Centroid
   term: low Trapezoid 0 0 0.25 0.5
   term: mid Rectangle 0.25 0.75
   term: high Triangle 0.5 0.75 1
@@ -134,8 +132,7 @@ def test_fcl_in_fuzzylites_dialect_reads_as_its_fll() -> None:
     assert [r.text for r in rb.rules] == [r.text for r in same.rules]
     xs = np.linspace(0, 1, 41)
     a = rb.engine("float").infer_batch({"light": xs})
-    # The FLL reader keeps fuzzylite's midpoint centroid; FCL has none: compare the systems.
-    same = dataclasses.replace(same, integration=rb.integration)
+    # fuzzylite wrote it (its first line): read with fuzzylite's centroid, as its FLL is
     b = same.engine("float").infer_batch({"light": xs})
     np.testing.assert_array_equal(a.outputs["power"], b.outputs["power"])
 
@@ -175,27 +172,72 @@ END_FUNCTION_BLOCK
 
 
 def test_jfuzzylogic_fcl_every_problem_at_once_parse_and_build() -> None:
+    text = FCL_JFUZZY.replace("gbell 2 4 5", "freeform 2 4 5")
     with pytest.raises(RuleBaseError) as err:
-        read_fcl(FCL_JFUZZY, "tipper.fcl")
+        read_fcl(text, "tipper.fcl")
     lines = str(err.value).splitlines()
     assert lines == [
-        "tipper.fcl:6:16: jFuzzyLogic's gbell (generalized bell) terms are not supported",
-        "tipper.fcl:16:17: a singleton term (jFuzzyLogic, defuzzified by COGS: a "
-        "Takagi-Sugeno constant) is not supported: fuzzynav runs Mamdani with centroid",
+        "tipper.fcl:6:16: unknown term kind 'freeform' (expected a point list, a number, "
+        "jFuzzyLogic's trian, trape, gauss, gbell, sigm, dsigm, or fuzzylite's Triangle, "
+        "Trapezoid, Bell, ...)",
+        "tipper.fcl:16:8: outputs.tip.terms.cheap: a constant term is a Takagi-Sugeno "
+        "consequent: it needs defuzzifier weighted_average or weighted_sum, not centroid",
         # a build-stage problem, in the same pass:
-        "tipper.fcl:28:3: rules[2]: column 15 of the rule: unknown term 'excelent' for input "
-        "'service'; did you mean 'excellent'?",
+        "tipper.fcl:28:3: rules.No1.rules[2]: column 15 of the rule: unknown term 'excelent' "
+        "for input 'service'; did you mean 'excellent'?",
     ]
 
 
-def test_jfuzzylogic_shapes_that_fuzzynav_runs() -> None:
-    text = (FCL_JFUZZY.replace("gbell 2 4 5", "trian 2 5 8")
-            .replace("TERM cheap := 5;", "TERM cheap := trian 0 5 10;")
-            .replace("excelent", "excellent"))
-    rb, _ = read_fcl(text, "tipper.fcl")
-    assert rb.inputs["service"].terms["poor"] == Gaussian(0.0, 1.5)
-    assert rb.inputs["food"].terms["rancid"] == Triangle(0.0, 0.0, 4.0)
-    assert rb.inputs["food"].terms["delicious"] == Points((6.0, 9.0), (0.0, 1.0))
+JFUZZY_SINGLETONS = """\
+FUNCTION_BLOCK tipper   // jFuzzyLogic's dialect: its shapes, singletons defuzzified by COGS
+VAR_INPUT service : REAL; food : REAL; END_VAR
+VAR_OUTPUT tip : REAL; END_VAR
+FUZZIFY service
+  TERM poor := gauss 0 1.5;
+  TERM good := gbell 2 4 5;
+  TERM excellent := sigm 3 8;
+  RANGE := (0 .. 10);
+END_FUZZIFY
+FUZZIFY food
+  TERM rancid := trape 0 0 1 4;
+  TERM delicious := trian 5 10 15;
+  RANGE := (0 .. 10);
+END_FUZZIFY
+DEFUZZIFY tip
+  TERM cheap := 5;
+  TERM average := 15;
+  TERM generous := 25;
+  METHOD : COGS;
+  DEFAULT := 0;
+  RANGE := (0 .. 30);
+END_DEFUZZIFY
+RULEBLOCK No1
+  AND : PROD;
+  ACT : MIN;
+  ACCU : MAX;
+  RULE 1 : IF service IS poor OR food IS rancid THEN tip IS cheap;
+  RULE 2 : IF service IS good THEN tip IS average;
+  RULE 3 : IF service IS excellent AND food IS delicious THEN tip IS generous WITH 0.5;
+END_RULEBLOCK
+END_FUNCTION_BLOCK
+"""
+
+
+def test_jfuzzylogic_shapes_and_singletons_compute_as_defined() -> None:
+    rb, warnings = read_fcl(JFUZZY_SINGLETONS, "tipper.fcl")
+    assert warnings == []
+    s, f = np.meshgrid(np.linspace(0, 10, 21), np.linspace(0, 10, 21))
+    s, f = s.ravel(), f.ravel()
+    poor = np.exp(-s**2 / (2 * 1.5**2))
+    good = 1 / (1 + np.abs((s - 5) / 2) ** 8)                 # gbell a=2, b=4, mean 5
+    excellent = 1 / (1 + np.exp(-3 * (s - 8)))                # sigm gain 3, center 8
+    rancid = np.clip((4 - f) / 3, 0, 1)                        # trape 0 0 1 4
+    delicious = np.clip((f - 5) / 5, 0, 1)                     # trian 5 10 15 on [0, 10]
+    # OR is AND's dual: PROD -> probabilistic sum; singletons weighed by activation
+    w = [poor + rancid - poor * rancid, good, 0.5 * excellent * delicious]
+    want = (5 * w[0] + 15 * w[1] + 25 * w[2]) / (w[0] + w[1] + w[2])
+    got = rb.engine("float").infer_batch({"service": s, "food": f})
+    np.testing.assert_allclose(got.outputs["tip"], want, rtol=0, atol=1e-12)
 
 
 def test_fll_discrete_keeps_its_end_grades_beyond_the_ends() -> None:

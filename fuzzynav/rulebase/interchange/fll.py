@@ -20,11 +20,11 @@ fuzzylite's ``default: nan`` (its answer when no rule fires) is said by our
 
 from __future__ import annotations
 
-import re
 from typing import Any
 
 from fuzzynav.fuzzy.model import RuleBase
 from fuzzynav.fuzzy.operators import SNorm, TNorm
+from fuzzynav.rulebase.interchange._blocks import block_name, settle_aggregations
 from fuzzynav.rulebase.interchange._common import (
     Draft,
     build,
@@ -52,8 +52,6 @@ _DEFUZZIFIERS = {"Centroid": "centroid", "Bisector": "bisector",
                  "LargestOfMaximum": "largest_of_maximum",
                  "WeightedAverage": "weighted_average", "WeightedSum": "weighted_sum"}
 _WEIGHTED_TYPES = ("TakagiSugeno", "Tsukamoto", "Automatic")
-_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
-_THEN = re.compile(r"\bthen\b(.*?)(?:\bwith\b|$)")
 
 
 class _Reader:
@@ -87,7 +85,7 @@ class _Reader:
 
     def open(self, no: int, col: int, kind: str, name: str) -> None:
         if kind == "RuleBlock":
-            name = self.block_name(name)
+            name = block_name(name, self.blocks)
             self.blocks[name] = {"rules": []}
             self.block_lines[name] = no
             self.d.at(("rules", name), no, col)
@@ -98,14 +96,6 @@ class _Reader:
             group = "inputs" if kind == "InputVariable" else "outputs"
             self.data.setdefault(group, {})[name] = {"terms": {}}
             self.d.at((group, name), no, col)
-
-    def block_name(self, name: str) -> str:
-        """A block's name as our files need one: unnamed blocks are rules, rules_2..."""
-        base = name if _NAME.match(name) else "rules"
-        unique, k = base, 2
-        while unique in self.blocks:
-            unique, k = f"{base}_{k}", k + 1
-        return unique
 
     def prop(self, no: int, col: int, key: str, value: str) -> None:
         kind, name = self.section or ("", "")
@@ -237,42 +227,16 @@ def _camel(snake: str) -> str:
     return "".join(part.capitalize() for part in snake.split("_"))
 
 
-def _outputs_of(rule: str) -> set[str]:
-    """The output names a rule's text concludes (``then A is x and B is y``)."""
-    match = _THEN.search(rule)
-    return set(re.findall(r"([A-Za-z_]\w*)\s+is\b", match.group(1))) if match else set()
-
-
 def _aggregations(reader: _Reader) -> None:
-    """fuzzylite aggregates per output, we per block and across blocks: each output takes
-    its own; each block that of the fuzzy-set outputs it concludes (they must agree)."""
-    outputs = reader.data.get("outputs", {})
-    per_output: dict[str, str] = {}
-    for name, spec in outputs.items():
-        value, no, col = spec.pop("_aggregation", (None, None, None))
-        weighted = str(spec.get("defuzzifier", "")).startswith("weighted")
-        if value is None:
-            # fuzzylite sums a term's activations where a later rule reads them
-            spec["aggregation"] = "unbounded_sum" if weighted else "maximum"
-            if not weighted and no is not None:
-                reader.d.error(no, col, f"output '{name}': aggregation none needs a "
-                               "weighted defuzzifier (fuzzylite aggregates fuzzy sets)")
-            continue
-        ours = fll_norm(value, SNorm)
-        if ours is None:
-            reader.d.error(no, col, f"aggregation {value} is not a fuzzylite s-norm")
-            continue
-        spec["aggregation"] = ours
-        if not weighted:
-            per_output[name] = ours
-    for block_name, block in reader.blocks.items():
-        used = {per_output[o] for r in block["rules"] for o in _outputs_of(r) if o in per_output}
-        if len(used) > 1:
-            reader.d.error(reader.block_lines[block_name], 1, f"rule block '{block_name}' "
-                           f"concludes outputs aggregated differently ({', '.join(sorted(used))})"
-                           ": fuzzynav aggregates one block by one s-norm; split the block")
-        elif used:
-            block["aggregation"] = used.pop()
+    """fuzzylite's aggregation names to ours, then onto blocks (`settle_aggregations`)."""
+    for spec in reader.data.get("outputs", {}).values():
+        value, no, col = spec.get("_aggregation", (None, None, None))
+        if value is not None:
+            ours = fll_norm(value, SNorm)
+            if ours is None:
+                reader.d.error(no, col, f"aggregation {value} is not a fuzzylite s-norm")
+            spec["_aggregation"] = (ours or "maximum", no, col)
+    settle_aggregations(reader.d, reader.blocks, reader.block_lines)
 
 
 def _defaults(draft: Draft) -> None:
