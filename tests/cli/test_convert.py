@@ -29,8 +29,8 @@ def test_fll_to_yaml_then_check_and_fmt(tmp_path: Path) -> None:
     assert result.exit_code == 0, result.stderr
     assert result.stdout == f"wrote {out}\n"
     assert result.stderr == (f"warning: {DATA / 'tipper.fll'}:27: output 'tip': default nan "
-                             "(fuzzylite's no-rule value) has no counterpart; using the "
-                             "middle of the range, 15\n")
+                             "(fuzzylite's no-rule value): where no rule fires, no_rule_fired "
+                             "says so and the value is the middle of the range, 15\n")
     assert out.read_text().startswith("# converted from tipper.fll by fuzzynav convert\n"
                                       "name: tipper\n")
     runner = CliRunner()
@@ -65,10 +65,12 @@ def test_refusals_and_usage_errors(tmp_path: Path) -> None:
     fis = _run(TIPPING, tmp_path / "t.fis")
     assert fis.exit_code == 1
     assert "output 'tip' has default 15: FIS has no default" in fis.stderr
-    product = _run(DATA / "obstacle_avoidance.fll", tmp_path / "o.yaml")
+    highest = tmp_path / "highest.fll"
+    highest.write_text((DATA / "obstacle_avoidance.fll").read_text().replace(
+        "activation: General", "activation: Highest"))
+    product = _run(highest, tmp_path / "o.yaml")
     assert product.exit_code == 1
-    assert f"{DATA / 'obstacle_avoidance.fll'}:25:16: implication AlgebraicProduct is not " \
-           "supported" in product.stderr
+    assert f"{highest}:25:15: activation Highest is not supported" in product.stderr
     assert product.stderr.splitlines()[-1].startswith("Error: 1 problem in ")
     unknown = _run(TIPPING, tmp_path / "t.txt")
     assert unknown.exit_code == 2

@@ -16,7 +16,15 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from fuzzynav.errors import FuzzyNavError, Problem, RuleBaseError
-from fuzzynav.fuzzy.membership import Gaussian, MembershipFunction, Points, Trapezoid, Triangle
+from fuzzynav.fuzzy.membership import (
+    Gaussian,
+    MembershipFunction,
+    Points,
+    Ramp,
+    Rectangle,
+    Trapezoid,
+    Triangle,
+)
 from fuzzynav.fuzzy.model import And, BoardConfig, Expr, Is, Mode, Or, RuleBase, SourceKind
 from fuzzynav.rulebase.interchange._lossy import LOSSY
 from fuzzynav.rulebase.loader import rulebase_from_document
@@ -207,8 +215,12 @@ def as_points(mf: MembershipFunction, lo: float, hi: float) -> tuple[list[tuple[
         return [], "a gaussian is not piecewise linear"
     if isinstance(mf, Points):
         return list(zip(mf.xs, mf.mus, strict=True)), ""
+    if isinstance(mf, Ramp):            # constant beyond both ends, as points are
+        return sorted([(mf.start, 0.0), (mf.end, 1.0)]), ""
+    if isinstance(mf, Rectangle):
+        mf = Trapezoid(mf.start, mf.start, mf.end, mf.end)
     if not isinstance(mf, Triangle | Trapezoid):
-        return [], f"a {mf.kind.replace('_', ' ')} term is not a point list here"
+        return [], f"a {mf.kind.replace('_', ' ')} term is not piecewise linear"
     corners = [mf.a, mf.b, mf.b, mf.c] if isinstance(mf, Triangle) else [mf.a, mf.b, mf.c, mf.d]
     pts = list(zip(corners, [0.0, 1.0, 1.0, 0.0], strict=True))
     if pts[0][0] == pts[1][0]:                      # vertical rising edge

@@ -4,21 +4,22 @@ Each loss is said in a warning that starts ``lossy:``; nothing is dropped silent
 (or any) source becomes a plain input supplied by name, the source kept as text; an output
 ``relative_to`` an input becomes a plain output, the relation kept as text (whoever runs the
 file adds the input back); a gaussian becomes a point list, with the largest difference to
-the gaussian over the range stated.
+the gaussian over the range stated (any other curve likewise, sampled over the range).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from fuzzynav.fuzzy.membership import Gaussian
+from fuzzynav.fuzzy.membership import Gaussian, MembershipFunction
 from fuzzynav.fuzzy.model import InputVariable, OutputVariable, SourceKind
 
-__all__ = ["LOSSY", "gaussian_points", "relative_note", "source_note"]
+__all__ = ["LOSSY", "curve_points", "gaussian_points", "relative_note", "source_note"]
 
 LOSSY = "lossy: "
 _GAUSS_POINTS = 49        # over mean +- 4 sigma: a step of sigma / 6
 _CHECK_POINTS = 4001
+_CURVE_POINTS = 101       # a curve other than a gaussian: samples over the range
 
 
 def source_note(v: InputVariable) -> str:
@@ -46,4 +47,18 @@ def gaussian_points(mf: Gaussian, lo: float, hi: float) -> tuple[list[tuple[floa
     mus = mf(xs)
     grid = np.linspace(lo, hi, _CHECK_POINTS)
     error = float(np.max(np.abs(np.interp(grid, xs, mus) - mf(grid))))
+    return [(float(x), float(m)) for x, m in zip(xs, mus, strict=True)], error
+
+
+def curve_points(mf: MembershipFunction, lo: float, hi: float
+                 ) -> tuple[list[tuple[float, float]], float]:
+    """A point list for any membership function on [lo, hi] (a gaussian's own; others
+    sampled over the range with their break points) and the largest difference."""
+    if isinstance(mf, Gaussian):
+        return gaussian_points(mf, lo, hi)
+    inside = [b for b in mf.breakpoints() if lo < b < hi]
+    xs = np.unique(np.concatenate([np.linspace(lo, hi, _CURVE_POINTS), inside]))
+    mus = np.clip(mf(xs), 0.0, 1.0)
+    grid = np.linspace(lo, hi, _CHECK_POINTS)
+    error = float(np.max(np.abs(np.interp(grid, xs, mus) - np.clip(mf(grid), 0.0, 1.0))))
     return [(float(x), float(m)) for x, m in zip(xs, mus, strict=True)], error

@@ -1,26 +1,137 @@
-"""IEC 61131-7 FCL written (`fuzzynav.rulebase.interchange.fcl` reads it).
+"""IEC 61131-7 FCL written (`fcl` reads it).
 
-IEC point lists only (every reader takes them), RANGE in every block, METHOD COG, the
-rule block MIN/MIN/MAX. A gaussian has no point list: refused, or with ``lossy`` written as
-points with the largest difference stated; a vertical edge inside the range is refused.
+IEC where IEC has it: point lists for piecewise linear terms, singletons for constants,
+RANGE in every block, METHOD (COG, COA, MM, LM, RM, COGS), each rule block a RULEBLOCK with
+its AND, OR, ACT and ACCU (MIN, PROD, BDIF, MAX, ASUM, BSUM, NSUM), DEFAULT. What only
+fuzzylite's dialect holds is written in it, each use said in a warning (an IEC-only reader
+will not take it): its other norms (EPROD, HSUM...), COGSS (a weighted sum), Linear,
+Function and monotonic terms of weighted outputs, hedges in rules, ``DEFAULT := v | NC``
+(lock_previous), ACCU of an output aggregated otherwise than its blocks. A curve (gaussian,
+bell, sigmoid...) of a fuzzy set has no FCL form: refused, or with ``lossy`` written as
+points with the largest difference stated; so is a vertical edge inside the range; a
+block's activation threshold (FCL fires every rule) likewise.
 """
 
 from __future__ import annotations
 
 import re
 
-from fuzzynav.fuzzy.membership import Gaussian
-from fuzzynav.fuzzy.model import InputVariable, OutputVariable, RuleBase, SourceKind
-from fuzzynav.rulebase.fmt import rule_text
-from fuzzynav.rulebase.interchange._common import ConversionError, as_points, common_limits, num
-from fuzzynav.rulebase.interchange._lossy import (
-    LOSSY,
-    gaussian_points,
-    relative_note,
-    source_note,
+from fuzzynav.fuzzy.membership import Constant, Function, Linear
+from fuzzynav.fuzzy.model import (
+    Defuzzifier,
+    InputVariable,
+    OutputVariable,
+    RuleBase,
+    RuleBlock,
+    SourceKind,
 )
+from fuzzynav.fuzzy.operators import SNorm, TNorm
+from fuzzynav.rulebase.fmt import rule_text
+from fuzzynav.rulebase.interchange._common import (
+    ConversionError,
+    as_points,
+    common_limits,
+    leaves,
+    num,
+)
+from fuzzynav.rulebase.interchange._lossy import LOSSY, curve_points, relative_note, source_note
+from fuzzynav.rulebase.interchange.fcl_terms import fcl_method, fcl_norm_name
+from fuzzynav.rulebase.interchange.fll_terms import fll_term
 
 __all__ = ["write_fcl"]
+
+_IEC_NORMS = {TNorm.MINIMUM, TNorm.ALGEBRAIC_PRODUCT, TNorm.BOUNDED_DIFFERENCE,
+              SNorm.MAXIMUM, SNorm.ALGEBRAIC_SUM, SNorm.BOUNDED_SUM, SNorm.NORMALIZED_SUM}
+_DIALECT = "written in fuzzylite's FCL dialect (IEC has no such thing): "
+
+
+class _Writer:
+    def __init__(self, rb: RuleBase, lossy: bool) -> None:
+        self.rb, self.lossy = rb, lossy
+        self.reasons, self.warnings = common_limits(rb, "FCL", lossy, "a (* comment *)")
+        self.out: list[str] = []
+
+    def dialect(self, what: str) -> None:
+        self.warnings.append(_DIALECT + what)
+
+    def loss(self, why: str, instead: str) -> None:
+        if self.lossy:
+            self.warnings.append(f"{LOSSY}{why}; {instead}")
+        else:
+            self.reasons.append(why)
+
+    def term_line(self, v: InputVariable | OutputVariable, term: str) -> str:
+        mf = v.terms[term]
+        where = f"{'input' if isinstance(v, InputVariable) else 'output'} '{v.name}', " \
+                f"term '{term}'"
+        if isinstance(mf, Constant):
+            return f"TERM {term} := {num(mf.value)};"
+        if isinstance(v, OutputVariable) and v.defuzzifier.weighted:
+            self.dialect(f"{where}: {mf.kind.replace('_', ' ')} consequent")
+            return f"TERM {fll_term(term, mf, list(self.rb.inputs)).replace(' ', ' := ', 1)};"
+        pts, why = as_points(mf, v.lo, v.hi)
+        if why and isinstance(mf, Linear | Function):
+            why = f"a {mf.kind} term is not a fuzzy set"
+        if why:
+            if self.lossy and not isinstance(mf, Linear | Function):
+                pts, error = curve_points(mf, v.lo, v.hi)
+                self.warnings.append(f"{LOSSY}{where}: {why}; written as {len(pts)} points, "
+                                     f"at most {error:.2g} from it on the range")
+            else:
+                self.reasons.append(f"{where}: {why}; FCL terms are point lists")
+        return f"TERM {term} := " + " ".join(f"({num(x)}, {num(m)})" for x, m in pts) + ";"
+
+    def variables(self) -> None:
+        for kind, variables in (("FUZZIFY", self.rb.inputs), ("DEFUZZIFY", self.rb.outputs)):
+            for v in variables.values():
+                self.out.append(f"{kind} {v.name}")
+                if _note(v):
+                    self.out.append(f"    (* {_note(v)} *)")
+                self.out += [f"    {self.term_line(v, t)}" for t in v.terms]
+                self.out.append(f"    RANGE := ({num(v.lo)} .. {num(v.hi)});")
+                if isinstance(v, OutputVariable):
+                    self.out += self.output_lines(v)
+                self.out += [f"END_{kind}", ""]
+
+    def output_lines(self, o: OutputVariable) -> list[str]:
+        if o.defuzzifier is Defuzzifier.WEIGHTED_SUM:
+            self.dialect(f"output '{o.name}': METHOD : COGSS (a weighted sum)")
+        lines = [f"    METHOD : {fcl_method(o.defuzzifier)};"]
+        blocks = {b.operators.aggregation for b in self.rb.rule_blocks
+                  if any(c.variable == o.name for r in b.rules for c in r.consequents)}
+        if (o.aggregation is not None and not o.defuzzifier.weighted
+                and blocks - {o.aggregation}):
+            self.dialect(f"output '{o.name}': ACCU : {fcl_norm_name(o.aggregation)} in "
+                         "DEFUZZIFY (its blocks' sets joined by it)")
+            lines.append(f"    ACCU : {self.norm(o.aggregation, 'ACCU')};")
+        if o.lock_previous:
+            self.dialect(f"output '{o.name}': DEFAULT := {num(o.default)} | NC (lock_previous)")
+        return [*lines, f"    DEFAULT := {num(o.default)}{' | NC' if o.lock_previous else ''};"]
+
+    def norm(self, op: TNorm | SNorm, key: str) -> str:
+        name = fcl_norm_name(op)
+        if op not in _IEC_NORMS:
+            self.dialect(f"{key} : {name} ({op.value})")
+        return name
+
+    def block(self, block: RuleBlock) -> None:
+        ops = block.operators
+        if ops.threshold:
+            self.loss(f"rule block '{block.name}': threshold {num(ops.threshold)}: FCL fires "
+                      "every rule", "written without it")
+        self.out += [f"RULEBLOCK {block.name}",
+                     f"    AND : {self.norm(ops.conjunction, 'AND')};",
+                     f"    OR : {self.norm(ops.disjunction, 'OR')};",
+                     f"    ACT : {self.norm(ops.implication, 'ACT')};",
+                     f"    ACCU : {self.norm(ops.aggregation, 'ACCU')};"]
+        keywords = {w: w.upper() for w in ("if", "then", "and", "or", "is", "not", "with")}
+        for k, r in enumerate(block.rules):
+            hedged = [lit for lit in leaves(r.antecedent) if lit.hedges]
+            if hedged:
+                self.dialect(f"rule block '{block.name}', rule {k}: hedge "
+                             f"'{' '.join(h.value for h in hedged[0].hedges)}'")
+            self.out.append(f"    RULE {k + 1} : {rule_text(r, keywords)};")
+        self.out += ["END_RULEBLOCK", ""]
 
 
 def _note(v: InputVariable | OutputVariable) -> str:
@@ -29,50 +140,24 @@ def _note(v: InputVariable | OutputVariable) -> str:
     return relative_note(v) if v.relative_to is not None else ""
 
 
-def _block(rb: RuleBase, out: list[str], reasons: list[str], losses: list[str] | None
-           ) -> None:
-    """FUZZIFY and DEFUZZIFY blocks; ``losses`` None: not lossy."""
-    for kind, variables in (("FUZZIFY", rb.inputs), ("DEFUZZIFY", rb.outputs)):
-        for v in variables.values():
-            out.append(f"{kind} {v.name}")
-            if _note(v):
-                out.append(f"    (* {_note(v)} *)")
-            for term, mf in v.terms.items():
-                pts, why = as_points(mf, v.lo, v.hi)
-                where = f"{'input' if kind == 'FUZZIFY' else 'output'} '{v.name}', term '{term}'"
-                if why and losses is not None and isinstance(mf, Gaussian):
-                    pts, error = gaussian_points(mf, v.lo, v.hi)
-                    losses.append(f"{LOSSY}{where}: a gaussian is not piecewise linear; written "
-                                  f"as {len(pts)} points, at most {error:.2g} from it on the "
-                                  "range")
-                elif why:
-                    reasons.append(f"{where}: {why}; FCL terms are point lists")
-                out.append(f"    TERM {term} := " + " ".join(f"({num(x)}, {num(m)})"
-                                                             for x, m in pts) + ";")
-            out.append(f"    RANGE := ({num(v.lo)} .. {num(v.hi)});")
-            if kind == "DEFUZZIFY":
-                out += ["    METHOD : COG;", f"    DEFAULT := {num(v.default)};"]  # type: ignore[union-attr]
-            out += [f"END_{kind}", ""]
-
-
 def write_fcl(rb: RuleBase, lossy: bool = False) -> tuple[str, list[str]]:
     """FCL text of ``rb`` and warnings; `ConversionError` for what FCL cannot hold
-    (``lossy``: sources and relative_to become comments, gaussians points, each said)."""
-    reasons, warnings = common_limits(rb, "FCL", lossy, "a (* comment *)")
+    (``lossy``: sources and relative_to become comments, curves points, each said)."""
+    w = _Writer(rb, lossy)
     name = re.sub(r"\W", "_", rb.name).strip("_") or "rulebase"    # an FCL identifier
-    out = [f"FUNCTION_BLOCK {'_' + name if name[0].isdigit() else name}", ""]
+    w.out = [f"FUNCTION_BLOCK {'_' + name if name[0].isdigit() else name}", ""]
     if rb.description:
-        out += [f"(* {rb.description.replace('*)', '* )')} *)", ""]
+        w.out += [f"(* {rb.description.replace('*)', '* )')} *)", ""]
     for kind, variables in (("VAR_INPUT", rb.inputs), ("VAR_OUTPUT", rb.outputs)):
-        out += [kind, *[f"    {n} : REAL;" for n in variables], "END_VAR", ""]
-    _block(rb, out, reasons, warnings if lossy else None)
-    if reasons:
-        raise ConversionError("FCL", reasons)
-    if rb.resolution != 101:
-        warnings.append(f"FCL has no resolution: engine.resolution {rb.resolution} is not "
-                        "written (a reader samples COG its own way)")
-    keywords = {w: w.upper() for w in ("if", "then", "and", "or", "is", "not", "with")}
-    out += ["RULEBLOCK rules", "    AND : MIN;", "    ACT : MIN;", "    ACCU : MAX;"]
-    out += [f"    RULE {k + 1} : {rule_text(r, keywords)};" for k, r in enumerate(rb.rules)]
-    out += ["END_RULEBLOCK", "", "END_FUNCTION_BLOCK"]
-    return "\n".join(out) + "\n", warnings
+        w.out += [kind, *[f"    {n} : REAL;" for n in variables], "END_VAR", ""]
+    w.variables()
+    for block in rb.rule_blocks:
+        w.block(block)
+    if w.reasons:
+        raise ConversionError("FCL", w.reasons)
+    resolutions = {o.resolution or rb.resolution for o in rb.outputs.values()}
+    if resolutions != {101}:
+        w.warnings.append(f"FCL has no resolution: {', '.join(map(str, sorted(resolutions)))} "
+                          "is not written (a reader samples COG its own way)")
+    w.out.append("END_FUNCTION_BLOCK")
+    return "\n".join(w.out) + "\n", w.warnings
