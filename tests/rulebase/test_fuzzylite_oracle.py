@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 
 from fuzzynav.rulebase.interchange import read_fll, write_fll
-from fuzzynav.rulebase.loader import load_rulebase
+from fuzzynav.rulebase.loader import load_rulebase, rulebase_from_dict
 from fuzzynav.sim.shipped import shipped_rulebase
 from tests.rulebase import fuzzylite_exports
 from tests.rulebase.fuzzylite_oracle import (
@@ -28,6 +28,7 @@ from tests.rulebase.fuzzylite_oracle import (
     exporter,
     run_example,
 )
+from tests.rulebase.test_interchange_features import _rich
 
 if not available():
     if os.environ.get("CI"):
@@ -65,8 +66,10 @@ def test_every_example_agrees_with_fuzzylite_or_is_expected() -> None:
     assert all(o.rows > 100 and o.worst <= TOLERANCE for o in passed)
 
 
-def _compare_on_fresh_inputs(text: str, name: str, seed: int) -> None:
-    """fuzzylite and fuzzynav on the same FLL text and the same fresh random inputs."""
+def _compare_on_fresh_inputs(text: str, name: str, seed: int,
+                             atol: dict[str, float] | None = None) -> None:
+    """fuzzylite and fuzzynav on the same FLL text and the same fresh random inputs
+    (``atol``: an output's own tolerance, else 1e-3 of its range)."""
     import fuzzylite as fl
 
     theirs = fl.FllImporter().from_string(text)
@@ -82,7 +85,8 @@ def _compare_on_fresh_inputs(text: str, name: str, seed: int) -> None:
         fired = ~np.asarray(ours.no_rule_fired[out])
         np.testing.assert_array_equal(fired, ~np.isnan(expect))
         np.testing.assert_allclose(np.asarray(ours.outputs[out])[fired], expect[fired], rtol=0,
-                                   atol=TOLERANCE * (var.hi - var.lo))
+                                   atol=(atol or {}).get(out, TOLERANCE * (var.hi - var.lo)),
+                                   err_msg=out)
 
 
 def test_fuzzylite_and_fuzzynav_agree_on_fresh_inputs() -> None:
@@ -94,6 +98,15 @@ def test_fuzzylite_and_fuzzynav_agree_on_fresh_inputs() -> None:
 def test_fuzzylite_runs_what_fuzzynav_writes() -> None:
     text, _ = write_fll(load_rulebase(shipped_rulebase("tipping.yaml")))
     _compare_on_fresh_inputs(text, "tipping.fll", 13)
+
+
+def test_fuzzylite_runs_every_feature_fuzzynav_writes() -> None:
+    """Two blocks with their own norms, a chained rule, hedges, a bisector, mean of maximum,
+    a Takagi-Sugeno output, every smooth term: fuzzylite computes what fuzzynav does."""
+    text, _ = write_fll(rulebase_from_dict(_rich()))
+    # fuzzylite's bisector is the midpoint sample nearest half the area, ours the half-area
+    # point itself (linear inside the sample): they differ by up to one sample, 1/400
+    _compare_on_fresh_inputs(text, "rich.fll", 17, atol={"a": 1.0 / 400})
 
 
 @pytest.mark.parametrize("fmt", ["fis", "fcl"])

@@ -4,14 +4,15 @@ FLL holds nearly everything the float engine runs: every term (points as ``Discr
 each rule block with its operators, each output's aggregation, defuzzifier, resolution and
 lock-previous, hedges and weights in the rules. What it cannot hold is refused, every
 reason at once and located (or with ``lossy`` written anyway, each loss said): input
-sources and ``relative_to`` (kept in a description), an activation threshold other than
-fuzzylite's own (General fires above 1e-6), and a block aggregating an output other than
+sources and ``relative_to`` (kept in a description), an activation threshold (General
+fires every rule above 0), and a block aggregating an output other than
 the output does (fuzzylite aggregates per output). Inputs are written with
 ``lock-range: true``, which makes fuzzylite clip them as fuzzynav does.
 """
 
 from __future__ import annotations
 
+from fuzzynav.fuzzy.membership import Function
 from fuzzynav.fuzzy.model import Defuzzifier, OutputVariable, RuleBase, SourceKind
 from fuzzynav.fuzzy.operators import SNorm
 from fuzzynav.rulebase.fmt import rule_text
@@ -36,14 +37,14 @@ def _aggregation(rb: RuleBase, o: OutputVariable) -> SNorm:
 
 def block_limits(rb: RuleBase, fmt: str) -> list[tuple[str, str]]:
     """(reason, what is written instead) for block settings a per-output format cannot hold:
-    a threshold other than 0 or fuzzylite's, a block aggregating an output otherwise than
+    a threshold, a block aggregating an output otherwise than
     the output does."""
     found = []
     for block in rb.rule_blocks:
         ops = block.operators
         if ops.threshold not in (0.0, FUZZYLITE_THRESHOLD):
             found.append((f"rule block '{block.name}': threshold {num(ops.threshold)}: {fmt} "
-                          "fires every rule above 1e-6", "without it"))
+                          "fires every rule above 0", "without it"))
         concluded = {c.variable for r in block.rules for c in r.consequents}
         for name in sorted(concluded):
             out = rb.outputs[name]
@@ -53,6 +54,14 @@ def block_limits(rb: RuleBase, fmt: str) -> list[tuple[str, str]]:
                               f"{_aggregation(rb, out).value}: {fmt} has one aggregation "
                               "per output", f"the output's, {_aggregation(rb, out).value}"))
     return found
+
+
+def _reserved(rb: RuleBase) -> list[str]:
+    """fuzzylite reserves ``x`` (a function term's value) in an engine with function terms."""
+    terms = [*(v.terms for v in rb.inputs.values()), *(o.terms for o in rb.outputs.values())]
+    functions = any(isinstance(t, Function) for ts in terms for t in ts.values())
+    return ["variable 'x': fuzzylite reserves the name x in an engine with function terms; "
+            "rename it" for name in (*rb.inputs, *rb.outputs) if functions and name == "x"]
 
 
 def _output_lines(rb: RuleBase, o: OutputVariable) -> list[str]:
@@ -76,6 +85,7 @@ def write_fll(rb: RuleBase, lossy: bool = False) -> tuple[str, list[str]]:
     """FLL text of ``rb`` and warnings; `ConversionError` for what FLL cannot hold
     (``lossy``: written anyway, each loss a warning)."""
     reasons, warnings = common_limits(rb, "FLL", lossy, "its description")
+    reasons += _reserved(rb)
     for why, instead in block_limits(rb, "FLL"):
         if lossy:
             warnings.append(f"{LOSSY}{why}; written {instead}")
