@@ -35,6 +35,9 @@ def float_only(rb: RuleBase) -> list[tuple[KeyPath, str]]:
         for r, rule in enumerate(block.rules):
             path: KeyPath = (*base, "rules", r) if rb.blocks else ("rules", start + r)
             reasons += [(path, why) for why in _antecedent(rule.antecedent, outputs)]
+            reasons += [(path, f"apply the hedge '{' '.join(h.value for h in c.hedges)}' to "
+                               f"a consequent (in '{c.variable} is ...')")
+                        for c in rule.consequents if c.hedges]
         start += len(block.rules)
     for name, out in rb.outputs.items():
         if out.defuzzifier is not Defuzzifier.CENTROID:

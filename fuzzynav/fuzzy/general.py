@@ -53,6 +53,7 @@ _Node = tuple[Any, ...]
 _Binary = Callable[[Any, Any], Any]
 _Entry = tuple[int, int, FloatArray]             # term, block, activation (N,)
 _State = tuple[list[float], list[float]]          # per rule firing, per slot activation
+_Slot = tuple[int, int, int, tuple[Hedge, ...]]   # activation slot, output, term, hedges
 
 
 def _hedged(value: Any, negated: bool, hedges: tuple[Hedge, ...]) -> Any:
@@ -89,7 +90,7 @@ class GeneralArithmetic:
         self._lit_ids: dict[tuple[int, str, bool, tuple[Hedge, ...]], int] = {}
         inputs = list(rb.inputs.values())
         self._blocks: list[tuple[_Binary, _Binary, _Binary, _Binary, float,
-                                 list[tuple[_Node, float, list[tuple[int, int, int]]]]]] = []
+                                 list[tuple[_Node, float, list[_Slot]]]]] = []
         self._row_ops: list[tuple[_Binary, _Binary]] = []
         rule = 0
         for block in rb.rule_blocks:
@@ -97,7 +98,7 @@ class GeneralArithmetic:
             compiled = []
             for r in block.rules:
                 slots = [(self._slots[(o, self._out_terms[o].index(c.term))], o,
-                          self._out_terms[o].index(c.term))
+                          self._out_terms[o].index(c.term), c.hedges)
                          for c in r.consequents for o in [self._out_index[c.variable]]]
                 compiled.append((self._node(r.antecedent, inputs), r.weight, slots))
                 rule += 1
@@ -190,9 +191,10 @@ class GeneralArithmetic:
                     degree = np.where(degree > threshold, degree, 0.0)
                 firing[r] = degree
                 r += 1
-                for slot, o, t in slots:
-                    entries[o].append((t, b, degree))
-                    acc[slot] = self._out_agg[o](acc[slot], degree)
+                for slot, o, t, hedges in slots:
+                    hedged = _hedged(degree, False, hedges) if hedges else degree
+                    entries[o].append((t, b, hedged))
+                    acc[slot] = self._out_agg[o](acc[slot], hedged)
         return firing, acc, entries
 
     def batch(self, xs: Sequence[FloatArray]) -> tuple[list[tuple[FloatArray, FloatArray]],
@@ -272,9 +274,10 @@ class GeneralArithmetic:
                 if degree <= threshold:
                     degree = 0.0
                 firing.append(degree)
-                for slot, o, t in slots:
-                    entries[o].append((t, b, degree))
-                    acc[slot] = aggregate[o](acc[slot], degree)
+                for slot, o, t, hedges in slots:
+                    hedged = _hedged_float(degree, False, hedges) if hedges else degree
+                    entries[o].append((t, b, hedged))
+                    acc[slot] = aggregate[o](acc[slot], hedged)
         sums = [self._defuzzify_row(o, plan, entries[o], acc, xs)
                 for o, plan in enumerate(self._plans)]
         return sums, (firing, acc)

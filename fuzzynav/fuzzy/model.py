@@ -211,8 +211,12 @@ Expr: TypeAlias = Is | And | Or
 
 @dataclass(frozen=True)
 class Consequent:
+    """``variable is [hedges] term``: the hedges (fuzzylite's) modify the rule's activation
+    for this consequent only, outermost first."""
+
     variable: str
     term: str
+    hedges: tuple[Hedge, ...] = ()
 
 
 @dataclass(frozen=True)

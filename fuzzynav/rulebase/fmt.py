@@ -48,8 +48,9 @@ def rule_text(rule: Rule, keywords: Mapping[str, str] | None = None) -> str:
     def word(w: str) -> str:
         return kw.get(w, w)
 
-    cons = f" {word('and')} ".join(f"{c.variable} {word('is')} {c.term}"
-                                   for c in rule.consequents)
+    cons = f" {word('and')} ".join(
+        f"{c.variable} {word('is')} {' '.join([*(word(h.value) for h in c.hedges), c.term])}"
+        for c in rule.consequents)
     text = f"{word('if')} {_expr_text(rule.antecedent, word, top=True)} {word('then')} {cons}"
     if rule.weight != 1.0:
         text += f" {word('with')} {rule.weight!r}"

@@ -7,7 +7,7 @@
     and_expr    := atom ("and" atom)*
     atom        := "(" or_expr ")" | NAME "is" ["not"] hedge* (NAME | "any")
     hedge       := "very" | "somewhat" | "extremely" | "seldom" | "not"
-    consequent  := NAME "is" NAME
+    consequent  := NAME "is" hedge* NAME
 
 Hedges (fuzzylite's) apply right to left: ``x is not very near`` is 1 - near(x)^2; ``any``
 stands for the whole universe (grade 1) and takes no term. A hedge word is a hedge when a
@@ -252,10 +252,14 @@ class _Parser:
         if self.peek.kind == "not":
             raise RuleSyntaxError("'not' is not allowed in a consequent: an output is set "
                                   "to a term, never to its complement", self.peek.col)
+        hedges: list[Hedge] = []
+        while (self.peek.kind == "name" and self.peek.text in HEDGE_WORDS - {"any"}
+               and self.tokens[self.pos + 1].kind == "name"):
+            hedges.append(Hedge(self.advance().text))     # fuzzylite's: on the activation
         term = self.expect("name", "a name of a term")
         self.references.append(Reference(variable.text, variable.col, term.text, term.col,
                                          in_consequent=True))
-        return Consequent(variable.text, term.text)
+        return Consequent(variable.text, term.text, tuple(hedges))
 
 
 def _flatten(operands: list[Expr], node: type[And] | type[Or]) -> list[Expr]:

@@ -18,15 +18,12 @@ FIS: dict[str, tuple[str, str]] = {
     "mamdani/simple_dimmer_chained": ("refused", _CHAINED),   # tested by a rule
     "mamdani/simple_dimmer_inverse": ("refused", _CHAINED),
     "takagi_sugeno/approximation": ("refused", "unknown variable 'outputFx'"),
-    "takagi_sugeno/octave/sugeno_tip_calculator": ("refused", "hedged consequents"),
     "terms/arc": ("refused", _EMPTY),
     "terms/semi_ellipse": ("refused", _EMPTY),
     "tsukamoto/tsukamoto": ("mismatch", "Sigmoids at row 0"),   # fuzzylite: inf
 }
 FCL: dict[str, tuple[str, str]] = {
     "takagi_sugeno/approximation": ("refused", "unknown variable 'outputFx'"),
-    "takagi_sugeno/octave/sugeno_tip_calculator": ("refused", "hedge 'extremely' in a "
-                                                   "consequent"),
     "terms/arc": ("refused", _EMPTY),
     "terms/semi_ellipse": ("refused", _EMPTY),
     "tsukamoto/tsukamoto": ("mismatch", "Sigmoids at row 0"),   # fuzzylite: inf

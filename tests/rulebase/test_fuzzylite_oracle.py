@@ -41,8 +41,6 @@ _TERM = "terms are not supported"
 EXPECTED: dict[str, tuple[str, str, str]] = {
     "takagi_sugeno/approximation": ("refused", "unknown variable 'outputFx'",
                                     "a function consequent reading other outputs"),
-    "takagi_sugeno/octave/sugeno_tip_calculator": ("refused", "but got 'Low'",
-                                                   "hedges in consequents (is extremely Low)"),
     "terms/arc": ("refused", "Arc " + _TERM, "arc term (fuzzylite 8)"),
     "terms/semi_ellipse": ("refused", "SemiEllipse " + _TERM, "semi-ellipse term (fuzzylite 8)"),
     # X = -10: 'small' is 1, and the sigmoid's inverse at 1 is infinite: fuzzylite answers
@@ -62,7 +60,7 @@ def test_every_example_agrees_with_fuzzylite_or_is_expected() -> None:
                          f"{' for ' + repr(text) if text else ''}: update EXPECTED")
     assert wrong == []
     passed = [o for o in outcomes if o.status == "pass"]
-    assert len(passed) == len(outcomes) - len(EXPECTED) == 56
+    assert len(passed) == len(outcomes) - len(EXPECTED) == 57
     assert all(o.rows > 100 and o.worst <= TOLERANCE for o in passed)
 
 
@@ -125,5 +123,5 @@ def test_fuzzylites_own_fis_and_fcl_exports_convert_or_are_expected(fmt: str) ->
                          f"{' for ' + repr(text) if text else ''}: update fuzzylite_exports.py")
     assert wrong == []
     passed = [o for o in outcomes if o.status == "pass"]
-    assert len(passed) == 61 - len(expected) == {"fis": 53, "fcl": 56}[fmt]
+    assert len(passed) == 61 - len(expected) == {"fis": 54, "fcl": 57}[fmt]
     assert all(o.worst <= TOLERANCE for o in passed)

@@ -65,7 +65,8 @@ def _rich() -> dict[str, Any]:
                                 "if p is hi and q is not extremely pos then a is high with 0.7",
                                 "if p is mid then t is lin",
                                 "if p is edge or q is pos then t is fx",
-                                "if p is peak and q is box then t is k with 0.4"]},
+                                "if p is peak and q is box then t is k with 0.4",
+                                "if q is one then a is somewhat high and t is very k"]},
             "second": {"conjunction": "einstein_product", "disjunction": "maximum",
                        "implication": "minimum", "aggregation": "maximum",
                        "rules": ["if a is high and p is wide then b is high",
@@ -80,21 +81,24 @@ def _fresh(rb: RuleBase, seed: int, n: int = 400) -> dict[str, np.ndarray]:
     return {k: rng.uniform(v.lo, v.hi, n) for k, v in rb.inputs.items()}
 
 
-def _same_outputs(a: RuleBase, b: RuleBase, seed: int, atol: float = 1e-12) -> None:
+def _same_outputs(a: RuleBase, b: RuleBase, seed: int, atol: dict[str, float] | None = None
+                  ) -> None:
     rows = _fresh(a, seed)
     ra, rb_ = a.engine("float").infer_batch(rows), b.engine("float").infer_batch(rows)
     for out in a.outputs:
         np.testing.assert_array_equal(ra.no_rule_fired[out], rb_.no_rule_fired[out])
-        np.testing.assert_allclose(ra.outputs[out], rb_.outputs[out], rtol=0, atol=atol,
-                                   err_msg=out)
+        np.testing.assert_allclose(ra.outputs[out], rb_.outputs[out], rtol=0,
+                                   atol=(atol or {}).get(out, 1e-12), err_msg=out)
 
 
 def test_fll_holds_every_feature() -> None:
     rb = rulebase_from_dict(_rich())
     text, warnings = write_fll(rb)
-    assert warnings == []
     assert "implication: AlgebraicProduct" in text and "conjunction: EinsteinProduct" in text
     assert "defuzzifier: Bisector 400" in text and "aggregation: AlgebraicSum" in text
+    assert warnings == ["rule 'if q is one then a is somewhat high and t is very k' is "
+                        "written as 2 rules, one per consequent (fuzzylite carries a "
+                        "consequent's hedges on)"]
     back, _ = read_fll(text, "rich.fll")
     _same_outputs(rb, back, seed=1)
 
@@ -105,7 +109,7 @@ def _fis_rich() -> dict[str, Any]:
     data = _rich()
     data["engine"] = {"mode": "float", "integration": "samples", "resolution": 101}
     block = dict(data["rules"]["first"])
-    block["rules"] = [*block["rules"], "if p is rise or q is pts then b is low",
+    block["rules"] = [*block["rules"][:-1], "if p is rise or q is pts then b is low",
                       "if p is f and q is one then b is high with 0.5"]
     data["rules"] = block["rules"]
     data["engine"].update({k: v for k, v in block.items() if k != "rules"})
@@ -155,7 +159,9 @@ def test_fcl_holds_every_feature_in_iec_or_fuzzylites_dialect() -> None:
                  "rule block 'first', rule 0: hedge 'very'", "AND : EPROD (einstein_product)"):
         assert what in said
     back, _ = read_fcl(text, "rich.fcl")
-    _same_outputs(rb, back, seed=3)
+    # b, mean of maximum: the samples exactly at the maximum; a ramp written as points
+    # rounds differently in the last bit, which can move one sample in or out of a plateau
+    _same_outputs(rb, back, seed=3, atol={"b": 1 / 101})
 
 
 def test_fis_refuses_with_every_reason_located_and_lossy_says_each_loss() -> None:
@@ -171,14 +177,19 @@ def test_fis_refuses_with_every_reason_located_and_lossy_says_each_loss() -> Non
            "algebraic_product: FIS has one set of methods" in reasons
     assert "output 'b' is defuzzified by mean_of_maximum, 'a' by bisector: FIS has one " \
            "DefuzzMethod" in reasons
-    assert "rule 5: it tests output 'a' (FIS has no chained rules)" in reasons
-    with pytest.raises(ConversionError) as info:   # no stated loss for a chained rule
+    rule_reasons = ("rule 5: hedge 'somewhat' on output 'a' (MATLAB has no hedges in "
+                    "consequents)",
+                    "rule 5: hedge 'very' on output 't' (MATLAB has no hedges in consequents)",
+                    "rule 6: it tests output 'a' (FIS has no chained rules)")
+    assert reasons[-3:] == rule_reasons
+    with pytest.raises(ConversionError) as info:   # no stated loss for these
         write_fis(rb, lossy=True)
-    assert info.value.reasons == ("rule 5: it tests output 'a' (FIS has no chained rules)",)
+    assert info.value.reasons == rule_reasons
     data["rules"]["second"]["rules"][0] = "if p is wide then b is high"
+    del data["rules"]["first"]["rules"][5]
     text, warnings = write_fis(rulebase_from_dict(data), lossy=True)
     losses = [w.removeprefix("lossy: ") for w in warnings if w.startswith("lossy: ")]
-    assert [w.split("; ")[0] for w in losses] == [r for r in reasons if not r.startswith("rule 5")]
+    assert [w.split("; ")[0] for w in losses] == list(reasons[:-3])
     assert warnings[-1] == ("FIS has no resolution: MATLAB defuzzifies over 101 points, the "
                             "rule base over 400")
     assert "AndMethod='prod'" in text           # the first block's, as said
@@ -200,3 +211,35 @@ def test_fll_and_fcl_refuse_a_threshold_and_lossy_drop_it_saying_so() -> None:
     with pytest.raises(ConversionError, match=re.escape("rule block 'second': threshold 0.1: "
                                                         "FLL fires every rule above 0")):
         write_fll(rb)
+
+
+SHARED_FLL = """\
+Engine: shared
+InputVariable: x
+  range: 0 1
+  term: lo Ramp 1 0
+  term: hi Ramp 0 1
+OutputVariable: z
+  range: 0 10
+  aggregation: Maximum
+  defuzzifier: WeightedAverage TakagiSugeno
+  default: nan
+  term: k Constant 2
+  term: m Constant 8
+RuleBlock: r
+  rule: if x is lo then z is k
+  rule: if x is hi then z is very k
+  rule: if x is hi then z is m
+"""
+
+
+def test_fll_weighted_output_aggregated_per_term_is_refused_where_rules_share_a_term() -> None:
+    with pytest.raises(Exception, match=r"shared\.fll:8:16: output 'z': aggregation maximum "
+                                        r"of a weighted output: fuzzylite weighs term 'k'"):
+        read_fll(SHARED_FLL, "shared.fll")
+    rb, _ = read_fll(SHARED_FLL.replace("aggregation: Maximum", "aggregation: none"), "s.fll")
+    x = np.linspace(0, 1, 5)
+    w = [1 - x, x**2, x]                                # very: the activation squared
+    want = (2 * w[0] + 2 * w[1] + 8 * w[2]) / (w[0] + w[1] + w[2])
+    np.testing.assert_allclose(rb.engine("float").infer_batch({"x": x}).outputs["z"], want,
+                               rtol=0, atol=1e-12)

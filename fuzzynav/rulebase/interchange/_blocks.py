@@ -29,11 +29,29 @@ def block_name(name: str, taken: dict[str, Any]) -> str:
     return unique
 
 
-def _outputs_of(rule: str) -> set[str]:
-    """The output names a rule's text concludes (``then A is x and B is y``)."""
+def _concluded(rule: str) -> list[tuple[str, str]]:
+    """(output, term) a rule's text concludes (``then A is x and B is very y``)."""
     match = _THEN.search(rule)
-    return set(re.findall(r"([A-Za-z_]\w*)\s+is\b", match.group(1), re.IGNORECASE)) \
-        if match else set()
+    found = re.findall(r"([A-Za-z_]\w*)\s+is\s+((?:[A-Za-z_]\w*\s+)*?[A-Za-z_]\w*)\s*(?:$|\band\b)",
+                       match.group(1).strip(), re.IGNORECASE) if match else []
+    return [(o, t.split()[-1]) for o, t in found]
+
+
+def _outputs_of(rule: str) -> set[str]:
+    return {o for o, _ in _concluded(rule)}
+
+
+def _shared_terms(draft: Draft, name: str, blocks: dict[str, dict[str, Any]],
+                  where: tuple[int | None, int | None], value: str) -> None:
+    """fuzzylite weighs a weighted output's terms by their activations aggregated by the
+    output's s-norm, fuzzynav each rule's: they differ where rules share a term."""
+    terms = [t for b in blocks.values() for r in b["rules"] for o, t in _concluded(r)
+             if o == name]
+    shared = sorted({t for t in terms if terms.count(t) > 1})
+    if shared and value != "unbounded_sum":
+        draft.error(*where, f"output '{name}': aggregation {value} of a weighted output: "
+                            f"fuzzylite weighs term {shared[0]!r} by its rules' activations "
+                            "aggregated, fuzzynav each rule's (the same with none)")
 
 
 def settle_aggregations(draft: Draft, blocks: dict[str, dict[str, Any]],
@@ -50,7 +68,9 @@ def settle_aggregations(draft: Draft, blocks: dict[str, dict[str, Any]],
                                      "defuzzifier (fuzzy sets are aggregated)")
             continue
         spec["aggregation"] = value
-        if not weighted:
+        if weighted:
+            _shared_terms(draft, name, blocks, (no, col), value)
+        else:
             per_output[name] = value
     for block_key, block in blocks.items():
         if "aggregation" in block:

@@ -9,6 +9,7 @@ target format cannot hold, naming every such thing at once.
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import math
 from collections.abc import Callable, Iterator, Sequence
@@ -25,13 +26,23 @@ from fuzzynav.fuzzy.membership import (
     Trapezoid,
     Triangle,
 )
-from fuzzynav.fuzzy.model import And, BoardConfig, Expr, Is, Mode, Or, RuleBase, SourceKind
+from fuzzynav.fuzzy.model import (
+    And,
+    BoardConfig,
+    Expr,
+    Is,
+    Mode,
+    Or,
+    Rule,
+    RuleBase,
+    SourceKind,
+)
 from fuzzynav.rulebase.interchange._lossy import LOSSY
 from fuzzynav.rulebase.loader import rulebase_from_document
 from fuzzynav.yamlsource import Document, KeyPath, dotted
 
 __all__ = ["ConversionError", "Draft", "as_points", "build", "common_limits", "feed", "leaves",
-           "num", "number", "points_or_shape", "push_not", "widen_empty_range"]
+           "num", "number", "points_or_shape", "push_not", "split_hedged", "widen_empty_range"]
 
 
 class ConversionError(FuzzyNavError):
@@ -248,3 +259,13 @@ def widen_empty_range(draft: Draft, name: str, spec: dict[str, Any], line: int |
         draft.warn(line, f"output '{name}': range [{num(rng[0])}, {num(rng[1])}] is empty; "
                          f"read as [{num(rng[0] - 1)}, {num(rng[1] + 1)}] (a weighted "
                          "output's value is not kept in its range)")
+
+
+def split_hedged(rule: Rule) -> tuple[Rule, ...]:
+    """fuzzylite carries a consequent's hedges on to the consequents after it; a rule whose
+    hedged consequent has others after it is written as one rule per consequent (the same
+    outputs), else as it is."""
+    hedged = [k for k, c in enumerate(rule.consequents) if c.hedges]
+    if not hedged or hedged == [len(rule.consequents) - 1]:
+        return (rule,)
+    return tuple(dataclasses.replace(rule, consequents=(c,)) for c in rule.consequents)

@@ -15,6 +15,7 @@ from fuzzynav.fuzzy.model import And, Consequent, Expr, Is, Or, Rule
 from fuzzynav.fuzzy.operators import Hedge
 from fuzzynav.rulebase.fmt import rule_text
 from fuzzynav.rulebase.interchange._common import Draft, push_not
+from fuzzynav.rulebase.interchange.fll_terms import fuzzylite_consequents
 
 __all__ = ["FclSyntaxError", "Tok", "TokenParser", "tokens"]
 
@@ -108,7 +109,12 @@ class TokenParser:
             self.take()
             weight = self.number()
         self.d.at(("rules", self.block, "rules", len(block["rules"])), tok.line, tok.col)
-        block["rules"].append(rule_text(Rule(antecedent, tuple(cons), weight)))
+        text = rule_text(Rule(antecedent, tuple(cons), weight))
+        carried = fuzzylite_consequents(text)       # hedged consequents: fuzzylite's dialect
+        if carried is not None:
+            self.d.warn(tok.line, "fuzzylite keeps a consequent's hedges for the consequents "
+                                  f"after it: read as '{carried}'")
+        block["rules"].append(carried or text)
 
     def or_expr(self) -> Expr:
         parts = [self.and_expr()]
@@ -150,9 +156,8 @@ class TokenParser:
     def consequent(self) -> Consequent:
         var = self.name("an output name")
         self.take("IS")
-        term = self.name("a term name")
-        if term.word in _HEDGES and self.peek().kind == "name" and self.peek().word not in _ENDS:
-            self.d.error(term.line, term.col, f"hedge '{term.text}' in a consequent is not "
-                         "supported (fuzzynav's consequents are terms)")
-            term = self.name("a term name")
-        return Consequent(var.text, term.text)
+        hedges = []
+        while (self.peek().word in _HEDGES - {"ANY"} and self.toks[self.pos + 1].kind == "name"
+               and self.toks[self.pos + 1].word not in _ENDS):
+            hedges.append(Hedge(self.take().text.lower()))    # fuzzylite's dialect
+        return Consequent(var.text, self.name("a term name").text, tuple(hedges))

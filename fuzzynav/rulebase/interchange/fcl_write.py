@@ -33,6 +33,7 @@ from fuzzynav.rulebase.interchange._common import (
     common_limits,
     leaves,
     num,
+    split_hedged,
 )
 from fuzzynav.rulebase.interchange._lossy import LOSSY, curve_points, relative_note, source_note
 from fuzzynav.rulebase.interchange.fcl_terms import fcl_method, fcl_norm_name
@@ -125,12 +126,16 @@ class _Writer:
                      f"    ACT : {self.norm(ops.implication, 'ACT')};",
                      f"    ACCU : {self.norm(ops.aggregation, 'ACCU')};"]
         keywords = {w: w.upper() for w in ("if", "then", "and", "or", "is", "not", "with")}
+        written = 0
         for k, r in enumerate(block.rules):
-            hedged = [lit for lit in leaves(r.antecedent) if lit.hedges]
+            hedged = [lit.hedges for lit in leaves(r.antecedent) if lit.hedges]
+            hedged += [c.hedges for c in r.consequents if c.hedges]
             if hedged:
                 self.dialect(f"rule block '{block.name}', rule {k}: hedge "
-                             f"'{' '.join(h.value for h in hedged[0].hedges)}'")
-            self.out.append(f"    RULE {k + 1} : {rule_text(r, keywords)};")
+                             f"'{' '.join(h.value for h in hedged[0])}'")
+            for part in split_hedged(r):     # the reader carries consequent hedges on
+                written += 1
+                self.out.append(f"    RULE {written} : {rule_text(part, keywords)};")
         self.out += ["END_RULEBLOCK", ""]
 
 

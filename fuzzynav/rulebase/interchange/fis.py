@@ -38,6 +38,7 @@ from fuzzynav.rulebase.interchange._common import (
 )
 from fuzzynav.rulebase.interchange.fis_terms import fis_mf
 from fuzzynav.rulebase.interchange.fll import FUZZYLITE_RESOLUTION
+from fuzzynav.rulebase.interchange.fll_terms import fuzzylite_consequents
 
 __all__ = ["FIS_DEFUZZIFIERS", "FIS_HEDGES", "MATLAB_POINTS", "read_fis"]
 
@@ -274,10 +275,28 @@ def _index(d: Draft, where: tuple[int, int], value: float, variable: str,
     return f"{variable} is {' '.join([*words, terms[whole - 1]])}"
 
 
-def _rule(d: Draft, where: tuple[int, int], text: str, inputs: list[tuple[str, list[str]]],
-          outputs: list[tuple[str, list[str]]]) -> str | None:
+def _consequents(d: Draft, where: tuple[int, int], cons: list[float],
+                 outputs: list[tuple[str, list[str]]], by_fuzzylite: bool) -> list[str | None]:
+    then: list[str | None] = []
+    for (name, terms), k in zip(outputs, cons, strict=True):
+        if k and k < 0:
+            d.error(*where, f"output '{name}': a negated consequent is not supported")
+        elif k and k != int(k) and not by_fuzzylite:
+            d.error(*where, f"output '{name}': a hedged consequent is read only from a file "
+                            "fuzzylite wrote (Octave hedges the term, fuzzylite the activation)")
+        elif k:
+            then.append(_index(d, where, k, name, terms))
+    if not then and all(k == 0 for k in cons):
+        d.error(*where, "the rule sets no output (every output index is 0)")
+    return then
+
+
+def _rule(d: Draft, where: tuple[int, int], text: str, variables: tuple[
+          list[tuple[str, list[str]]], list[tuple[str, list[str]]]], *, by_fuzzylite: bool
+          ) -> str | None:
     """Our rule text for one FIS rule line, or None (the problem noted)."""
     no, col = where
+    inputs, outputs = variables
     m = _RULE.match(text)
     if not m:
         d.error(no, col, f"expected a rule 'i1 i2 ..., o1 ... (weight) : 1|2', but got '{text}'")
@@ -294,15 +313,7 @@ def _rule(d: Draft, where: tuple[int, int], text: str, inputs: list[tuple[str, l
         return None
     words = [_index(d, where, k, name, terms) for (name, terms), k in zip(inputs, ants,
                                                                            strict=True) if k]
-    then = []
-    for (name, terms), k in zip(outputs, cons, strict=True):
-        if k and (k < 0 or k != int(k)):
-            d.error(no, col, f"output '{name}': negated or hedged consequents are not "
-                             "supported")
-        elif k:
-            then.append(_index(d, where, k, name, terms))
-    if not then and len(cons) == len(outputs) and all(k == 0 for k in cons):
-        d.error(no, col, "the rule sets no output (every output index is 0)")
+    then = _consequents(d, where, [float(k or 0) for k in cons], outputs, by_fuzzylite)
     if not then or None in words + then:
         return None
     if not words:
@@ -311,7 +322,12 @@ def _rule(d: Draft, where: tuple[int, int], text: str, inputs: list[tuple[str, l
         return None
     glue = " and " if connection == "1" else " or "
     tail = "" if weight == 1.0 else f" with {num(weight)}"
-    return f"if {glue.join(map(str, words))} then {' and '.join(map(str, then))}{tail}"
+    rule = f"if {glue.join(map(str, words))} then {' and '.join(map(str, then))}{tail}"
+    carried = fuzzylite_consequents(rule) if by_fuzzylite else None
+    if carried is not None:
+        d.warn(no, f"fuzzylite keeps a consequent's hedges for the consequents after it: read "
+                   f"as '{carried}'")
+    return carried or rule
 
 
 def read_fis(text: str, file: str = "<fis>") -> tuple[RuleBase, list[str]]:
@@ -334,7 +350,8 @@ def read_fis(text: str, file: str = "<fis>") -> tuple[RuleBase, list[str]]:
     _defuzzifiers(reader, data.get("outputs", {}))
     rules: list[str] = []
     for no, col, rule_line in reader.rules:
-        rule = _rule(draft, (no, col), rule_line, declared["Input"], declared["Output"])
+        rule = _rule(draft, (no, col), rule_line, (declared["Input"], declared["Output"]),
+                     by_fuzzylite=reader.by_fuzzylite)
         if rule is not None:
             draft.at(("rules", len(rules)), no, col)
             rules.append(rule)

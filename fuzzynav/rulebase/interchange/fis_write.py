@@ -81,6 +81,9 @@ def _literal_reasons(rb: RuleBase, r: int, rule: Rule) -> list[str]:
         elif lit.hedges and lit.hedges not in _HEDGE_DECIMALS:
             found.append(f"rule {r}: hedge '{' '.join(h.value for h in lit.hedges)}' on "
                          f"'{lit.variable}' (FIS has somewhat, very, extremely, very very)")
+    found += [f"rule {r}: hedge '{' '.join(h.value for h in c.hedges)}' on output "
+              f"'{c.variable}' (MATLAB has no hedges in consequents)"
+              for c in rule.consequents if c.hedges]
     return found
 
 

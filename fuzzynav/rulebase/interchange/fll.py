@@ -33,7 +33,7 @@ from fuzzynav.rulebase.interchange._common import (
     number,
     widen_empty_range,
 )
-from fuzzynav.rulebase.interchange.fll_terms import fll_norm, term_spec
+from fuzzynav.rulebase.interchange.fll_terms import fll_norm, fuzzylite_consequents, term_spec
 
 __all__ = ["FUZZYLITE_RESOLUTION", "FUZZYLITE_THRESHOLD", "read_fll", "term_spec"]
 
@@ -113,7 +113,11 @@ class _Reader:
         block = self.blocks[name]
         if key == "rule":
             self.d.at(("rules", name, "rules", len(block["rules"])), no, col)
-            block["rules"].append(value)
+            carried = fuzzylite_consequents(value)
+            if carried is not None:
+                self.d.warn(no, f"fuzzylite keeps a consequent's hedges for the consequents "
+                                f"after it: read as '{carried}'")
+            block["rules"].append(carried or value)
         elif key in _NORMS:
             if value not in ("none", ""):
                 self.norm((no, col), block, key, value)

@@ -8,16 +8,22 @@ in snake case (``algebraic_product``).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import re
 from collections.abc import Sequence
 from typing import Any
 
+from fuzzynav.errors import ParameterError
 from fuzzynav.fuzzy.membership import TERM_KINDS, Constant, Function, Linear, Points, Term
+from fuzzynav.fuzzy.model import Consequent
 from fuzzynav.fuzzy.operators import SNorm, TNorm
+from fuzzynav.rulebase.fmt import rule_text
+from fuzzynav.rulebase.grammar import parse_rule
 from fuzzynav.rulebase.interchange._common import num, points_or_shape
 
-__all__ = ["FLL_KINDS", "fll_norm", "fll_norm_name", "fll_term", "term_spec"]
+__all__ = ["FLL_KINDS", "fll_norm", "fll_norm_name", "fll_term", "fuzzylite_consequents",
+           "term_spec"]
 
 #: fuzzylite class -> our YAML kind (parameters in the same order).
 FLL_KINDS: dict[str, str] = {
@@ -106,3 +112,23 @@ def fll_term(name: str, term: Term, inputs: list[str]) -> str:
     if kind == "Binary":
         values[1] = math.inf if values[1] > values[0] else -math.inf
     return f"{name} {kind} {' '.join(num(v) if math.isfinite(v) else repr(v) for v in values)}"
+
+
+def fuzzylite_consequents(text: str) -> str | None:
+    """A rule as fuzzylite computes it when a consequent has hedges, or None (unchanged).
+
+    fuzzylite applies a consequent's hedges to the rule's activation and keeps the result
+    for the consequents after it (``then a is very x and b is y``: b gets very too); ours
+    hedge their own consequent only, so the later ones are given the earlier hedges."""
+    try:
+        rule = parse_rule(text)
+    except ParameterError:
+        return None              # the loader says what is wrong, where
+    carried: tuple[Any, ...] = ()
+    out = []
+    for c in rule.consequents:
+        carried = (*c.hedges, *carried)
+        out.append(Consequent(c.variable, c.term, carried))
+    if all(c.hedges == o.hedges for c, o in zip(rule.consequents, out, strict=True)):
+        return None
+    return rule_text(dataclasses.replace(rule, consequents=tuple(out)))

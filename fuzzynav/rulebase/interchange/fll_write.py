@@ -16,7 +16,12 @@ from fuzzynav.fuzzy.membership import Function
 from fuzzynav.fuzzy.model import Defuzzifier, OutputVariable, RuleBase, SourceKind
 from fuzzynav.fuzzy.operators import SNorm
 from fuzzynav.rulebase.fmt import rule_text
-from fuzzynav.rulebase.interchange._common import ConversionError, common_limits, num
+from fuzzynav.rulebase.interchange._common import (
+    ConversionError,
+    common_limits,
+    num,
+    split_hedged,
+)
 from fuzzynav.rulebase.interchange._lossy import LOSSY, relative_note, source_note
 from fuzzynav.rulebase.interchange.fll import FUZZYLITE_THRESHOLD
 from fuzzynav.rulebase.interchange.fll_terms import fll_norm_name, fll_term
@@ -71,8 +76,9 @@ def _output_lines(rb: RuleBase, o: OutputVariable) -> list[str]:
     defuzzifier = _DEFUZZIFIER_NAMES[o.defuzzifier]
     if not o.defuzzifier.weighted:
         defuzzifier += f" {o.resolution or rb.resolution}"
-    aggregation = "none" if o.defuzzifier.weighted and o.aggregation is SNorm.UNBOUNDED_SUM \
-        else fll_norm_name(_aggregation(rb, o))
+    # fuzzylite weighs a weighted output's terms by their aggregated activations: none
+    # (a sum) is our one entry per rule
+    aggregation = "none" if o.defuzzifier.weighted else fll_norm_name(_aggregation(rb, o))
     out += ["  enabled: true", f"  range: {num(o.lo)} {num(o.hi)}", "  lock-range: false",
             f"  aggregation: {aggregation}", f"  defuzzifier: {defuzzifier}",
             f"  default: {num(o.default)}",
@@ -111,5 +117,10 @@ def write_fll(rb: RuleBase, lossy: bool = False) -> tuple[str, list[str]]:
                 f"  conjunction: {fll_norm_name(ops.conjunction)}",
                 f"  disjunction: {fll_norm_name(ops.disjunction)}",
                 f"  implication: {fll_norm_name(ops.implication)}", "  activation: General"]
-        out += [f"  rule: {rule_text(r)}" for r in block.rules]
+        for r in block.rules:
+            split = split_hedged(r)
+            if len(split) > 1:
+                warnings.append(f"rule '{rule_text(r)}' is written as {len(split)} rules, one "
+                                "per consequent (fuzzylite carries a consequent's hedges on)")
+            out += [f"  rule: {rule_text(s)}" for s in split]
     return "\n".join(out) + "\n", warnings
