@@ -24,6 +24,7 @@ Outputs, per defuzzifier:
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Sequence
 from typing import Any
 
@@ -79,6 +80,7 @@ class GeneralArithmetic:
                  ) -> None:
         self._inputs = {n: k for k, n in enumerate(rb.inputs)}
         self._in_names = list(rb.inputs)
+        self._out_names = list(rb.outputs)
         outs = list(rb.outputs.values())
         starts = np.cumsum([0] + [len(o.terms) for o in outs]).tolist()
         self._slots = {(o, t): starts[o] + t for o, out in enumerate(outs)
@@ -204,18 +206,24 @@ class GeneralArithmetic:
         firing, acc, entries = self._run(xs)
         n = firing.shape[1]
         acts = np.stack([np.broadcast_to(a, (n,)) for a in acc]) if acc else np.zeros((0, n))
-        sums = [self._defuzzify(o, entries[o], acts, xs) for o in range(len(self._plans))]
+        env: dict[str, Any] = dict(zip(self._in_names, xs, strict=True))
+        sums = []
+        for o, name in enumerate(self._out_names):    # a function may read earlier outputs
+            den, num = self._defuzzify(o, entries[o], acts, env)
+            sums.append((den, num))
+            with np.errstate(invalid="ignore", divide="ignore"):
+                env[name] = np.where(den > 0.0, num / np.where(den > 0.0, den, 1.0), np.nan)
         return sums, firing, acts
 
     def _defuzzify(self, o: int, entries: list[_Entry], acts: FloatArray,
-                   xs: Sequence[FloatArray]) -> tuple[FloatArray, FloatArray]:
+                   env: dict[str, Any]) -> tuple[FloatArray, FloatArray]:
         plan, n = self._plans[o], acts.shape[1]
         if plan[0] == "level":
             first = self._slots[(o, 0)]
             den, num = plan[1].batch(acts[first:first + len(self._out_terms[o])])
             return np.asarray(den, dtype=np.float64), np.asarray(num, dtype=np.float64)
         if plan[0] == "weighted":
-            return self._weighted_sums(plan[1], plan[2], entries, xs, n)
+            return self._weighted_sums(plan[1], plan[2], entries, env, n)
         _, defuzzifier, samples, grades, _ = plan
         den, num = np.zeros(n), np.zeros(n)
         for start in range(0, n, _SAMPLED_ROWS):       # (rows, samples) blocks in cache
@@ -238,8 +246,7 @@ class GeneralArithmetic:
         return total
 
     def _weighted_sums(self, terms: list[Any], as_sum: bool, entries: list[_Entry],
-                       xs: Sequence[FloatArray], n: int) -> tuple[FloatArray, FloatArray]:
-        env = dict(zip(self._in_names, xs, strict=True))
+                       env: dict[str, Any], n: int) -> tuple[FloatArray, FloatArray]:
         den, num = np.zeros(n), np.zeros(n)
         for t, _, w in entries:
             term = terms[t]
@@ -250,6 +257,8 @@ class GeneralArithmetic:
                 z = np.vectorize(term.inverse, otypes=[np.float64])(w)
             den = den + w
             num = num + w * np.where(w > 0.0, z, 0.0)
+        undefined = np.isnan(num)      # a function undefined there (or of an output that is)
+        den, num = np.where(undefined, 0.0, den), np.where(undefined, 0.0, num)
         if as_sum:
             return (den > 0.0).astype(np.float64), num
         return den, num
@@ -278,18 +287,21 @@ class GeneralArithmetic:
                     hedged = _hedged_float(degree, False, hedges) if hedges else degree
                     entries[o].append((t, b, hedged))
                     acc[slot] = aggregate[o](acc[slot], hedged)
-        sums = [self._defuzzify_row(o, plan, entries[o], acc, xs)
-                for o, plan in enumerate(self._plans)]
+        env: dict[str, Any] = dict(zip(self._in_names, xs, strict=True))
+        sums = []
+        for o, plan in enumerate(self._plans):        # a function may read earlier outputs
+            den, num = self._defuzzify_row(o, plan, entries[o], acc, env)
+            sums.append((den, num))
+            env[self._out_names[o]] = num / den if den > 0.0 else math.nan
         return sums, (firing, acc)
 
     def _defuzzify_row(self, o: int, plan: tuple[Any, ...],
                        entries: list[tuple[int, int, float]], acc: list[float],
-                       xs: Sequence[float]) -> tuple[float, float]:
+                       env: dict[str, Any]) -> tuple[float, float]:
         if plan[0] == "level":
             first = self._slots[(o, 0)]
             return plan[1].scalar(acc[first:first + len(self._out_terms[o])])  # type: ignore[no-any-return]
         if plan[0] == "weighted":
-            env = dict(zip(self._in_names, xs, strict=True))
             den = num = 0.0
             for t, _, w in entries:
                 term = plan[1][t]
@@ -298,6 +310,8 @@ class GeneralArithmetic:
                          else term.inverse(w))
                     den += w
                     num += w * float(z)
+            if math.isnan(num):            # undefined there: as in `_weighted_sums`
+                return 0.0, 0.0
             return (1.0 if den > 0.0 else 0.0, num) if plan[2] else (den, num)
         _, defuzzifier, samples, grades, _ = plan
         per_block: dict[int, Any] = {}

@@ -271,8 +271,10 @@ class _Builder:
         specs = spec.get("terms", {} if path[0] == "inputs" else None)
         if not isinstance(specs, dict):
             return None
-        inputs = self.data.get("inputs")
+        inputs, outputs = self.data.get("inputs"), self.data.get("outputs")
         names = [str(n) for n in inputs] if isinstance(inputs, dict) else []
+        earlier = [str(n) for n in outputs][:list(outputs).index(path[-1])] \
+            if path[0] == "outputs" and isinstance(outputs, dict) else []
         terms: dict[str, Any] = {}
         for term, term_spec in specs.items():
             where = (*path, "terms", term)
@@ -282,7 +284,8 @@ class _Builder:
             kind, params = next(iter(term_spec.items()))
             try:
                 mf = _membership(kind, params, names)
-                sugeno = _check_role(mf, path[0] == "outputs", _weighted(spec), names)
+                sugeno = _check_role(mf, path[0] == "outputs", _weighted(spec),
+                                     (names, earlier))
             except ParameterError as exc:
                 self.add((*where, kind), str(exc).removeprefix(f"{kind}: "))
                 continue
@@ -350,20 +353,23 @@ def _weighted(spec: Mapping[str, Any]) -> bool:
     return spec.get("defuzzifier") in ("weighted_average", "weighted_sum")
 
 
-def _check_role(term: OutputTerm, on_output: bool, weighted: bool, inputs: list[str]) -> bool:
+def _check_role(term: OutputTerm, on_output: bool, weighted: bool,
+                readable: tuple[list[str], list[str]]) -> bool:
     """Is ``term`` a Takagi-Sugeno consequent? Refuses one on an input, and a function that
     reads names it cannot (a membership function reads only x; a weighted output's
-    function reads the inputs)."""
+    function reads the inputs and the outputs before it, fuzzylite's order)."""
+    inputs, earlier = readable
     sugeno = isinstance(term, Constant | Linear) or (
         on_output and weighted and isinstance(term, Function))
     if sugeno and not on_output:
         raise ParameterError(f"{term.kind}: a Takagi-Sugeno consequent belongs to an output; "
                              "an input's terms are membership functions")
     if isinstance(term, Function):
-        allowed = set(inputs) if sugeno else {"x"}
+        allowed = {*inputs, *earlier} if sugeno else {"x"}
         extra = sorted(term.names - allowed)
         if extra:
-            what = (f"the inputs ({', '.join(inputs)})" if sugeno else "x (the value)")
+            what = (f"the inputs ({', '.join(inputs)}) and the outputs before it"
+                    if sugeno else "x (the value)")
             raise ParameterError(f"function: unknown variable '{extra[0]}'"
                                  f"{did_you_mean(extra[0], allowed)}; it may read {what}")
     return sugeno

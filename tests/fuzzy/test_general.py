@@ -301,3 +301,31 @@ def test_not_of_a_wide_gaussian_row_and_batch_agree() -> None:
     row = eng.infer({"a": 1e4})
     assert not row.no_rule_fired and row.firing[0] == pytest.approx(5e-11, rel=1e-3)
     assert eng.infer_batch({"a": [1e4]})["o"][0] == pytest.approx(row.outputs["o"], rel=1e-12)
+
+
+def _chain_of_functions(g: str) -> dict[str, Any]:
+    return {"name": "chain", "engine": {"mode": "float"},
+            "inputs": {"x": {"range": [0, 4], "terms": {"all": {"rectangle": [0, 4]}}}},
+            "outputs": {
+                "f": {"range": [-10, 10], "default": 0, "defuzzifier": "weighted_average",
+                      "terms": {"v": {"function": "x - 2"}}},
+                "g": {"range": [0, 100], "default": 7, "defuzzifier": "weighted_average",
+                      "terms": {"w": {"function": g}}}},
+            "rules": ["if x is all then f is v and g is w"]}
+
+
+def test_a_function_consequent_reads_the_outputs_before_it_and_undefined_is_no_value() -> None:
+    eng = rulebase_from_dict(_chain_of_functions("f ^ 2 + sqrt(x - 1)")).engine()
+    x = np.array([0.0, 1.0, 3.0])
+    batch = eng.infer_batch({"x": x})
+    # g = (x - 2)^2 + sqrt(x - 1): undefined at x = 0 (no value: the default, flagged)
+    np.testing.assert_allclose(batch["g"], [7.0, 1.0, 1.0 + np.sqrt(2.0)], rtol=0, atol=1e-12)
+    assert list(batch.no_rule_fired["g"]) == [True, False, False]
+    for k, v in enumerate(x):
+        row = eng.infer({"x": float(v)})
+        assert row.outputs["g"] == pytest.approx(batch["g"][k], abs=1e-12)
+        assert ("g" in row.no_rule_fired) == bool(batch.no_rule_fired["g"][k])
+    later = _chain_of_functions("x")
+    later["outputs"]["f"]["terms"]["v"] = {"function": "g + 1"}    # g comes after f
+    with pytest.raises(RuleBaseError, match="unknown variable 'g'"):
+        rulebase_from_dict(later)

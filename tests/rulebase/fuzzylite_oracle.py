@@ -18,6 +18,7 @@ import subprocess
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -82,6 +83,28 @@ def _reasons(exc: Exception) -> str:
     return str(exc)
 
 
+def _run_table(engine: Any, rb: Any, inputs: dict[str, np.ndarray], n: int
+               ) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
+    """Outputs and whether each has a value, row by row. fuzzylite ran the table in order:
+    an output with lock-previous keeps its last value where no rule fires, so such a rule
+    base runs row by row with ``previous`` (a kept value counts as a value)."""
+    if not any(o.lock_previous for o in rb.outputs.values()):
+        result = engine.infer_batch(inputs)
+        return ({o: np.asarray(result.outputs[o]) for o in rb.outputs},
+                {o: ~np.asarray(result.no_rule_fired[o]) for o in rb.outputs})
+    got = {o: np.zeros(n) for o in rb.outputs}
+    fired = {o: np.zeros(n, dtype=bool) for o in rb.outputs}
+    previous: dict[str, float] = {}
+    for j in range(n):
+        r = engine.infer({k: float(v[j]) for k, v in inputs.items()}, previous)
+        for o, var in rb.outputs.items():
+            got[o][j] = r.outputs[o]
+            fired[o][j] = o not in r.no_rule_fired or (var.lock_previous and o in previous)
+            if fired[o][j]:
+                previous[o] = r.outputs[o]
+    return got, fired
+
+
 def run_example(name: str, fll: Path, fmt: str = "fll") -> Outcome:
     """Convert one example with fuzzynav and compare it with fuzzylite's table; ``fmt`` fis
     or fcl: convert fuzzylite's own export of it to that format instead."""
@@ -97,12 +120,11 @@ def run_example(name: str, fll: Path, fmt: str = "fll") -> Outcome:
     outputs = {n: k for k, n in enumerate(header) if n in rb.outputs}
     if set(inputs) != set(rb.inputs):
         return Outcome(name, "refused", "the FLD table does not give every input")
-    result = engine.infer_batch(inputs)
+    got_of, fired_of = _run_table(engine, rb, inputs, len(table))
     worst, where = 0.0, ""
     for out, k in outputs.items():
         expect = table[:, k]
-        got = np.asarray(result.outputs[out])
-        fired = ~np.asarray(result.no_rule_fired[out])
+        got, fired = got_of[out], fired_of[out]
         var = rb.outputs[out]
         err = np.where(np.isnan(expect), np.where(fired, math.inf, 0.0),
                        np.where(fired, np.abs(got - expect), math.inf)) / (var.hi - var.lo)

@@ -39,8 +39,11 @@ if not available():
 _TERM = "terms are not supported"
 #: file -> (status, text its detail must contain, why): what still does not agree.
 EXPECTED: dict[str, tuple[str, str, str]] = {
-    "takagi_sugeno/approximation": ("refused", "unknown variable 'outputFx'",
-                                    "a function consequent reading other outputs"),
+    # inputX = 10: no rule sets outputFx; fuzzylite keeps its last value (lock-previous) and
+    # diffFx's function reads the kept value; fuzzynav keeps it after the inference, so
+    # diffFx reads outputFx undefined and says no rule fired
+    "takagi_sugeno/approximation": ("mismatch", "diffFx at row 1023",
+                                    "a function reading a locked output"),
     "terms/arc": ("refused", "Arc " + _TERM, "arc term (fuzzylite 8)"),
     "terms/semi_ellipse": ("refused", "SemiEllipse " + _TERM, "semi-ellipse term (fuzzylite 8)"),
     # X = -10: 'small' is 1, and the sigmoid's inverse at 1 is infinite: fuzzylite answers

@@ -3,8 +3,9 @@
 Sections ``[System]``, ``[Input1]``..., ``[Output1]``..., ``[Rules]``; ``Key=value`` lines;
 membership functions ``MF1='poor':'gaussmf',[1.5 0]``; rules as indices
 ``1 1, 1 (1) : 2``: one term index per input (0: not tested, negative: ``not``, Octave's
-decimals for hedges: .05 somewhat, .2 very, .3 extremely, .4 very very), a comma, one per
-output, the weight in parentheses, and 1 (AND) or 2 (OR) after the colon.
+decimals for hedges: .05 somewhat, .2 very, .3 extremely, .4 very very; fuzzylite's .99
+for ``any``), a comma, one per output, the weight in parentheses, and 1 (AND) or 2 (OR)
+after the colon.
 
 Read onto the float engine: Type mamdani, sugeno, tsukamoto and fuzzylite's hybrid; And/Or/
 Imp/AggMethod by MATLAB's names (min, prod, max, probor, sum) or fuzzylite's (einstein_product
@@ -264,6 +265,8 @@ def _index(d: Draft, where: tuple[int, int], value: float, variable: str,
     """``variable is [not] [hedges] term`` for a FIS term index (Octave's hedge decimals)."""
     k = abs(value)
     whole, hundredths = int(k), round((k - int(k)) * 100)
+    if whole == 0 and hundredths == 99:           # fuzzylite writes 'any' as .99
+        return f"{variable} is {'not ' if value < 0 else ''}any"
     if not 0 < whole <= len(terms):
         d.error(*where, f"{variable!r} has {len(terms)} terms, but the rule uses {num(k)}")
         return None

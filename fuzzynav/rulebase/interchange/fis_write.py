@@ -58,6 +58,8 @@ def _conjunctions(expr: Expr) -> list[tuple[Is, ...]]:
 
 
 def _literal(var: InputVariable | OutputVariable, lit: Is) -> str:
+    if not lit.term:                          # x is any: fuzzylite's 0.99
+        return num(-0.99 if lit.negated else 0.99)
     k = list(var.terms).index(lit.term) + 1 + _HEDGE_DECIMALS.get(lit.hedges, 0.0)
     return num(-k if lit.negated else k)
 
@@ -78,7 +80,7 @@ def _literal_reasons(rb: RuleBase, r: int, rule: Rule) -> list[str]:
         if lit.variable in rb.outputs:
             found.append(f"rule {r}: it tests output '{lit.variable}' (FIS has no chained "
                          "rules)")
-        elif lit.hedges and lit.hedges not in _HEDGE_DECIMALS:
+        elif lit.hedges and lit.hedges not in _HEDGE_DECIMALS and lit.hedges != (Hedge.ANY,):
             found.append(f"rule {r}: hedge '{' '.join(h.value for h in lit.hedges)}' on "
                          f"'{lit.variable}' (FIS has somewhat, very, extremely, very very)")
     found += [f"rule {r}: hedge '{' '.join(h.value for h in c.hedges)}' on output "
