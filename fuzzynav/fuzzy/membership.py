@@ -18,11 +18,11 @@ import numpy as np
 from fuzzynav._types import ArrayLike, FloatArray
 from fuzzynav.errors import ParameterError
 
-__all__ = ["MONOTONIC", "TERM_KINDS", "Bell", "Binary", "Concave", "Constant", "Cosine",
+__all__ = ["MONOTONIC", "TERM_KINDS", "Arc", "Bell", "Binary", "Concave", "Constant", "Cosine",
            "Function", "Gaussian", "GaussianProduct", "Linear", "MembershipFunction",
-           "OutputTerm", "PiShape", "Points", "Ramp", "Rectangle", "SShape", "Sigmoid",
-           "SigmoidDifference", "SigmoidProduct", "Spike", "SugenoTerm", "Term", "Trapezoid",
-           "Triangle", "ZShape"]
+           "OutputTerm", "PiShape", "Points", "Ramp", "Rectangle", "SShape", "SemiEllipse",
+           "Sigmoid", "SigmoidDifference", "SigmoidProduct", "Spike", "SugenoTerm", "Term",
+           "Trapezoid", "Triangle", "ZShape"]
 
 _SIGMA_MIN, _SIGMA_MAX = 1e-150, 1e150  # gaussian sigma: see Gaussian.__post_init__
 
@@ -304,6 +304,7 @@ class Binary(Term):
 
 
 # The smooth shapes and the Takagi-Sugeno consequents import the helpers above.
+from fuzzynav.fuzzy.circles import Arc, SemiEllipse  # noqa: E402
 from fuzzynav.fuzzy.consequents import Constant, Function, Linear  # noqa: E402
 from fuzzynav.fuzzy.smooth import (  # noqa: E402
     Bell,
@@ -322,17 +323,17 @@ from fuzzynav.fuzzy.smooth import (  # noqa: E402
 MembershipFunction: TypeAlias = (
     Triangle | Trapezoid | Gaussian | Points | Rectangle | Ramp | Binary | Bell | Sigmoid
     | SigmoidDifference | SigmoidProduct | SShape | ZShape | PiShape | Cosine | Concave
-    | Spike | GaussianProduct | Function | Constant | Linear)
+    | Spike | GaussianProduct | Arc | SemiEllipse | Function | Constant | Linear)
 #: A consequent term of a Takagi-Sugeno output (weighted average / sum defuzzifiers).
 SugenoTerm: TypeAlias = Constant | Linear | Function
 OutputTerm: TypeAlias = MembershipFunction
 #: Terms that are monotonic, with ``inverse(level)``: Tsukamoto consequents.
-MONOTONIC = (Ramp, Sigmoid, SShape, ZShape, Concave)
+MONOTONIC = (Ramp, Sigmoid, SShape, ZShape, Concave, Arc)
 
 #: YAML key -> (class, parameter names), in the order the file lists them.
 TERM_KINDS: dict[str, tuple[type[Term], tuple[str, ...]]] = {
     cls.kind: (cls, tuple(f.name for f in fields(cls)))
     for cls in (Triangle, Trapezoid, Gaussian, Points, Rectangle, Ramp, Binary, Bell, Sigmoid,
                 SigmoidDifference, SigmoidProduct, SShape, ZShape, PiShape, Cosine, Concave,
-                Spike, GaussianProduct, Constant, Linear, Function)
+                Spike, GaussianProduct, Arc, SemiEllipse, Constant, Linear, Function)
 }

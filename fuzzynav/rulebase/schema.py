@@ -62,6 +62,8 @@ TERM_DOCS: dict[str, str] = {
     "spike": "exp(-|10 (x - center) / width|): [center, width]",
     "gaussian_product": "gaussian (mean_a, sigma_a) left of mean_a, 1 between, gaussian "
                         "(mean_b, sigma_b) right of mean_b: [mean_a, sigma_a, mean_b, sigma_b]",
+    "arc": "[start, end]: 0 at start, a quarter circle up to 1 at end, then 1 (fuzzylite 8)",
+    "semi_ellipse": "[start, end]: the upper half of an ellipse over start..end (fuzzylite 8)",
 }
 
 

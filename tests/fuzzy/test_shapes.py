@@ -122,4 +122,24 @@ def test_term_kinds_cover_every_yaml_key_with_parameter_names() -> None:
     assert m.TERM_KINDS["bell"] == (m.Bell, ("center", "width", "slope"))
     assert m.TERM_KINDS["pi_shape"][1] == ("bottom_left", "top_left", "top_right",
                                            "bottom_right")
-    assert len(m.TERM_KINDS) == 21
+    assert m.TERM_KINDS["arc"] == (m.Arc, ("start", "end"))
+    assert len(m.TERM_KINDS) == 23
+
+
+def test_arc_and_semi_ellipse_are_circles() -> None:
+    """fuzzylite 8's terms by their geometry: x^2 + y^2 = r^2 around their centres."""
+    xs = np.linspace(-1, 5, 601)
+    up, down = m.Arc(1.0, 3.0), m.Arc(3.0, 1.0)
+    inside = (xs >= 1) & (xs <= 3)
+    np.testing.assert_allclose(up(xs)[inside], np.sqrt(4 - (xs[inside] - 3) ** 2) / 2,
+                               atol=1e-12)
+    np.testing.assert_allclose(down(xs)[inside], np.sqrt(4 - (xs[inside] - 1) ** 2) / 2,
+                               atol=1e-12)
+    assert (up(xs)[xs > 3] == 1).all() and (up(xs)[xs < 1] == 0).all()
+    assert [up.inverse(g) for g in (0.0, 1.0)] == [1.0, 3.0]
+    assert up.scalar(up.inverse(0.6)) == pytest.approx(0.6, abs=1e-12)
+    half = m.SemiEllipse(1.0, 3.0)
+    np.testing.assert_allclose(half(xs)[inside], np.sqrt(1 - (xs[inside] - 2) ** 2),
+                               atol=1e-12)
+    assert (half(xs)[~inside] == 0).all()
+    assert [half.scalar(float(x)) for x in xs[::50]] == pytest.approx(list(half(xs[::50])))

@@ -36,7 +36,6 @@ if not available():
     pytest.skip("pyfuzzylite is not installed: pip install --no-deps pyfuzzylite==8.0.6",
                 allow_module_level=True)
 
-_TERM = "terms are not supported"
 #: file -> (status, text its detail must contain, why): what still does not agree.
 EXPECTED: dict[str, tuple[str, str, str]] = {
     # inputX = 10: no rule sets outputFx; fuzzylite keeps its last value (lock-previous) and
@@ -44,8 +43,6 @@ EXPECTED: dict[str, tuple[str, str, str]] = {
     # diffFx reads outputFx undefined and says no rule fired
     "takagi_sugeno/approximation": ("mismatch", "diffFx at row 1023",
                                     "a function reading a locked output"),
-    "terms/arc": ("refused", "Arc " + _TERM, "arc term (fuzzylite 8)"),
-    "terms/semi_ellipse": ("refused", "SemiEllipse " + _TERM, "semi-ellipse term (fuzzylite 8)"),
     # X = -10: 'small' is 1, and the sigmoid's inverse at 1 is infinite: fuzzylite answers
     # inf, fuzzynav keeps Tsukamoto values finite (the inverse at 1 - 1e-16)
     "tsukamoto/tsukamoto": ("mismatch", "Sigmoids at row 0", "infinite Tsukamoto value"),
@@ -63,7 +60,7 @@ def test_every_example_agrees_with_fuzzylite_or_is_expected() -> None:
                          f"{' for ' + repr(text) if text else ''}: update EXPECTED")
     assert wrong == []
     passed = [o for o in outcomes if o.status == "pass"]
-    assert len(passed) == len(outcomes) - len(EXPECTED) == 57
+    assert len(passed) == len(outcomes) - len(EXPECTED) == 59
     assert all(o.rows > 100 and o.worst <= TOLERANCE for o in passed)
 
 

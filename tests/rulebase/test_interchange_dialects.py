@@ -254,12 +254,12 @@ def test_fll_discrete_keeps_its_end_grades_beyond_the_ends() -> None:
 
 
 def test_fll_reading_and_building_problems_come_together() -> None:
-    text = FLL_SAME.replace("term: dim Gaussian 0.5 0.1", "term: dim Arc 0.5 0.1").replace(
+    text = FLL_SAME.replace("term: dim Gaussian 0.5 0.1", "term: dim Ellipse 0.5 0.1").replace(
         "then power is high", "then power is hihg")
     with pytest.raises(RuleBaseError) as err:
         read_fll(text, "f.fll")
     lines = str(err.value).splitlines()
     assert len(lines) == 2
-    assert lines[0].startswith("f.fll:5:13: term 'dim': Arc terms are not supported")
+    assert lines[0].startswith("f.fll:5:13: term 'dim': Ellipse terms are not supported")
     assert lines[1] == ("f.fll:15:40: rules.r.rules[0]: unknown term 'hihg' for output "
                         "'power'; did you mean 'high'?")

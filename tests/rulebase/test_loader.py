@@ -162,9 +162,10 @@ def test_every_problem_of_a_file_at_once() -> None:
         "8:24: inputs.front.terms.near.triangle: expected non-decreasing points, "
         "but got [0.0, 2.0, 1.0]",
         "9:14: inputs.front.terms.far.trapzoid: unknown key 'trapzoid'; expected one of: "
-        "bell, binary, concave, constant, cosine, function, gaussian, gaussian_product, "
-        "linear, pi_shape, points, ramp, rectangle, s_shape, sigmoid, sigmoid_difference, "
-        "sigmoid_product, spike, trapezoid, triangle, z_shape; did you mean 'trapezoid'?",
+        "arc, bell, binary, concave, constant, cosine, function, gaussian, gaussian_product, "
+        "linear, pi_shape, points, ramp, rectangle, s_shape, semi_ellipse, sigmoid, "
+        "sigmoid_difference, sigmoid_product, spike, trapezoid, triangle, z_shape; did you "
+        "mean 'trapezoid'?",
         "10:3: inputs.and: 'and' is a keyword of the rule grammar and cannot name a variable",
         "12:27: inputs.and.terms.x.gaussian: expected 1e-150 <= sigma <= 1e+150, but got -1.0",
         "16:14: outputs.speed.default: expected a default inside the range [0, 0.5], "
@@ -250,7 +251,7 @@ def test_syntax_error_in_yaml(tmp_path: Path) -> None:
      r"inputs\.bearing\.terms\.right\.gaussian\.sigma: expected a number > 0, but got 0"),
     ("{gaussian: {mean: -90, sigma: 30}}",
      "{gaussian: {mean: -90, sigma: 30}, triangle: [0, 1, 2]}",
-     r"inputs\.bearing\.terms\.right: expected exactly one of: bell, .*, gaussian, .*, "
+     r"inputs\.bearing\.terms\.right: expected exactly one of: arc, bell, .*, gaussian, .*, "
      r"triangle, z_shape, but got 2 keys"),
     ("resolution: 51", "resolution: 1",
      r"engine\.resolution: expected a number >= 2, but got 1"),

@@ -29,7 +29,12 @@ from fuzzynav.fuzzy.membership import (
 from fuzzynav.rulebase.interchange._common import num
 from fuzzynav.rulebase.interchange.fll_terms import FLL_KINDS, fll_term, term_spec
 
-__all__ = ["fis_mf", "fis_mf_text"]
+__all__ = ["fis_holds", "fis_mf", "fis_mf_text"]
+
+
+def fis_holds(term: Term) -> bool:
+    """Has FIS (MATLAB's, or fuzzylite 6's own) a membership function for ``term``?"""
+    return term.kind not in ("arc", "semi_ellipse")
 
 _Reorder = Callable[[list[float]], dict[str, Any]]
 #: MATLAB's name -> (parameter count, our spec from its parameters)
@@ -106,6 +111,8 @@ def fis_mf_text(name: str, term: Term, inputs: list[str]) -> str:
         return f"'{name}':'{kind}',[{' '.join(num(v) for v in values)}]"
     if isinstance(term, Function):
         return f"'{name}':'function',[{term.formula}]"
+    if term.kind in ("arc", "semi_ellipse"):
+        raise ValueError(term.kind)      # callers check `fis_holds` first
     _, kind, *params = fll_term(name, term, inputs).split(" ")
     fis = {"Linear": "linear", **{v: k for k, v in _FUZZYLITE.items()}}[kind]
     assert kind in FLL_KINDS or kind in ("Discrete", "Linear")

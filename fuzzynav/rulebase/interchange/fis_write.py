@@ -31,7 +31,7 @@ from fuzzynav.fuzzy.operators import Hedge, SNorm, TNorm
 from fuzzynav.rulebase.interchange._common import ConversionError, common_limits, leaves, num
 from fuzzynav.rulebase.interchange._lossy import LOSSY, relative_note, source_note
 from fuzzynav.rulebase.interchange.fis import FIS_DEFUZZIFIERS, FIS_HEDGES, MATLAB_POINTS
-from fuzzynav.rulebase.interchange.fis_terms import fis_mf_text
+from fuzzynav.rulebase.interchange.fis_terms import fis_holds, fis_mf_text
 
 __all__ = ["write_fis"]
 
@@ -171,6 +171,13 @@ def _system_type(rb: RuleBase) -> tuple[str, str, list[tuple[str, str]]]:
             _DEFUZZ_NAMES[fuzzy[0].defuzzifier.value], found)
 
 
+def _term_reasons(rb: RuleBase) -> list[str]:
+    return [f"{kind} '{v.name}', term '{t}': FIS has no {mf.kind.replace('_', ' ')} term "
+            "(neither MATLAB nor fuzzylite 6 writes one)"
+            for kind, group in (("input", rb.inputs), ("output", rb.outputs))
+            for v in group.values() for t, mf in v.terms.items() if not fis_holds(mf)]
+
+
 def _default_losses(rb: RuleBase) -> list[tuple[str, str]]:
     found = []
     for o in rb.outputs.values():
@@ -223,7 +230,7 @@ def write_fis(rb: RuleBase, lossy: bool = False) -> tuple[str, list[str]]:
     ops = rb.rule_blocks[0].operators
     max_min = ops.disjunction is SNorm.MAXIMUM and ops.aggregation is SNorm.MAXIMUM
     indices = [_rule_indices(rb, r, rule, max_min) for r, rule in enumerate(rb.rules)]
-    reasons += [why for _, whys in indices for why in whys]
+    reasons += [why for _, whys in indices for why in whys] + _term_reasons(rb)
     lines = [text for texts, _ in indices for text in texts]
     if reasons:
         raise ConversionError("FIS", reasons)

@@ -32,7 +32,7 @@ FLL_KINDS: dict[str, str] = {
     "SigmoidDifference": "sigmoid_difference", "SigmoidProduct": "sigmoid_product",
     "SShape": "s_shape", "ZShape": "z_shape", "PiShape": "pi_shape", "Cosine": "cosine",
     "Concave": "concave", "Spike": "spike", "GaussianProduct": "gaussian_product",
-    "Binary": "binary",
+    "Binary": "binary", "Arc": "arc", "SemiEllipse": "semi_ellipse",
 }
 _OURS = {v: k for k, v in FLL_KINDS.items()}
 _CAMEL = re.compile(r"(?<!^)(?=[A-Z])")
