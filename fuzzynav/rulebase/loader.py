@@ -45,10 +45,13 @@ from fuzzynav.fuzzy.model import (
     SourceKind,
 )
 from fuzzynav.rulebase.engine_keys import (
+    check_role,
+    linear_term,
     operators_from,
     output_settings,
     output_term_problems,
     read_rules,
+    weighted,
 )
 from fuzzynav.rulebase.grammar import KEYWORDS, NAME_PATTERN
 from fuzzynav.rulebase.rules import RuleChecker
@@ -284,7 +287,7 @@ class _Builder:
             kind, params = next(iter(term_spec.items()))
             try:
                 mf = _membership(kind, params, names)
-                sugeno = _check_role(mf, path[0] == "outputs", _weighted(spec),
+                sugeno = check_role(mf, path[0] == "outputs", weighted(spec),
                                      (names, earlier))
             except ParameterError as exc:
                 self.add((*where, kind), str(exc).removeprefix(f"{kind}: "))
@@ -343,54 +346,9 @@ def _membership(kind: str, params: Any, inputs: list[str]) -> OutputTerm:
     if kind == "function":
         return Function(str(params))
     if kind == "linear":
-        return _linear(params, inputs)
+        return linear_term(params, inputs)
     values = [params[n] for n in names] if isinstance(params, dict) else list(params)
     return cls(*(float(v) for v in values))  # type: ignore[return-value]
-
-
-def _weighted(spec: Mapping[str, Any]) -> bool:
-    """Does an output's spec name a weighted defuzzifier (its terms give crisp values)?"""
-    return spec.get("defuzzifier") in ("weighted_average", "weighted_sum")
-
-
-def _check_role(term: OutputTerm, on_output: bool, weighted: bool,
-                readable: tuple[list[str], list[str]]) -> bool:
-    """Is ``term`` a Takagi-Sugeno consequent? Refuses one on an input, and a function that
-    reads names it cannot (a membership function reads only x; a weighted output's
-    function reads the inputs and the outputs before it, fuzzylite's order)."""
-    inputs, earlier = readable
-    sugeno = isinstance(term, Constant | Linear) or (
-        on_output and weighted and isinstance(term, Function))
-    if sugeno and not on_output:
-        raise ParameterError(f"{term.kind}: a Takagi-Sugeno consequent belongs to an output; "
-                             "an input's terms are membership functions")
-    if isinstance(term, Function):
-        allowed = {*inputs, *earlier} if sugeno else {"x"}
-        extra = sorted(term.names - allowed)
-        if extra:
-            what = (f"the inputs ({', '.join(inputs)}) and the outputs before it"
-                    if sugeno else "x (the value)")
-            raise ParameterError(f"function: unknown variable '{extra[0]}'"
-                                 f"{did_you_mean(extra[0], allowed)}; it may read {what}")
-    return sugeno
-
-
-def _linear(params: Any, inputs: list[str]) -> Linear:
-    if isinstance(params, dict):
-        coefficients = params.get("coefficients", {})
-        unknown = [n for n in coefficients if n not in inputs]
-        if unknown:
-            raise ParameterError(f"linear: unknown input '{unknown[0]}'"
-                                 f"{did_you_mean(unknown[0], inputs)}; expected inputs of "
-                                 f"this rule base: {', '.join(inputs)}")
-        return Linear(tuple((str(n), float(c)) for n, c in coefficients.items()),
-                      float(params.get("constant", 0.0)))
-    if len(params) not in (len(inputs), len(inputs) + 1):
-        raise ParameterError(f"linear: expected {len(inputs) + 1} numbers (a coefficient for "
-                             f"each input: {', '.join(inputs)}; then the constant), but got "
-                             f"{len(params)}")
-    constant = float(params[len(inputs)]) if len(params) > len(inputs) else 0.0
-    return Linear(tuple((n, float(c)) for n, c in zip(inputs, params, strict=False)), constant)
 
 
 def _source(spec: Any) -> Source:
