@@ -59,7 +59,9 @@ def test_fis_default_becomes_the_middle_with_the_difference_said() -> None:
     text, warnings = write_fis(rb, lossy=True)
     assert warnings == ["lossy: output 'tip' has default 15: FIS has no default (MATLAB "
                         "returns the middle of the range, 12.5, where no rule fires); where no "
-                        "rule fires it gives 12.5, -2.5 from the default"]
+                        "rule fires it gives 12.5, -2.5 from the default",
+                        "FIS integrates as MATLAB does (101 points, both ends): "
+                        "engine.integration exact is not written"]
     back, _ = read_fis(text, "tipping.fis")
     assert back.outputs["tip"].default == 12.5
 

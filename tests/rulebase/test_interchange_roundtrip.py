@@ -62,6 +62,10 @@ rules:
 """
 
 
+FLL_INTEGRATION = ("FLL integrates by fuzzylite's midpoint rule: engine.integration exact is "
+                   "not written (a centroid differs by up to about one sample)")
+
+
 def _load(text: str) -> RuleBase:
     doc = parse_document(text, "t.yaml")
     assert not isinstance(doc, list)
@@ -98,7 +102,7 @@ Reader = Callable[[str, str], tuple[RuleBase, list[str]]]
 def test_yaml_to_format_to_yaml(write: Writer, read: Reader) -> None:
     original = _load(RICH)
     text, warnings = write(original)
-    assert warnings == []
+    assert warnings == ([FLL_INTEGRATION] if write is write_fll else [])
     back, read_warnings = read(text, "x")
     assert read_warnings == []
     _same_meaning(original, back)
@@ -115,7 +119,8 @@ def test_yaml_to_fis_to_yaml() -> None:
                      "if d is near and b is left and g is not hi"))
     original = _load(flat)
     text, warnings = write_fis(original)
-    assert warnings == []
+    assert warnings == ["FIS integrates as MATLAB does (101 points, both ends): "
+                        "engine.integration exact is not written"]
     back, _ = read_fis(text, "x.fis")
     _same_meaning(original, back)
     _same_meaning(original, _load(write_yaml(back)))
@@ -183,5 +188,6 @@ def test_board_settings_are_dropped_with_a_warning() -> None:
     board = _load(RICH.replace("mode: float", "mode: board"))
     for write, name in ((write_fll, "FLL"), (write_fcl, "FCL")):
         _, warnings = write(board)
-        assert warnings == [f"{name} has no fuzzy board: engine.mode board is not written; "
-                            "the file runs in float mode"]
+        assert warnings[0] == (f"{name} has no fuzzy board: engine.mode board is not "
+                               "written; the file runs in float mode")
+        assert warnings[1:] == ([FLL_INTEGRATION] if name == "FLL" else [])

@@ -20,6 +20,7 @@ from fuzzynav.fuzzy.model import (
     Defuzzifier,
     Expr,
     InputVariable,
+    Integration,
     Is,
     Or,
     OutputVariable,
@@ -234,6 +235,9 @@ def write_fis(rb: RuleBase, lossy: bool = False) -> tuple[str, list[str]]:
     lines = [text for texts, _ in indices for text in texts]
     if reasons:
         raise ConversionError("FIS", reasons)
+    if kind != "sugeno" and rb.integration is not Integration.SAMPLES:
+        warnings.append(f"FIS integrates as MATLAB does ({MATLAB_POINTS} points, both ends): "
+                        f"engine.integration {rb.integration.value} is not written")
     resolutions = {o.resolution or rb.resolution for o in rb.outputs.values()}
     if resolutions != {MATLAB_POINTS}:
         warnings.append(f"FIS has no resolution: MATLAB defuzzifies over {MATLAB_POINTS} "

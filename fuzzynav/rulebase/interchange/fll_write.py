@@ -13,7 +13,7 @@ the output does (fuzzylite aggregates per output). Inputs are written with
 from __future__ import annotations
 
 from fuzzynav.fuzzy.membership import Function
-from fuzzynav.fuzzy.model import Defuzzifier, OutputVariable, RuleBase, SourceKind
+from fuzzynav.fuzzy.model import Defuzzifier, Integration, OutputVariable, RuleBase, SourceKind
 from fuzzynav.fuzzy.operators import SNorm
 from fuzzynav.rulebase.fmt import rule_text
 from fuzzynav.rulebase.interchange._common import (
@@ -99,6 +99,11 @@ def write_fll(rb: RuleBase, lossy: bool = False) -> tuple[str, list[str]]:
             reasons.append(why)
     if reasons:
         raise ConversionError("FLL", reasons)
+    integral = any(not o.defuzzifier.weighted for o in rb.outputs.values())
+    if integral and rb.integration is not Integration.MIDPOINT:
+        warnings.append(f"FLL integrates by fuzzylite's midpoint rule: engine.integration "
+                        f"{rb.integration.value} is not written (a centroid differs by up to "
+                        "about one sample)")
     out = [f"Engine: {rb.name}"]
     if rb.description:
         out.append(f"  description: {' '.join(rb.description.split())}")
