@@ -18,8 +18,13 @@ Outputs, per defuzzifier:
   sample's cell), or smallest / mean / largest of maximum (the samples exactly at the
   maximum; mean: the mean of all of them, as MATLAB, scikit-fuzzy and pyfuzzylite 8);
 * weighted average / sum: each entry's crisp value (constant, linear or function of the
-  clipped inputs; a monotonic term's inverse at the activation, Tsukamoto) weighed by its
-  activation, one entry per rule as in MATLAB and fuzzylite.
+  clipped inputs and of the outputs before it, in order, as fuzzylite defuzzifies them; a
+  monotonic term's inverse at the activation, Tsukamoto) weighed by its activation, one
+  entry per rule as in MATLAB and fuzzylite (with aggregation none); where a value is
+  undefined (NaN) the output has none: no rule fired, its default.
+
+A consequent's hedges (fuzzylite's ``then z is very k``) apply to the rule's activation for
+that consequent.
 """
 
 from __future__ import annotations
