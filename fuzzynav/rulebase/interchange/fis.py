@@ -339,8 +339,8 @@ def read_fis(text: str, file: str = "<fis>") -> tuple[RuleBase, list[str]]:
     reader = _Reader(draft)
     lines = feed(text, reader.line)
     if not reader.system and not reader.vars:
-        draft.error(None, None, "no [System] section: the file is empty (fuzzylite 6 writes "
-                                "nothing for an engine with terms it does not know)")
+        draft.error(1, 1, "no [System] section: the file is empty (fuzzylite 6 writes "
+                        "nothing for an engine with terms it does not know)")
         draft.incomplete = True
     reader.check_counts()
     data = draft.data
