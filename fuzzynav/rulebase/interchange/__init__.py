@@ -1,10 +1,12 @@
 """Rule bases in other tools' formats: fuzzylite FLL, MATLAB FIS, IEC 61131-7 FCL, our YAML.
 
 ``read_any(path)`` and ``write_any(rb, path)`` choose the format by the file's extension.
-Readers return (rule base, warnings) and raise `RuleBaseError` with FILE:LINE:COL problems;
-writers return (text, warnings) and raise `ConversionError` naming everything the format
-cannot hold, or with ``lossy`` write it anyway and say each loss. Only what fuzzynav runs is
-read: Mamdani max-min with centroid; parse- and build-stage problems come out together.
+Readers return (rule base, warnings) and raise `RuleBaseError` with FILE:LINE:COL problems,
+reading and building problems together; they map what the files hold onto the float
+engine (operators per rule block, every defuzzifier, Takagi-Sugeno and Tsukamoto, hedges,
+chained rules, every term) and take the dialects in use (fuzzylite's FIS and FCL,
+jFuzzyLogic's FCL). Writers return (text, warnings) and raise `ConversionError` naming
+everything the format cannot hold, or with ``lossy`` write it anyway and say each loss.
 """
 
 from __future__ import annotations
@@ -84,7 +86,8 @@ def write_any(rb: RuleBase, path: str | Path, *, header: str = "", lossy: bool =
         except ConversionError as exc:
             hint = ("(not even with --lossy: these have no stated loss)" if lossy else
                     "(fuzzynav convert --lossy writes it anyway where the loss can be stated: "
-                    "sources, relative_to, FIS defaults, gaussians in FCL)")
+                    "sources, relative_to, thresholds, FIS defaults and second operator "
+                    "sets, curves in FCL)")
             raise ConversionError(exc.format, exc.reasons, hint) from None
     Path(path).write_text(text, encoding="utf-8")
     return warnings
