@@ -15,15 +15,21 @@ Outputs, per defuzzifier:
 * otherwise the aggregate is sampled at the ``resolution`` midpoints of the universe: each
   entry's term cut by its block's implication, entries joined by the block's aggregation,
   blocks by the output's; then centroid, bisector (the half-area point, linear inside a
-  sample's cell), or smallest / mean / largest of maximum (fuzzylite's: the maximum within
-  1e-6, the mean of the first plateau);
+  sample's cell), or smallest / mean / largest of maximum (the samples exactly at the
+  maximum; mean: the mean of all of them, as MATLAB, scikit-fuzzy and pyfuzzylite 8);
 * weighted average / sum: each entry's crisp value (constant, linear or function of the
-  clipped inputs; a monotonic term's inverse at the activation, Tsukamoto) weighed by its
-  activation, one entry per rule as in MATLAB and fuzzylite.
+  clipped inputs and of the outputs before it, in order, as fuzzylite defuzzifies them; a
+  monotonic term's inverse at the activation, Tsukamoto) weighed by its activation, one
+  entry per rule as in MATLAB and fuzzylite (with aggregation none); where a value is
+  undefined (NaN) the output has none: no rule fired, its default.
+
+A consequent's hedges (fuzzylite's ``then z is very k``) apply to the rule's activation for
+that consequent.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Sequence
 from typing import Any
 
@@ -46,13 +52,14 @@ from fuzzynav.fuzzy.operators import (
 
 __all__ = ["MAX_TOLERANCE", "GeneralArithmetic"]
 
-MAX_TOLERANCE = 1e-6    # "equal to the maximum" for the of-maximum defuzzifiers (fuzzylite's)
+MAX_TOLERANCE = 0.0     # "equal to the maximum": exactly, as MATLAB, skfuzzy, pyfuzzylite 8
 _SAMPLED_ROWS = 256     # rows per sampled aggregate: (256, resolution) floats stay in cache
 
 _Node = tuple[Any, ...]
 _Binary = Callable[[Any, Any], Any]
 _Entry = tuple[int, int, FloatArray]             # term, block, activation (N,)
 _State = tuple[list[float], list[float]]          # per rule firing, per slot activation
+_Slot = tuple[int, int, int, tuple[Hedge, ...]]   # activation slot, output, term, hedges
 
 
 def _hedged(value: Any, negated: bool, hedges: tuple[Hedge, ...]) -> Any:
@@ -78,6 +85,7 @@ class GeneralArithmetic:
                  ) -> None:
         self._inputs = {n: k for k, n in enumerate(rb.inputs)}
         self._in_names = list(rb.inputs)
+        self._out_names = list(rb.outputs)
         outs = list(rb.outputs.values())
         starts = np.cumsum([0] + [len(o.terms) for o in outs]).tolist()
         self._slots = {(o, t): starts[o] + t for o, out in enumerate(outs)
@@ -89,7 +97,7 @@ class GeneralArithmetic:
         self._lit_ids: dict[tuple[int, str, bool, tuple[Hedge, ...]], int] = {}
         inputs = list(rb.inputs.values())
         self._blocks: list[tuple[_Binary, _Binary, _Binary, _Binary, float,
-                                 list[tuple[_Node, float, list[tuple[int, int, int]]]]]] = []
+                                 list[tuple[_Node, float, list[_Slot]]]]] = []
         self._row_ops: list[tuple[_Binary, _Binary]] = []
         rule = 0
         for block in rb.rule_blocks:
@@ -97,7 +105,7 @@ class GeneralArithmetic:
             compiled = []
             for r in block.rules:
                 slots = [(self._slots[(o, self._out_terms[o].index(c.term))], o,
-                          self._out_terms[o].index(c.term))
+                          self._out_terms[o].index(c.term), c.hedges)
                          for c in r.consequents for o in [self._out_index[c.variable]]]
                 compiled.append((self._node(r.antecedent, inputs), r.weight, slots))
                 rule += 1
@@ -190,9 +198,10 @@ class GeneralArithmetic:
                     degree = np.where(degree > threshold, degree, 0.0)
                 firing[r] = degree
                 r += 1
-                for slot, o, t in slots:
-                    entries[o].append((t, b, degree))
-                    acc[slot] = self._out_agg[o](acc[slot], degree)
+                for slot, o, t, hedges in slots:
+                    hedged = _hedged(degree, False, hedges) if hedges else degree
+                    entries[o].append((t, b, hedged))
+                    acc[slot] = self._out_agg[o](acc[slot], hedged)
         return firing, acc, entries
 
     def batch(self, xs: Sequence[FloatArray]) -> tuple[list[tuple[FloatArray, FloatArray]],
@@ -202,18 +211,24 @@ class GeneralArithmetic:
         firing, acc, entries = self._run(xs)
         n = firing.shape[1]
         acts = np.stack([np.broadcast_to(a, (n,)) for a in acc]) if acc else np.zeros((0, n))
-        sums = [self._defuzzify(o, entries[o], acts, xs) for o in range(len(self._plans))]
+        env: dict[str, Any] = dict(zip(self._in_names, xs, strict=True))
+        sums = []
+        for o, name in enumerate(self._out_names):    # a function may read earlier outputs
+            den, num = self._defuzzify(o, entries[o], acts, env)
+            sums.append((den, num))
+            with np.errstate(invalid="ignore", divide="ignore"):
+                env[name] = np.where(den > 0.0, num / np.where(den > 0.0, den, 1.0), np.nan)
         return sums, firing, acts
 
     def _defuzzify(self, o: int, entries: list[_Entry], acts: FloatArray,
-                   xs: Sequence[FloatArray]) -> tuple[FloatArray, FloatArray]:
+                   env: dict[str, Any]) -> tuple[FloatArray, FloatArray]:
         plan, n = self._plans[o], acts.shape[1]
         if plan[0] == "level":
             first = self._slots[(o, 0)]
             den, num = plan[1].batch(acts[first:first + len(self._out_terms[o])])
             return np.asarray(den, dtype=np.float64), np.asarray(num, dtype=np.float64)
         if plan[0] == "weighted":
-            return self._weighted_sums(plan[1], plan[2], entries, xs, n)
+            return self._weighted_sums(plan[1], plan[2], entries, env, n)
         _, defuzzifier, samples, grades, _ = plan
         den, num = np.zeros(n), np.zeros(n)
         for start in range(0, n, _SAMPLED_ROWS):       # (rows, samples) blocks in cache
@@ -236,8 +251,7 @@ class GeneralArithmetic:
         return total
 
     def _weighted_sums(self, terms: list[Any], as_sum: bool, entries: list[_Entry],
-                       xs: Sequence[FloatArray], n: int) -> tuple[FloatArray, FloatArray]:
-        env = dict(zip(self._in_names, xs, strict=True))
+                       env: dict[str, Any], n: int) -> tuple[FloatArray, FloatArray]:
         den, num = np.zeros(n), np.zeros(n)
         for t, _, w in entries:
             term = terms[t]
@@ -248,6 +262,8 @@ class GeneralArithmetic:
                 z = np.vectorize(term.inverse, otypes=[np.float64])(w)
             den = den + w
             num = num + w * np.where(w > 0.0, z, 0.0)
+        undefined = np.isnan(num)      # a function undefined there (or of an output that is)
+        den, num = np.where(undefined, 0.0, den), np.where(undefined, 0.0, num)
         if as_sum:
             return (den > 0.0).astype(np.float64), num
         return den, num
@@ -272,21 +288,25 @@ class GeneralArithmetic:
                 if degree <= threshold:
                     degree = 0.0
                 firing.append(degree)
-                for slot, o, t in slots:
-                    entries[o].append((t, b, degree))
-                    acc[slot] = aggregate[o](acc[slot], degree)
-        sums = [self._defuzzify_row(o, plan, entries[o], acc, xs)
-                for o, plan in enumerate(self._plans)]
+                for slot, o, t, hedges in slots:
+                    hedged = _hedged_float(degree, False, hedges) if hedges else degree
+                    entries[o].append((t, b, hedged))
+                    acc[slot] = aggregate[o](acc[slot], hedged)
+        env: dict[str, Any] = dict(zip(self._in_names, xs, strict=True))
+        sums = []
+        for o, plan in enumerate(self._plans):        # a function may read earlier outputs
+            den, num = self._defuzzify_row(o, plan, entries[o], acc, env)
+            sums.append((den, num))
+            env[self._out_names[o]] = num / den if den > 0.0 else math.nan
         return sums, (firing, acc)
 
     def _defuzzify_row(self, o: int, plan: tuple[Any, ...],
                        entries: list[tuple[int, int, float]], acc: list[float],
-                       xs: Sequence[float]) -> tuple[float, float]:
+                       env: dict[str, Any]) -> tuple[float, float]:
         if plan[0] == "level":
             first = self._slots[(o, 0)]
             return plan[1].scalar(acc[first:first + len(self._out_terms[o])])  # type: ignore[no-any-return]
         if plan[0] == "weighted":
-            env = dict(zip(self._in_names, xs, strict=True))
             den = num = 0.0
             for t, _, w in entries:
                 term = plan[1][t]
@@ -295,6 +315,8 @@ class GeneralArithmetic:
                          else term.inverse(w))
                     den += w
                     num += w * float(z)
+            if math.isnan(num):            # undefined there: as in `_weighted_sums`
+                return 0.0, 0.0
             return (1.0 if den > 0.0 else 0.0, num) if plan[2] else (den, num)
         _, defuzzifier, samples, grades, _ = plan
         per_block: dict[int, Any] = {}
@@ -360,9 +382,7 @@ def _sampled(defuzzifier: Defuzzifier, xs: FloatArray, y: FloatArray
             value = xs[first]
         elif defuzzifier is Defuzzifier.LARGEST_OF_MAXIMUM:
             value = xs[last]
-        else:        # the mean of the first plateau at the maximum
-            after = ~at_max & (np.arange(xs.size)[None, :] > first[:, None])
-            end = np.where(after.any(axis=1), np.argmax(after, axis=1) - 1, xs.size - 1)
-            value = 0.5 * (xs[first] + xs[end])
+        else:        # the mean of every sample at the maximum (MATLAB's, pyfuzzylite 8's)
+            value = (at_max * xs[None, :]).sum(axis=1) / np.maximum(at_max.sum(axis=1), 1)
     ones = fired.astype(np.float64)
     return ones, np.where(fired, value, 0.0)

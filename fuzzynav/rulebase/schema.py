@@ -62,6 +62,8 @@ TERM_DOCS: dict[str, str] = {
     "spike": "exp(-|10 (x - center) / width|): [center, width]",
     "gaussian_product": "gaussian (mean_a, sigma_a) left of mean_a, 1 between, gaussian "
                         "(mean_b, sigma_b) right of mean_b: [mean_a, sigma_a, mean_b, sigma_b]",
+    "arc": "[start, end]: 0 at start, a quarter circle up to 1 at end, then 1 (fuzzylite 8)",
+    "semi_ellipse": "[start, end]: the upper half of an ellipse over start..end (fuzzylite 8)",
 }
 
 
@@ -131,6 +133,11 @@ _TERMS: dict[str, Any] = {
     "additionalProperties": {"$ref": "#/definitions/membership"},
 }
 
+#: An input's terms may be none: an input read only by linear or function consequents.
+_INPUT_TERMS: dict[str, Any] = {
+    **_TERMS, "minProperties": 0,
+    "description": "Linguistic terms of the input: name -> membership function (none for "
+                   "an input that only Takagi-Sugeno consequents read)"}
 _RANGE: dict[str, Any] = _numbers(2, "[lo, hi]: the universe of discourse (lo < hi); "
                                      "angles in degrees")
 
@@ -192,9 +199,9 @@ _INPUT: dict[str, Any] = {
     "properties": {
         "range": {"$ref": "#/definitions/range"},
         "source": {"$ref": "#/definitions/source"},
-        "terms": {"$ref": "#/definitions/terms"},
+        "terms": {"$ref": "#/definitions/input_terms"},
     },
-    "required": ["range", "terms"],
+    "required": ["range"],
     "additionalProperties": False,
 }
 
@@ -341,6 +348,7 @@ _SCHEMA: dict[str, Any] = {
         "source": _SOURCE,
         "membership": _MEMBERSHIP,
         "terms": _TERMS,
+        "input_terms": _INPUT_TERMS,
         "input": _INPUT,
         "output": _OUTPUT,
     },

@@ -70,8 +70,9 @@ def test_fis_tipper_gives_matlabs_documented_value() -> None:
 def test_fll_tipper_agrees_with_fuzzylites_centroid() -> None:
     rb, warnings = read_any(DATA / "tipper.fll")
     assert warnings == [f"{DATA / 'tipper.fll'}:27: output 'tip': default nan (fuzzylite's "
-                        "no-rule value) has no counterpart; using the middle of the range, 15"]
-    assert rb.resolution == 100
+                        "no-rule value): where no rule fires, no_rule_fired says so and the "
+                        "value is the middle of the range, 15"]
+    assert rb.outputs["tip"].resolution == 100
     # fuzzylite's Centroid(100) integrates at 100 midpoints, and so does the converted file
     # (engine.integration: midpoint): fuzzylite's numbers.
     assert rb.integration.value == "midpoint"
@@ -91,11 +92,16 @@ def test_fll_obstacle_avoidance_with_min_implication() -> None:
     np.testing.assert_allclose(got, 1 - got[::-1], atol=1e-12)      # the example's symmetry
 
 
-def test_fll_product_implication_is_refused() -> None:
-    path = DATA / "obstacle_avoidance.fll"
-    with pytest.raises(RuleBaseError, match=rf"{path}:25:16: implication AlgebraicProduct is "
-                       r"not supported: fuzzynav runs Mamdani max-min \(expected Minimum\)"):
-        read_any(path)
+def test_fll_product_implication_reads_and_runs_as_fuzzylite() -> None:
+    rb, _ = read_any(DATA / "obstacle_avoidance.fll")
+    assert rb.blocks[0].operators.implication.value == "algebraic_product"
+    xs = np.linspace(0, 1, 41)
+    got = rb.engine("float").infer_batch({"obstacle": xs}).outputs["mSteer"]
+    ys = (np.arange(100) + 0.5) / 100          # fuzzylite's midpoints
+    # left (1 - x) -> steer right (y), right (x) -> steer left (1 - y): sets scaled, max
+    sets = [np.maximum((1 - x) * ys, x * (1 - ys)) for x in xs]
+    want = [float(y @ ys / y.sum()) for y in sets]
+    np.testing.assert_allclose(got, want, rtol=0, atol=1e-12)
 
 
 def test_fcl_tipper_points_not_and_weight() -> None:
@@ -120,20 +126,55 @@ def test_fcl_tipper_points_not_and_weight() -> None:
     _compare(DATA / "tipper.fcl", reference, ("service", "food"), atol=1e-7 * 30)
 
 
-def test_sugeno_fis_is_refused_with_every_reason() -> None:
-    path = DATA / "sugeno.fis"
-    with pytest.raises(RuleBaseError) as info:
-        read_any(path)
-    lines = str(info.value).splitlines()
-    assert lines[0] == (f"{path}:3:6: Sugeno (Takagi-Sugeno-Kang) systems cannot run in "
-                        "fuzzynav: it runs Mamdani max-min with centroid (expected "
-                        "Type='mamdani')")
-    assert f"{path}:8:11: AndMethod 'prod' cannot run in fuzzynav" in str(info.value)
-    assert f"{path}:12:14: DefuzzMethod 'wtaver' cannot run" in str(info.value)
-    assert lines[-1] == (f"{path}:24:5: term 'c': membership function 'constant' is not "
-                         "supported (expected one of: trimf, trapmf, gaussmf, rectmf, rampmf, "
-                         "discretemf)")
-    assert len(lines) == 7
+SUGENO_FIS = """\
+% a two-rule Takagi-Sugeno system, MATLAB's way
+[System]
+Name='sug'
+Type='sugeno'
+NumInputs=2
+NumOutputs=1
+NumRules=2
+AndMethod='prod'
+OrMethod='probor'
+ImpMethod='prod'
+AggMethod='sum'
+DefuzzMethod='wtaver'
+
+[Input1]
+Name='x'
+Range=[0 10]
+NumMFs=2
+MF1='lo':'trimf',[-10 0 10]
+MF2='hi':'trimf',[0 10 20]
+
+[Input2]
+Name='y'
+Range=[0 1]
+NumMFs=1
+MF1='all':'trapmf',[-1 0 1 2]
+
+[Output1]
+Name='z'
+Range=[0 30]
+NumMFs=2
+MF1='k':'constant',[2]
+MF2='l':'linear',[3 -1 1]
+
+[Rules]
+1 1, 1 (1) : 1
+2.2 1, 2 (0.5) : 1
+"""
+
+
+@pytest.mark.parametrize("method", ["wtaver", "wtsum"])
+def test_sugeno_fis_runs_as_matlab_defines_it(method: str) -> None:
+    rb, _ = read_fis(SUGENO_FIS.replace("wtaver", method), "s.fis")
+    x, y = np.linspace(0, 10, 11), np.linspace(0, 1, 11)
+    got = rb.engine("float").infer_batch({"x": x, "y": y})
+    w1, w2 = (10 - x) / 10, 0.5 * (x / 10) ** 2         # term 2.2: 'hi' with the hedge very
+    num = w1 * 2 + w2 * (3 * x - y + 1)
+    want = num / (w1 + w2) if method == "wtaver" else num
+    np.testing.assert_allclose(got.outputs["z"], want, rtol=0, atol=1e-12)
 
 
 FLL_HEAD = """\
@@ -150,11 +191,13 @@ RuleBlock: r
 
 
 @pytest.mark.parametrize(("body", "where", "message"), [
-    ("  rule: if x is loo then y is a\n", "10:17", "rules[0]: unknown term 'loo' for input "
+    ("  rule: if x is loo then y is a\n", "10:17", "rules.r.rules[0]: unknown term 'loo' for input "
                                                    "'x'; did you mean 'lo'?"),
-    ("  rule: if x is very lo then y is a\n", "10:17", "hedge 'very' is not supported"),
-    ("  conjunction: AlgebraicProduct\n  rule: if x is lo then y is a\n", "10:16",
-     "conjunction AlgebraicProduct is not supported"),
+    ("  activation: Highest\n  rule: if x is lo then y is a\n", "10:15",
+     "activation Highest is not supported"),
+    ("  conjunction: Product\n  rule: if x is lo then y is a\n", "10:16",
+     "conjunction Product is not a fuzzylite t-norm; expected one of: Minimum, "
+     "AlgebraicProduct"),
     ("  rule if x is lo then y is a\n", "10:3", "expected 'key: value', but got"),
 ])
 def test_fll_problems_point_into_the_file(body: str, where: str, message: str) -> None:
@@ -164,20 +207,19 @@ def test_fll_problems_point_into_the_file(body: str, where: str, message: str) -
 
 def test_fll_bad_terms_and_ranges() -> None:
     text = FLL_HEAD.replace("range: 0 10", "range: 0 x").replace(
-        "term: a Triangle 0 0 1", "term: a Bell 0 1 2") + "  rule: if x is lo then y is a\n"
+        "term: a Triangle 0 0 1", "term: a Bell 0 1 2 0.5") + "  rule: if x is lo then y is a\n"
     with pytest.raises(RuleBaseError) as info:
         read_fll(text, "f.fll")
     assert str(info.value).splitlines() == [
         "f.fll:3:10: expected 'range: LO HI', but got '0 x'",
-        "f.fll:8:11: term 'a': Bell terms are not supported (expected one of: Discrete, "
-        "Triangle, Trapezoid, Gaussian, Rectangle, Ramp)"]
+        "f.fll:8:11: term 'a': Bell: height 0.5 is not supported (our terms have height 1)"]
 
 
 def test_fis_and_fcl_syntax_errors() -> None:
     fis = (DATA / "tipper.fis").read_text().replace("MF2='good':'gaussmf',[1.5 5]",
-                                                    "MF2='good':'gbellmf',[2 4 6]")
+                                                    "MF2='good':'foomf',[2 4 6]")
     with pytest.raises(RuleBaseError, match=r"t\.fis:21:5: term 'good': membership function "
-                                            r"'gbellmf' is not supported"):
+                                            r"'foomf' is not supported"):
         read_fis(fis, "t.fis")
     bad_rule = (DATA / "tipper.fis").read_text().replace("2 0, 2 (1) : 1", "2 0 2 (1) : 1")
     with pytest.raises(RuleBaseError, match=r"t\.fis:41:1: expected a rule"):
@@ -193,6 +235,7 @@ def test_fis_and_fcl_syntax_errors() -> None:
                                                     "TERM excellent := (6, 0) (9, 1)")
     with pytest.raises(RuleBaseError, match=r"t\.fcl:18:1: expected ';', but got 'END_FUZZIFY'"):
         read_fcl(fcl, "t.fcl")
-    cogs = (DATA / "tipper.fcl").read_text().replace("METHOD : COG", "METHOD : COGS")
-    with pytest.raises(RuleBaseError, match=r"t\.fcl:30:14: METHOD : COGS is not supported"):
+    cogs = (DATA / "tipper.fcl").read_text().replace("METHOD : COG", "METHOD : CENTRE")
+    with pytest.raises(RuleBaseError, match=r"t\.fcl:30:14: METHOD : CENTRE is not supported "
+                                            r"\(expected one of: COG, COA, MM"):
         read_fcl(cogs, "t.fcl")

@@ -62,6 +62,10 @@ rules:
 """
 
 
+FLL_INTEGRATION = ("FLL integrates by fuzzylite's midpoint rule: engine.integration exact is "
+                   "not written (a centroid differs by up to about one sample)")
+
+
 def _load(text: str) -> RuleBase:
     doc = parse_document(text, "t.yaml")
     assert not isinstance(doc, list)
@@ -98,7 +102,7 @@ Reader = Callable[[str, str], tuple[RuleBase, list[str]]]
 def test_yaml_to_format_to_yaml(write: Writer, read: Reader) -> None:
     original = _load(RICH)
     text, warnings = write(original)
-    assert warnings == []
+    assert warnings == ([FLL_INTEGRATION] if write is write_fll else [])
     back, read_warnings = read(text, "x")
     assert read_warnings == []
     _same_meaning(original, back)
@@ -115,7 +119,8 @@ def test_yaml_to_fis_to_yaml() -> None:
                      "if d is near and b is left and g is not hi"))
     original = _load(flat)
     text, warnings = write_fis(original)
-    assert warnings == []
+    assert warnings == ["FIS integrates as MATLAB does (101 points, both ends): "
+                        "engine.integration exact is not written"]
     back, _ = read_fis(text, "x.fis")
     _same_meaning(original, back)
     _same_meaning(original, _load(write_yaml(back)))
@@ -130,7 +135,10 @@ def test_random_rule_bases_survive_fll(seed: int) -> None:
     back, _ = read_fll(text, "r.fll")
     _same_meaning(rb, back, modes=("float",))
     again = _load(write_yaml(back))
-    assert (again.inputs, again.outputs) == (rb.inputs, rb.outputs)
+    assert again.inputs == rb.inputs
+    # FLL states each output's resolution and aggregation, which the original left implicit
+    assert {n: o.terms for n, o in again.outputs.items()} == {n: o.terms
+                                                              for n, o in rb.outputs.items()}
 
 
 def test_shipped_tipping_round_trips_through_fll_and_fcl() -> None:
@@ -138,7 +146,9 @@ def test_shipped_tipping_round_trips_through_fll_and_fcl() -> None:
     for write, read in ((write_fll, read_fll), (write_fcl, read_fcl)):
         back, _ = read(write(rb)[0], "t")
         _same_meaning(rb, back)
-        assert back.inputs == rb.inputs and back.outputs == rb.outputs
+        assert back.inputs == rb.inputs
+        assert {n: o.terms for n, o in back.outputs.items()} == {
+            n: o.terms for n, o in rb.outputs.items()}
 
 
 def test_what_formats_cannot_hold() -> None:
@@ -160,8 +170,8 @@ def test_what_formats_cannot_hold() -> None:
         write_fis(rich)
     # rule 0 is nested: it is split into one FIS rule per OR term, exactly (no reason)
     assert not any(r.startswith("rule 0") for r in info.value.reasons)
-    assert "input 'd', term 'far': points terms have no FIS counterpart (trimf, trapmf, " \
-           "gaussmf only)" in info.value.reasons
+    assert info.value.reasons == ("output 'v' has default 0.1: FIS has no default (MATLAB "
+                                  "returns the middle of the range, 0.25, where no rule fires)",)
     gauss = _load(RICH.replace("ahead: {triangle: [-30, 0, 30]}",
                                "ahead: {gaussian: [0, 15]}"))
     with pytest.raises(ConversionError, match="input 'b', term 'ahead': a gaussian is not "
@@ -178,5 +188,6 @@ def test_board_settings_are_dropped_with_a_warning() -> None:
     board = _load(RICH.replace("mode: float", "mode: board"))
     for write, name in ((write_fll, "FLL"), (write_fcl, "FCL")):
         _, warnings = write(board)
-        assert warnings == [f"{name} has no fuzzy board: engine.mode board is not written; "
-                            "the file runs in float mode"]
+        assert warnings[0] == (f"{name} has no fuzzy board: engine.mode board is not "
+                               "written; the file runs in float mode")
+        assert warnings[1:] == ([FLL_INTEGRATION] if name == "FLL" else [])

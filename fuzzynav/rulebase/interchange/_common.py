@@ -9,6 +9,7 @@ target format cannot hold, naming every such thing at once.
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import math
 from collections.abc import Callable, Iterator, Sequence
@@ -16,15 +17,32 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from fuzzynav.errors import FuzzyNavError, Problem, RuleBaseError
-from fuzzynav.fuzzy.membership import Gaussian, MembershipFunction, Points, Trapezoid, Triangle
-from fuzzynav.fuzzy.model import And, BoardConfig, Expr, Is, Mode, Or, RuleBase, SourceKind
+from fuzzynav.fuzzy.membership import (
+    Gaussian,
+    MembershipFunction,
+    Points,
+    Ramp,
+    Rectangle,
+    Trapezoid,
+    Triangle,
+)
+from fuzzynav.fuzzy.model import (
+    And,
+    BoardConfig,
+    Expr,
+    Is,
+    Mode,
+    Or,
+    Rule,
+    RuleBase,
+    SourceKind,
+)
 from fuzzynav.rulebase.interchange._lossy import LOSSY
 from fuzzynav.rulebase.loader import rulebase_from_document
 from fuzzynav.yamlsource import Document, KeyPath, dotted
 
 __all__ = ["ConversionError", "Draft", "as_points", "build", "common_limits", "feed", "leaves",
-           "num",
-           "number", "points_or_shape", "push_not"]
+           "num", "number", "points_or_shape", "push_not", "split_hedged", "widen_empty_range"]
 
 
 class ConversionError(FuzzyNavError):
@@ -208,8 +226,12 @@ def as_points(mf: MembershipFunction, lo: float, hi: float) -> tuple[list[tuple[
         return [], "a gaussian is not piecewise linear"
     if isinstance(mf, Points):
         return list(zip(mf.xs, mf.mus, strict=True)), ""
+    if isinstance(mf, Ramp):            # constant beyond both ends, as points are
+        return sorted([(mf.start, 0.0), (mf.end, 1.0)]), ""
+    if isinstance(mf, Rectangle):
+        mf = Trapezoid(mf.start, mf.start, mf.end, mf.end)
     if not isinstance(mf, Triangle | Trapezoid):
-        return [], f"a {mf.kind.replace('_', ' ')} term is not a point list here"
+        return [], f"a {mf.kind.replace('_', ' ')} term is not piecewise linear"
     corners = [mf.a, mf.b, mf.b, mf.c] if isinstance(mf, Triangle) else [mf.a, mf.b, mf.c, mf.d]
     pts = list(zip(corners, [0.0, 1.0, 1.0, 0.0], strict=True))
     if pts[0][0] == pts[1][0]:                      # vertical rising edge
@@ -223,3 +245,27 @@ def as_points(mf: MembershipFunction, lo: float, hi: float) -> tuple[list[tuple[
     unique = [p for k, p in enumerate(pts) if k == 0 or p != pts[k - 1]]
     return unique, ""
 
+
+
+def widen_empty_range(draft: Draft, name: str, spec: dict[str, Any], line: int | None) -> None:
+    """A weighted output's empty range [v, v] (fuzzylite and MATLAB do not use it) read as
+    [v - 1, v + 1], said: ours may not be empty, and a weighted value is not kept in it."""
+    rng = spec.get("range")
+    if (str(spec.get("defuzzifier", "")).startswith("weighted") and isinstance(rng, list)
+            and len(rng) == 2 and rng[0] == rng[1]):
+        spec["range"] = [rng[0] - 1.0, rng[1] + 1.0]
+        if spec.get("default") == rng[0]:
+            spec["default"] = rng[0]
+        draft.warn(line, f"output '{name}': range [{num(rng[0])}, {num(rng[1])}] is empty; "
+                         f"read as [{num(rng[0] - 1)}, {num(rng[1] + 1)}] (a weighted "
+                         "output's value is not kept in its range)")
+
+
+def split_hedged(rule: Rule) -> tuple[Rule, ...]:
+    """fuzzylite carries a consequent's hedges on to the consequents after it; a rule whose
+    hedged consequent has others after it is written as one rule per consequent (the same
+    outputs), else as it is."""
+    hedged = [k for k, c in enumerate(rule.consequents) if c.hedges]
+    if not hedged or hedged == [len(rule.consequents) - 1]:
+        return (rule,)
+    return tuple(dataclasses.replace(rule, consequents=(c,)) for c in rule.consequents)
