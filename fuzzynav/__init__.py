@@ -105,6 +105,8 @@ _LAZY: dict[str, str] = {
     **dict.fromkeys(("plot_rulebase", "plot_membership", "surface_grid"), "fuzzynav.viz.rulebase"),
     **dict.fromkeys(("plot_paths", "plot_errors"), "fuzzynav.viz.track"),
     "plot_navigation": "fuzzynav.viz.navigation",
+    **dict.fromkeys(("tune_rulebase", "TuneReport", "ObjectiveWeights"), "fuzzynav.tune"),
+    "plot_tune_history": "fuzzynav.viz.tune",
 }
 
 __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api.py
@@ -157,6 +159,7 @@ __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api
     "Mode",
     "NavigationResult",
     "Navigator",
+    "ObjectiveWeights",
     "OdometryScheme",
     "Operators",
     "Or",
@@ -205,6 +208,7 @@ __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api
     "TrackingResult",
     "Trapezoid",
     "Triangle",
+    "TuneReport",
     "VFHController",
     "VFHParams",
     "ViaPointPath",
@@ -251,6 +255,7 @@ __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api
     "plot_paths",
     "plot_rulebase",
     "plot_run",
+    "plot_tune_history",
     "polar_from_cartesian",
     "random_world_yaml",
     "read_joystick_csv",
@@ -275,6 +280,7 @@ __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api
     "surface_grid",
     "text_path",
     "to_skfuzzy",
+    "tune_rulebase",
     "upgrade_text",
     "world_from_map",
 ]
@@ -402,12 +408,14 @@ if TYPE_CHECKING:  # what type checkers and editors see; mirrors _LAZY
     from fuzzynav.sim.teleop import run_teleop
     from fuzzynav.sim.trace import TraceRecorder
     from fuzzynav.sim.track import TrackingResult, error_series, realistic_platform, run_tracking
+    from fuzzynav.tune import ObjectiveWeights, TuneReport, tune_rulebase
     from fuzzynav.viz.explain import plot_explanation
     from fuzzynav.viz.handwriting import text_path
     from fuzzynav.viz.navigation import plot_navigation
     from fuzzynav.viz.rulebase import plot_membership, plot_rulebase, surface_grid
     from fuzzynav.viz.runplot import plot_run
     from fuzzynav.viz.track import plot_errors, plot_paths
+    from fuzzynav.viz.tune import plot_tune_history
     from fuzzynav.world import World, load_world
     from fuzzynav.world.families import GeneratedWorld, generate_world
     from fuzzynav.world.generate import random_world_yaml

@@ -2,9 +2,9 @@
 
 L0 errors, _types, geometry | L1 fuzzy, robot | L2 rulebase, world, sensors, yamlsource,
 yamlbounds, csvsource, filekind, interop
-L3 control | L4 sim, batch, bench | L5 cli, viz, gym. Extra rules: fuzzy and robot are numpy-level
-(no shapely, matplotlib, YAML, pandas); control never sees a World; only cli and viz print
-or draw.
+L3 control | L4 sim, batch, bench, tune | L5 cli, viz, gym. Extra rules: fuzzy and robot are
+numpy-level (no shapely, matplotlib, YAML, pandas); control never sees a World; only cli and
+viz print or draw.
 """
 
 from __future__ import annotations
@@ -22,7 +22,7 @@ LAYERS: dict[str, int] = {
     "yamlbounds": 2, "yamlsource": 2, "csvsource": 2, "filekind": 2, "calibfile": 2,
     "rulebase": 2, "world": 2, "sensors": 2, "interop": 2,
     "control": 3,
-    "sim": 4, "batch": 4, "bench": 4,
+    "sim": 4, "batch": 4, "bench": 4, "tune": 4,
     "cli": 5, "viz": 5, "gym": 5, "__main__": 5,
 }
 # Sub-packages of one layer that must stay unaware of each other.

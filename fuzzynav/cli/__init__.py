@@ -28,6 +28,7 @@ from fuzzynav.cli.schema import schema
 from fuzzynav.cli.sweep import sweep
 from fuzzynav.cli.teleop import teleop
 from fuzzynav.cli.track import track
+from fuzzynav.cli.tune import tune
 from fuzzynav.cli.world import world
 
 main.add_command(analyze)
@@ -47,6 +48,7 @@ main.add_command(schema)
 main.add_command(sweep)
 main.add_command(teleop)
 main.add_command(track)
+main.add_command(tune)
 main.add_command(world)
 
 __all__ = ["main"]
