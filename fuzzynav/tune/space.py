@@ -6,7 +6,8 @@ its numbers move, each within its bounds; the others stay. The optimiser sees on
 ``u`` in [0, 1] per moving value, and the values are built left to right: each starts where
 the one before it ended (or at its own lower bound, if higher) and may go as far as the
 lowest of its own upper bound, the upper bounds of the moving values after it and the next
-fixed value. So every ``u`` gives an ordered term by construction, with no trial refused
+fixed value (the optimiser itself moves an offset in [-1, 1] about the start,
+`units_from_offsets`). So every ``u`` gives an ordered term by construction, with no trial refused
 for breaking it; the start values lie inside the bounds (`fuzzynav.tune.spec` checks it),
 which is what makes every such interval non-empty.
 """
@@ -20,7 +21,8 @@ from dataclasses import dataclass
 
 from fuzzynav.yamlsource import KeyPath
 
-__all__ = ["WEIGHT_BOUNDS", "Group", "Knob", "build_values", "start_units"]
+__all__ = ["WEIGHT_BOUNDS", "Group", "Knob", "build_values", "is_ordered", "start_units",
+           "units_from_offsets"]
 
 #: Default bounds of a rule weight (the grammar takes weights in (0, 1]).
 WEIGHT_BOUNDS = (0.05, 1.0)
@@ -102,6 +104,18 @@ def start_units(group: Group) -> dict[str, float]:
             low, high = _interval(group, pos, before)
             out[group.knobs[pos].name] = (value - low) / (high - low) if high > low else 0.5
         before = value
+    return out
+
+
+def units_from_offsets(offsets: Mapping[str, float], start: Mapping[str, float]
+                       ) -> dict[str, float]:
+    """The units of the optimiser's ``offsets`` in [-1, 1]: 0 is the start, -1 and 1 the
+    ends of a value's interval (piecewise linear, so the search space is centred on the
+    start rule base for every sampler: CMA-ES's first mean, TPE's prior)."""
+    out = {}
+    for name, z in offsets.items():
+        s = start[name]
+        out[name] = s + z * (1.0 - s) if z >= 0 else s + z * s
     return out
 
 

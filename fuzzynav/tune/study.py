@@ -1,5 +1,6 @@
 """The Optuna study of a tune: DIR/study.db (SQLite), resumed where it stopped.
 
+The optimiser's numbers are offsets in [-1, 1] about the start (`fuzzynav.tune.space`).
 Trial 0 is the rule base as given (enqueued, so the start is judged like any candidate and
 the best is never worse than it on TRAIN). Each trial writes its rule base to
 DIR/trials/NNNN/rulebase.yaml and benches it on TRAIN there (the sweep machinery: its runs
@@ -25,13 +26,13 @@ from fuzzynav.errors import ParameterError
 from fuzzynav.tune.candidate import candidate_text, candidate_values, rulebase_problems
 from fuzzynav.tune.objective import bench_figures
 from fuzzynav.tune.setup import TuneSetup
+from fuzzynav.tune.space import units_from_offsets
 
 __all__ = ["FINISHED", "STUDY_NAME", "best_trial", "history", "open_study", "optimise",
            "storage_url", "train_figures", "trial_rulebase"]
 
 STUDY_NAME = "fuzzynav-tune"
 FINISHED = (optuna.trial.TrialState.COMPLETE, optuna.trial.TrialState.PRUNED)
-_SIGMA0 = 0.15     # CMA-ES's first step, in the unit cube around the start
 
 
 def storage_url(out: Path) -> str:
@@ -41,8 +42,8 @@ def storage_url(out: Path) -> str:
 def _sampler(setup: TuneSetup) -> optuna.samplers.BaseSampler:
     if setup.sampler == "tpe":
         return optuna.samplers.TPESampler(seed=setup.seed)
-    return optuna.samplers.CmaEsSampler(x0=setup.start(), sigma0=_SIGMA0, seed=setup.seed,
-                                        warn_independent_sampling=False)
+    # the search space is centred on the start (units_from_offsets): CMA-ES's first mean
+    return optuna.samplers.CmaEsSampler(seed=setup.seed, warn_independent_sampling=False)
 
 
 def open_study(out: Path, setup: TuneSetup) -> optuna.Study:
@@ -54,7 +55,7 @@ def open_study(out: Path, setup: TuneSetup) -> optuna.Study:
     known = study.user_attrs.get("setup")
     if known is None:
         study.set_user_attr("setup", given)
-        study.enqueue_trial(setup.start(), user_attrs={"baseline": True})
+        study.enqueue_trial(dict.fromkeys(setup.names, 0.0), user_attrs={"baseline": True})
     elif known != given:
         diff = sorted(k for k in given if known.get(k) != given[k])
         raise ParameterError(f"out: {out / 'study.db'} holds a tune of another setup (it "
@@ -92,7 +93,8 @@ class _Objective:
         self.setup, self.out, self.executor, self.progress = setup, out, executor, progress
 
     def __call__(self, trial: optuna.Trial) -> float:
-        units = {name: trial.suggest_float(name, 0.0, 1.0) for name in self.setup.names}
+        offsets = {name: trial.suggest_float(name, -1.0, 1.0) for name in self.setup.names}
+        units = units_from_offsets(offsets, self.setup.start())
         baseline = bool(trial.user_attrs.get("baseline"))
         text = self.setup.text if baseline else candidate_text(self.setup.text,
                                                                self.setup.groups, units)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import random
 import re
 from pathlib import Path
@@ -31,7 +32,7 @@ def groups(draw: st.DrawFn) -> tuple[Group, dict[str, float]]:
     moving = draw(st.lists(st.booleans(), min_size=n, max_size=n))
     knobs = []
     for i in range(n):
-        if moving[i] or i == n - 1 and not knobs:
+        if moving[i] or (i == n - 1 and not knobs):
             low = start[i] - draw(st.sampled_from([0.0, 0.1, 2.0]))
             high = start[i] + draw(st.sampled_from([0.0, 0.3, 2.0]))
             knobs.append(Knob(i, low, high, f"t[{i}]"))
@@ -46,7 +47,7 @@ def test_every_unit_point_gives_an_ordered_term_within_bounds(case: tuple[Group,
                                                               ) -> None:
     group, units = case
     values = build_values(group, units)
-    assert all(a <= b for a, b in zip(values, values[1:], strict=False)), values
+    assert all(a <= b for a, b in itertools.pairwise(values)), values
     moving = {k.index: k for k in group.knobs}
     for i, value in enumerate(values):
         if i in moving:
