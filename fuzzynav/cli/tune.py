@@ -64,8 +64,13 @@ def tune(rulebase: str, *, suite_file: str, holdout_file: str, out_dir: str, tri
     """Tune RB's breakpoints and weights on the TRAIN suite; judge it on TEST.
 
     Watch it live with: optuna-dashboard sqlite:///DIR/study.db"""
-    import optuna
+    from fuzzynav.errors import FuzzyNavError
 
+    try:
+        import optuna
+    except ImportError:
+        raise FuzzyNavError("fuzzynav tune needs Optuna: pip install 'fuzzynav[tune]'"
+                            ) from None
     from fuzzynav.tune import ObjectiveWeights, tune_rulebase
     from fuzzynav.viz.tune import plot_tune_history
 
@@ -74,10 +79,15 @@ def tune(rulebase: str, *, suite_file: str, holdout_file: str, out_dir: str, tri
                                "cluster's workers run the benches")
     optuna.logging.set_verbosity(optuna.logging.WARNING)   # one line a trial is ours
     given = ObjectiveWeights(**weights) if weights else None
-    report = tune_rulebase(rulebase, suite_file, holdout_file, out_dir, trials=trials,
-                           spec=spec, sampler=sampler, seed=seed, weights=given,
-                           workers=workers, scheduler=scheduler, on_trial=_echo_trial,
-                           plot=plot_tune_history)
+    try:
+        report = tune_rulebase(rulebase, suite_file, holdout_file, out_dir, trials=trials,
+                               spec=spec, sampler=sampler, seed=seed, weights=given,
+                               workers=workers, scheduler=scheduler, on_trial=_echo_trial,
+                               plot=plot_tune_history)
+    except KeyboardInterrupt:   # a second Ctrl-C, while the held-out suite was benched
+        click.echo(f"\ninterrupted: the trials are kept in {out_dir}; run the same command "
+                   "again to go on", err=True)
+        raise click.exceptions.Exit(INTERRUPTED_EXIT) from None
     _echo_report(report)
     if report.interrupted:
         click.echo("interrupted: the best finished trial is kept; run the same command again "

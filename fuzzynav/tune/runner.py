@@ -83,6 +83,9 @@ def tune_rulebase(rulebase: str | Path, suite: str | Path, holdout: str | Path,
     try:
         interrupted = optimise(study, setup, out, trials, pool, progress=progress,
                                on_trial=on_trial)
+        if interrupted and executor is None:   # Ctrl-C reached the pool's workers too
+            pool.close()
+            pool = make_executor(workers=workers, scheduler=scheduler)
         return _finish(study, setup, out, pool, interrupted=interrupted, plot=plot)
     finally:
         if executor is None:
