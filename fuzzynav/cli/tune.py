@@ -77,7 +77,8 @@ def tune(rulebase: str, *, suite_file: str, holdout_file: str, out_dir: str, tri
     if scheduler is not None and workers is not None:
         raise click.UsageError("--workers is for the local pool; with --scheduler the "
                                "cluster's workers run the benches")
-    optuna.logging.set_verbosity(optuna.logging.WARNING)   # one line a trial is ours
+    # one line a trial is ours; a trial Ctrl-C stops is said so, without its traceback
+    optuna.logging.set_verbosity(optuna.logging.ERROR)
     given = ObjectiveWeights(**weights) if weights else None
     try:
         report = tune_rulebase(rulebase, suite_file, holdout_file, out_dir, trials=trials,

@@ -27,6 +27,7 @@ from fuzzynav.tune.candidate import candidate_text, candidate_values, rulebase_p
 from fuzzynav.tune.objective import bench_figures
 from fuzzynav.tune.setup import TuneSetup
 from fuzzynav.tune.space import units_from_offsets
+from fuzzynav.yamlsource import dotted
 
 __all__ = ["FINISHED", "STUDY_NAME", "best_trial", "history", "open_study", "optimise",
            "storage_url", "train_figures", "trial_rulebase"]
@@ -116,7 +117,7 @@ class _Objective:
 
 def _values(setup: TuneSetup, units: dict[str, float]) -> dict[str, list[float]]:
     """Each group's values, by the group's path (kept with the trial: order checks)."""
-    return {".".join(map(str, g.path)): v for g, v in candidate_values(setup.groups, units)}
+    return {dotted(g.path): v for g, v in candidate_values(setup.groups, units)}
 
 
 def best_trial(study: optuna.Study) -> optuna.trial.FrozenTrial | None:
