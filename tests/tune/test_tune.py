@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+import distributed
 import optuna
 import pandas as pd
 import pytest
@@ -110,19 +111,23 @@ def test_trial_0_is_the_start_and_the_best_is_no_worse(tuned: fuzzynav.TuneRepor
 
 def test_the_tuned_file_loads_passes_check_and_differs_only_at_spec_paths(
         tuned: fuzzynav.TuneReport) -> None:
-    text = tuned.tuned_path.read_text()
     best = tuned.out_dir / "trials" / f"{tuned.best_trial:04d}" / "rulebase.yaml"
-    assert text == best.read_text()
-    result = CliRunner().invoke(main, ["check", str(tuned.tuned_path)])
-    assert result.exit_code == 0, result.output
+    assert tuned.tuned_path.read_text() == best.read_text()
     original = NAVIGATOR.read_text().splitlines()
-    changed = [i for i, (a, b) in enumerate(zip(original, text.splitlines(), strict=True))
-               if a != b]
     allowed = {i for i, line in enumerate(original) if line.startswith(("      near: {trap",
                "      medium: {tri")) and i < 50}
     allowed |= {i for i, line in enumerate(original)
                 if line.startswith("  - if front is near and following is off then speed")}
-    assert set(changed) <= allowed
+    files = [tuned.tuned_path, *sorted((tuned.out_dir / "trials").glob("*/rulebase.yaml"))]
+    result = CliRunner().invoke(main, ["check", *map(str, files)])
+    assert result.exit_code == 0, result.output
+    changed_any = set()
+    for file in files:       # the best and every candidate: only SPEC lines move
+        lines = file.read_text().splitlines()
+        changed = {i for i, (a, b) in enumerate(zip(original, lines, strict=True)) if a != b}
+        assert changed <= allowed
+        changed_any |= changed
+    assert len(changed_any) == 3      # near, medium and the rule, in some candidate
 
 
 def test_report_test_figures_equal_a_separate_bench_of_tuned_on_test(
@@ -227,3 +232,16 @@ def test_a_bad_spec_raises_every_problem(files: dict[str, Path], tmp_path: Path)
     spec.write_text("params:\n  rules[1].weight: [2, 1]\n")
     with pytest.raises(InputFileError, match=r"low 2\.0 is not below high 1\.0"):
         tune_rulebase(NAVIGATOR, files["train"], files["test"], tmp_path, spec=spec)
+
+
+@pytest.mark.slow
+def test_trials_on_a_dask_cluster_match_the_local_pool(tuned: fuzzynav.TuneReport,
+                                                       files: dict[str, Path],
+                                                       tmp_path: Path) -> None:
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None, host="127.0.0.1") as cluster:
+        tune_rulebase(NAVIGATOR, files["train"], files["test"], tmp_path, trials=2,
+                      spec=files["spec"], scheduler=cluster.scheduler_address)
+    on_dask = [(t.params, t.value) for t in _study(tmp_path).trials]
+    local = [(t.params, t.value) for t in _study(tuned.out_dir).trials[:2]]
+    assert on_dask == local
