@@ -63,6 +63,13 @@ def tune(rulebase: str, *, suite_file: str, holdout_file: str, out_dir: str, tri
          workers: int | None, scheduler: str | None) -> None:
     """Tune RB's breakpoints and weights on the TRAIN suite; judge it on TEST.
 
+    \b
+    SPEC.yaml (all keys optional):
+      params: {inputs.front.terms.near: [0, 1.5], inputs.front.terms.far[1]: null,
+               rules[7].weight: [0.3, 1], inputs.goal_range.range[1]: [3, 5]}
+      sampler: cmaes        seed: 0
+      objective: {collision: 1000, time_out: 100, time: 1}
+
     Watch it live with: optuna-dashboard sqlite:///DIR/study.db"""
     from fuzzynav.errors import FuzzyNavError
 
