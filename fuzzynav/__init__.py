@@ -109,6 +109,8 @@ _LAZY: dict[str, str] = {
     "plot_navigation": "fuzzynav.viz.navigation",
     **dict.fromkeys(("learn_rulebase", "LearnResult", "load_template", "Template"),
                     "fuzzynav.learn"),
+    **dict.fromkeys(("tune_rulebase", "TuneReport", "ObjectiveWeights"), "fuzzynav.tune"),
+    "plot_tune_history": "fuzzynav.viz.tune",
 }
 
 __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api.py
@@ -164,6 +166,7 @@ __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api
     "Mode",
     "NavigationResult",
     "Navigator",
+    "ObjectiveWeights",
     "OdometryScheme",
     "Operators",
     "Or",
@@ -214,6 +217,7 @@ __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api
     "TrackingResult",
     "Trapezoid",
     "Triangle",
+    "TuneReport",
     "VFHController",
     "VFHParams",
     "ViaPointPath",
@@ -262,6 +266,7 @@ __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api
     "plot_paths",
     "plot_rulebase",
     "plot_run",
+    "plot_tune_history",
     "polar_from_cartesian",
     "random_world_yaml",
     "read_joystick_csv",
@@ -286,6 +291,7 @@ __all__ = [  # kept equal to the eager names plus _LAZY by tests/test_public_api
     "surface_grid",
     "text_path",
     "to_skfuzzy",
+    "tune_rulebase",
     "upgrade_text",
     "world_from_map",
 ]
@@ -416,12 +422,14 @@ if TYPE_CHECKING:  # what type checkers and editors see; mirrors _LAZY
     from fuzzynav.sim.teleop import run_teleop
     from fuzzynav.sim.trace import TraceRecorder
     from fuzzynav.sim.track import TrackingResult, error_series, realistic_platform, run_tracking
+    from fuzzynav.tune import ObjectiveWeights, TuneReport, tune_rulebase
     from fuzzynav.viz.explain import plot_explanation
     from fuzzynav.viz.handwriting import text_path
     from fuzzynav.viz.navigation import plot_navigation
     from fuzzynav.viz.rulebase import plot_membership, plot_rulebase, surface_grid
     from fuzzynav.viz.runplot import plot_run
     from fuzzynav.viz.track import plot_errors, plot_paths
+    from fuzzynav.viz.tune import plot_tune_history
     from fuzzynav.world import World, load_world
     from fuzzynav.world.families import GeneratedWorld, generate_world
     from fuzzynav.world.generate import random_world_yaml
