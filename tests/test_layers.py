@@ -1,6 +1,6 @@
 """Keep the import layers of STYLE.md true: imports point down only.
 
-L0 errors, _types, geometry | L1 fuzzy, robot | L2 rulebase, world, sensors, yamlsource,
+L0 errors, _types, geometry, gridpath | L1 fuzzy, robot | L2 rulebase, world, sensors, yamlsource,
 yamlbounds, csvsource, filekind, interop
 L3 control | L4 sim, batch, bench | L5 cli, viz. Extra rules: fuzzy and robot are numpy-level
 (no shapely, matplotlib, YAML, pandas); control never sees a World; only cli and viz print
@@ -17,7 +17,7 @@ import pytest
 PACKAGE = Path(__file__).resolve().parents[1] / "fuzzynav"
 
 LAYERS: dict[str, int] = {
-    "errors": 0, "_types": 0, "geometry": 0,
+    "errors": 0, "_types": 0, "geometry": 0, "gridpath": 0,
     "fuzzy": 1, "robot": 1,
     "yamlbounds": 2, "yamlsource": 2, "csvsource": 2, "filekind": 2, "calibfile": 2,
     "rulebase": 2, "world": 2, "sensors": 2, "interop": 2,

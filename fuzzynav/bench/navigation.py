@@ -72,7 +72,11 @@ def _map_aided(world: World, engine: Engine, config: RunConfig, seed: int) -> Na
         return run_navigation(world, engine, config, seed=seed)
     route = plan_via_points(world, (start[0], start[1]), goal, config.footprint_radius_m)
     via = _thinned(route.points[1:]) if route is not None else [goal]
-    navigator = Navigator(engine, via[0], n_transducers=config.sonar.n_transducers)
+    navigator = Navigator(engine, via[0], n_transducers=config.sonar.n_transducers,
+                          ring_radius_m=config.sonar.ring_radius_m,
+                          half_cone_deg=config.sonar.beam_width_deg / 2.0,
+                          footprint_radius_m=config.footprint_radius_m,
+                          max_range_m=config.sonar.max_range_m)
     controller = SubGoalNavigator(navigator, via)
     result = simulate(world, controller, config, seed=seed, start=(start[0], start[1], start[2]),
                       goal=goal, engine=engine)

@@ -12,8 +12,24 @@ pose (the arguments of `Navigator.act`). It never sees a world or the true pose.
 - ``goal_distance``: the distance to the goal from the estimate [m];
 - ``goal_range``: the sonar range toward the goal [m], interpolated linearly in angle
   between the two transducers whose axes lie either side of the goal bearing;
-- ``goal_free``: ``goal_range`` minus the goal distance [m] (> 0: no echo nearer than the
-  goal along its bearing, the way looks free);
+- ``goal_free``: the distance of the ``goal_range`` echo from the platform's centre
+  (``goal_range`` + the ring radius: the transducers sit 0.30 m out) minus the goal
+  distance, also from the centre [m] (> 0: no echo nearer than the goal along its bearing);
+- ``travel_range``: how far the footprint circle can move straight along the direction of
+  travel (the ``heading`` of the previous inference, the held command) and every direction
+  within 10 deg of it before touching an echo, each reading an echo anywhere on its cone's
+  arc [m], the near echoes (< 0.8 m) of the last 2 s counted too, placed by the estimate
+  (`fuzzynav.control.sensed.travel_range`, `EchoMemory`);
+  When the rule base also uses the sub-goal, the free travel along the sub-goal's bearing
+  counts too (the smaller of the two): the way the next command will mostly go;
+- ``subgoal_bearing``, ``subgoal_distance``: the direction in the platform frame [deg] and
+  the distance [m] of the sub-goal the navigator's decision-making module chooses on the
+  occupancy grid it builds from its own readings and the estimate
+  (`fuzzynav.control.deliberate`, `fuzzynav.control.localmap`); made only for a rule base
+  that uses them;
+- ``goal_gap``: the goal distance minus the best (smallest) so far [m], >= 0;
+- ``stall_time``: the time since the goal distance last improved by 0.25 m on the distance
+  at the previous improvement [s] (both memories restart when the goal changes);
 - ``previous: OUTPUT``: that output's crisp value (file units) at the previous inference,
   its declared default before the first: a memory, so rules can hold a state;
 - no source (a *named* input): a constant given as ``named_inputs={name: value}``.
@@ -25,7 +41,10 @@ pose (the arguments of `Navigator.act`). It never sees a world or the true pose.
   positive). An output declared ``relative_to: goal_bearing`` is already the goal
   bearing plus the centroid (the engine adds it), i.e. an absolute direction in the
   platform frame;
-- ``turn_rate``: ψ̇ [deg/s], counter-clockwise positive.
+- ``turn_rate``: ψ̇ [deg/s], counter-clockwise positive;
+- ``speed_limit`` (optional) [m/s]: the commanded speed is min(speed, max(speed_limit, 0)):
+  a safety behaviour's bound that dominates every other rule, and a stop that is a stop
+  (a centroid below 0 gives exactly 0, which a centroid on [0, v] never reaches).
 
 **Timing.** The engine runs once per new batch of readings (the sonar rate: one group of
 transducers per ping) and the command is held in between, as on the board. Until every
@@ -36,48 +55,38 @@ of its surroundings yet.
 from __future__ import annotations
 
 import math
-import operator
-from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
+from collections.abc import Mapping, Sequence
 
-import numpy as np
-import numpy.typing as npt
-
-from fuzzynav.errors import ParameterError, did_you_mean
+from fuzzynav.control.deliberate import Deliberation
+from fuzzynav.control.sensed import EchoMemory, Progress, TravelGeometry, travel_range
+from fuzzynav.control.sources import (
+    GAP,
+    NAVIGATOR_OUTPUTS,
+    STALL,
+    SUB_BEARING,
+    SUB_DISTANCE,
+    TRAVEL,
+    InputPlan,
+    input_plan,
+    kind_plan,
+    output_problems,
+    sonar_column,
+    sonar_inputs,
+)
+from fuzzynav.errors import ParameterError
 from fuzzynav.fuzzy.engine import Engine, InferenceResult
-from fuzzynav.fuzzy.model import Reduce, RuleBase, SourceKind
+from fuzzynav.fuzzy.model import SourceKind
 
 __all__ = ["NAVIGATOR_OUTPUTS", "InputPlan", "Navigator", "sonar_column", "sonar_inputs"]
-
-#: The outputs a navigation rule base must declare, and their units at the file edge.
-NAVIGATOR_OUTPUTS = {"speed": "m/s", "heading": "deg", "turn_rate": "deg/s"}
 
 Command = tuple[float, float, float]
 _ZERO: Command = (0.0, 0.0, 0.0)
 _TWO_PI = 2.0 * math.pi
-_BEARING, _DISTANCE, _RANGE, _FREE, _PREVIOUS, _NAMED = range(6)
-_CODES = {SourceKind.GOAL_BEARING: _BEARING, SourceKind.GOAL_DISTANCE: _DISTANCE,
-          SourceKind.GOAL_RANGE: _RANGE, SourceKind.GOAL_FREE: _FREE,
-          SourceKind.PREVIOUS: _PREVIOUS, SourceKind.NAMED: _NAMED}
-_Picker = Callable[[list[float]], Sequence[float]]
-#: Input positions by source kind: (position, picker) of sonar mins, (position, picker,
-#: count) of sonar means, positions of goal bearing, distance, range and free, and
-#: (position, output) of fed-back outputs.
-_KindPlan = tuple[tuple[tuple[int, _Picker], ...], tuple[tuple[int, _Picker, int], ...],
-                  tuple[int, ...], tuple[int, ...], tuple[int, ...], tuple[int, ...],
-                  tuple[tuple[int, str], ...]]
-
-
-@dataclass(frozen=True)
-class InputPlan:
-    """How one rule input is computed: its name, source kind, sonar indices and reduction."""
-
-    name: str
-    kind: SourceKind
-    indices: tuple[int, ...] = ()
-    mean: bool = False
-    value: float = 0.0          # the constant of a named input
-    previous: str = ""          # the output fed back (PREVIOUS)
+_BLOCKED_M = 0.1   # [m] free travel toward the sub-goal below which the planner replans
+_DETOUR_FREE_M = 0.3  # [m] free travel a detour from a blocked sub-goal needs
+#: Detours tried from a blocked sub-goal's bearing, nearest first, left before right [rad].
+_DETOURS_RAD = (*(math.radians(s * a) for a in (20, 40, 60, 90, 120, 150) for s in (1, -1)),
+                math.pi)
 
 
 class Navigator:
@@ -86,12 +95,16 @@ class Navigator:
     ``engine`` is the compiled rule base (board or float arithmetic), ``goal_xy`` the goal
     [m] in the frame of the estimate (the world frame: the dead reckoning starts from the
     known start pose). ``outcome`` stays None: whether the goal is reached or the platform
-    collided is for the simulator, which knows the truth, to say.
+    collided is for the simulator, which knows the truth, to say. ``ring_radius_m``,
+    ``half_cone_deg`` and ``footprint_radius_m`` are the geometry of ``goal_free`` and
+    ``travel_range`` (the sonar ring's and the footprint the simulator judges).
     """
 
     def __init__(self, engine: Engine, goal_xy: tuple[float, float], *,
                  n_transducers: int = 24,
-                 named_inputs: Mapping[str, float] | None = None) -> None:
+                 named_inputs: Mapping[str, float] | None = None,
+                 ring_radius_m: float = 0.30, half_cone_deg: float = 15.0,
+                 footprint_radius_m: float = 0.45, max_range_m: float = 10.7) -> None:
         self.engine = engine
         self.goal_xy = (float(goal_xy[0]), float(goal_xy[1]))
         if not all(math.isfinite(v) for v in self.goal_xy):
@@ -99,14 +112,25 @@ class Navigator:
         if n_transducers < 1:
             raise ParameterError(f"n_transducers: expected >= 1, but got {n_transducers}")
         self.n_transducers = n_transducers
-        self.plan, problems = _input_plan(engine, n_transducers, dict(named_inputs or {}))
-        problems = _output_problems(engine) + problems
+        self.plan, problems = input_plan(engine, n_transducers, dict(named_inputs or {}))
+        problems = output_problems(engine) + problems
         if problems:
             rb = engine.rulebase
             where = f" ({rb.file})" if rb.file else ""
             raise ParameterError(f"rule base '{rb.name}'{where} cannot drive a navigator: "
                                  + "; ".join(problems))
-        self._kind_plan = _kind_plan(self.plan)
+        self._kind_plan = kind_plan(self.plan)
+        self.ring_radius_m = float(ring_radius_m)
+        self._travel = TravelGeometry(n_transducers, ring_radius_m=self.ring_radius_m,
+                                      half_cone_rad=math.radians(half_cone_deg),
+                                      footprint_radius_m=float(footprint_radius_m))
+        self._limited = "speed_limit" in engine.output_names
+        kinds = {p.kind for p in self.plan}
+        self._echoes_used = SourceKind.TRAVEL_RANGE in kinds
+        self._mapped = bool(kinds & {SourceKind.SUBGOAL_BEARING, SourceKind.SUBGOAL_DISTANCE})
+        self._remember = self._echoes_used or self._mapped
+        self._footprint_radius_m = float(footprint_radius_m)
+        self._max_range_m = float(max_range_m)
         #: Named inputs' constants in place, the other places overwritten per inference.
         self._constants = [p.value if p.kind is SourceKind.NAMED else 0.0 for p in self.plan]
         #: Always None: the simulator, which knows the truth, judges goal and collision.
@@ -129,6 +153,16 @@ class Navigator:
         #: Output values (file units) of the last inference, for ``previous`` sources.
         self.previous: dict[str, float] = {
             o.name: o.default for o in self.engine.rulebase.outputs.values()}
+        #: Progress memory (goal_gap, stall_time) and the goal it is for.
+        self.progress = Progress()
+        self._progress_goal = self.goal_xy
+        self.echoes = EchoMemory(self._travel)
+        self._arrived: list[tuple[Sequence[int], list[float]]] = []
+        #: The sonar map and sub-goal planner (made only for a rule base that uses them).
+        self.deliberation = Deliberation(
+            n_transducers=self.n_transducers, ring_radius_m=self.ring_radius_m,
+            footprint_radius_m=self._footprint_radius_m,
+            max_range_m=self._max_range_m) if self._mapped else None
 
     @property
     def ready(self) -> bool:
@@ -140,6 +174,8 @@ class Navigator:
         readings = self.readings
         for i, r in zip(indices, ranges_m, strict=True):
             readings[i] = float(r)
+        if self._remember:
+            self._arrived.append((indices, [float(r) for r in ranges_m]))
         if self._unread:
             self._unread.difference_update(indices)
         self._fresh = True
@@ -147,32 +183,49 @@ class Navigator:
     def act(self, t_s: float, x_m: float, y_m: float, psi_rad: float) -> Command:
         """The body command for the estimate (x, y, ψ) at ``t_s``: a new one when readings
         arrived since the last call and the ring has reported in full, else the held one."""
+        if self._arrived:  # placed by the estimate now (at most one loop period late)
+            for indices, ranges in self._arrived:
+                self._remember_batch(t_s, (x_m, y_m, psi_rad), indices, ranges)
+            self._arrived.clear()
         if self._fresh and not self._unread:
             self._fresh = False
-            self._infer(x_m, y_m, psi_rad)
+            self._infer(t_s, x_m, y_m, psi_rad)
         return self.command
 
     def infer_at(self, readings_m: Sequence[float], x_m: float, y_m: float,
-                 psi_rad: float) -> InferenceResult:
-        """Run the rule base once on a full set of readings [m] and the estimate, as `act`
-        does when new readings arrived (the held command and the ``previous`` outputs move
-        on): the same arithmetic, for replaying a log."""
+                 psi_rad: float, t_s: float = 0.0) -> InferenceResult:
+        """Run the rule base once on a full set of readings [m] and the estimate at ``t_s``,
+        as `act` does when new readings arrived (the held command, the ``previous`` outputs
+        and the memories move on): the same arithmetic, for replaying a log."""
         if len(readings_m) != self.n_transducers:
             raise ParameterError(f"readings_m: expected {self.n_transducers} readings, but "
                                  f"got {len(readings_m)}")
         self.readings = [float(r) for r in readings_m]
+        if self._remember:
+            self._remember_batch(t_s, (x_m, y_m, psi_rad), range(self.n_transducers),
+                                 self.readings)
         self._unread.clear()
         self._fresh = False
-        self._infer(x_m, y_m, psi_rad)
+        self._infer(t_s, x_m, y_m, psi_rad)
         assert self.last_result is not None
         return self.last_result
 
-    def rule_inputs(self, x_m: float, y_m: float, psi_rad: float) -> dict[str, float]:
-        """The crisp rule inputs (file units: m, deg) for the estimate and current readings."""
-        return dict(zip(self.engine.input_names, self._input_values(x_m, y_m, psi_rad),
-                        strict=True))
+    def _remember_batch(self, t_s: float, pose: tuple[float, float, float],
+                        indices: Sequence[int], ranges: Sequence[float]) -> None:
+        if self._echoes_used:
+            self.echoes.add(t_s, pose, indices, ranges)
+        if self.deliberation is not None:
+            self.deliberation.add(pose, self.goal_xy, indices, ranges)
 
-    def _input_values(self, x_m: float, y_m: float, psi_rad: float) -> list[float]:
+    def rule_inputs(self, x_m: float, y_m: float, psi_rad: float,
+                    t_s: float = 0.0) -> dict[str, float]:
+        """The crisp rule inputs (file units: m, deg) for the estimate and current readings
+        (this updates the progress memory as an inference at ``t_s`` would)."""
+        return dict(zip(self.engine.input_names,
+                        self._input_values(t_s, x_m, y_m, psi_rad), strict=True))
+
+    def _input_values(self, t_s: float, x_m: float, y_m: float,
+                      psi_rad: float) -> list[float]:
         # Per-inference code: the goal geometry once, then the inputs kind by kind from a
         # precompiled plan (no per-input dispatch), into a copy of the constants.
         readings = self.readings
@@ -180,7 +233,7 @@ class Navigator:
         dy = self.goal_xy[1] - y_m
         bearing_rad = math.remainder(math.atan2(dy, dx) - psi_rad, _TWO_PI)
         distance_m = math.hypot(dx, dy)
-        mins, means, bearings, distances, ranges, frees, previous = self._kind_plan
+        mins, means, bearings, distances, ranges, frees, previous, sensed = self._kind_plan
         values = self._constants.copy()
         for k, pick in mins:
             values[k] = min(pick(readings))
@@ -197,12 +250,67 @@ class Navigator:
             for k in ranges:
                 values[k] = range_m
             for k in frees:
-                values[k] = range_m - distance_m
+                values[k] = range_m + self.ring_radius_m - distance_m
         if previous:
             fed_back = self.previous
             for k, name in previous:
                 values[k] = fed_back[name]
+        if sensed:
+            self._sensed(values, sensed, t_s, distance_m, (x_m, y_m, psi_rad))
         return values
+
+    def _sensed(self, values: list[float], sensed: Sequence[tuple[int, int]], t_s: float,
+                distance_m: float, pose: tuple[float, float, float]) -> None:
+        """Fill in travel_range, goal_gap, stall_time and the sub-goal's bearing and
+        distance (the memories and the plan updated once)."""
+        if self._progress_goal != self.goal_xy:
+            self.progress = Progress()
+            self._progress_goal = self.goal_xy
+        progress = self.progress
+        progress.update(t_s, distance_m)
+        points: Sequence[tuple[float, float]] = (
+            self.echoes.points(t_s, pose) if self._echoes_used else [])
+        sub, toward = (0.0, 0.0), math.inf
+        if self.deliberation is not None:
+            sub, toward = self._free_subgoal(t_s, pose, points)
+        travel = math.nan
+        for k, code in sensed:
+            if code == TRAVEL:
+                if math.isnan(travel):
+                    heading_rad = math.radians(self.previous.get("heading", 0.0))
+                    travel = min(travel_range(self.readings, heading_rad, self._travel,
+                                              points), toward)
+                values[k] = travel
+            elif code == GAP:
+                values[k] = progress.gap_m
+            elif code == STALL:
+                values[k] = progress.stall_s
+            elif code == SUB_BEARING:
+                values[k] = math.degrees(sub[0])
+            elif code == SUB_DISTANCE:
+                values[k] = sub[1]
+
+    def _free_subgoal(self, t_s: float, pose: tuple[float, float, float],
+                      points: Sequence[tuple[float, float]]) -> tuple[tuple[float, float], float]:
+        """The sub-goal (bearing [rad], distance [m]) and the free travel toward it. When
+        the footprint cannot move toward the planned one (an echo the map has not yet
+        made an obstacle, a corner the route cuts), the decision-making module turns it
+        by the least of `_DETOURS_RAD` whose way is free (else the freest), and plans
+        anew."""
+        assert self.deliberation is not None
+        bearing, distance = self.deliberation.subgoal(t_s, pose, self.goal_xy)
+        toward = travel_range(self.readings, bearing, self._travel, points)
+        if toward >= _BLOCKED_M:
+            return (bearing, distance), toward
+        self.deliberation.blocked_ahead(t_s, pose, bearing, toward)
+        best, best_free = bearing, toward
+        for detour in _DETOURS_RAD:
+            free = travel_range(self.readings, bearing + detour, self._travel, points)
+            if free >= _DETOUR_FREE_M:
+                return (math.remainder(bearing + detour, _TWO_PI), distance), free
+            if free > best_free:
+                best, best_free = bearing + detour, free
+        return (math.remainder(best, _TWO_PI), distance), best_free
 
     def _range_toward(self, bearing_rad: float) -> float:
         """Sonar range [m] along ``bearing_rad``: linear between the two neighbouring axes."""
@@ -213,111 +321,16 @@ class Navigator:
         r = self.readings
         return r[below % n] * (1.0 - f) + r[(below + 1) % n] * f
 
-    def _infer(self, x_m: float, y_m: float, psi_rad: float) -> None:
-        values = self._input_values(x_m, y_m, psi_rad)
+    def _infer(self, t_s: float, x_m: float, y_m: float, psi_rad: float) -> None:
+        values = self._input_values(t_s, x_m, y_m, psi_rad)
         result = self.engine.infer_row(values)
         out = result.outputs
-        self.command = (out["speed"], math.radians(out["heading"]),
+        speed = out["speed"]
+        if self._limited:
+            speed = min(speed, max(out["speed_limit"], 0.0))
+        self.command = (max(speed, 0.0), math.radians(out["heading"]),
                         math.radians(out["turn_rate"]))
         self.inferences += 1
         self.last_inputs = tuple(values)
         self.last_result = result
         self.previous = out
-
-
-def _output_problems(engine: Engine) -> list[str]:
-    names = engine.output_names
-    missing = [n for n in NAVIGATOR_OUTPUTS if n not in names]
-    if not missing:
-        return []
-    hints = "".join(did_you_mean(n, names) for n in missing)
-    wanted = ", ".join(f"{n} [{u}]" for n, u in NAVIGATOR_OUTPUTS.items())
-    return [f"missing output{'s' if len(missing) > 1 else ''} "
-            f"{', '.join(repr(n) for n in missing)}{hints}; a navigator needs outputs "
-            f"{wanted}, but the rule base has {', '.join(names) or 'none'}"]
-
-
-def _input_plan(engine: Engine, n_transducers: int,
-                named: dict[str, float]) -> tuple[tuple[InputPlan, ...], list[str]]:
-    rb = engine.rulebase
-    plan, problems = [], []
-    for name in engine.input_names:
-        source = rb.inputs[name].source
-        kind = source.kind
-        if kind is SourceKind.SONAR:
-            bad = [i for i in source.sonar_indices if not 0 <= i < n_transducers]
-            if bad or not source.sonar_indices:
-                problems.append(f"input '{name}': sonar indices {list(source.sonar_indices)} "
-                                f"must be 0..{n_transducers - 1} (and at least one)")
-            plan.append(InputPlan(name, kind, tuple(source.sonar_indices),
-                                  mean=source.reduce is Reduce.MEAN))
-        elif kind is SourceKind.NAMED:
-            if name not in named:
-                problems.append(f"input '{name}' has no source (sonar, goal_bearing, ...) "
-                                f"and no value in named_inputs")
-                continue
-            plan.append(InputPlan(name, kind, value=float(named.pop(name))))
-        elif kind is SourceKind.PREVIOUS:
-            out = source.previous or ""
-            if out not in engine.output_names:
-                problems.append(f"input '{name}': previous: unknown output '{out}'"
-                                f"{did_you_mean(out, engine.output_names)} (outputs: "
-                                f"{', '.join(engine.output_names)})")
-            plan.append(InputPlan(name, kind, previous=out))
-        elif kind in _CODES:
-            plan.append(InputPlan(name, kind))
-        else:
-            problems.append(f"input '{name}': source '{kind.value}' is not one a navigator "
-                            f"can supply")
-    problems += [f"named_inputs: unknown input '{k}'{did_you_mean(k, engine.input_names)}"
-                 for k in named]
-    return tuple(plan), problems
-
-
-def _kind_plan(plan: Sequence[InputPlan]) -> _KindPlan:
-    """The per-inference form of the plan: the input positions of each source kind."""
-    mins, means = [], []
-    by_code: dict[int, list[int]] = {code: [] for code in (_BEARING, _DISTANCE, _RANGE, _FREE)}
-    previous = []
-    for k, p in enumerate(plan):
-        if p.kind is SourceKind.SONAR:
-            idx = p.indices
-            pick = operator.itemgetter(*idx) if len(idx) > 1 else _one(idx[0])
-            if p.mean:
-                means.append((k, pick, len(idx)))
-            else:
-                mins.append((k, pick))
-        elif p.kind is SourceKind.PREVIOUS:
-            previous.append((k, p.previous))
-        elif p.kind is not SourceKind.NAMED:
-            by_code[_CODES[p.kind]].append(k)
-    return (tuple(mins), tuple(means), tuple(by_code[_BEARING]), tuple(by_code[_DISTANCE]),
-            tuple(by_code[_RANGE]), tuple(by_code[_FREE]), tuple(previous))
-
-
-def _one(index: int) -> Callable[[list[float]], Sequence[float]]:
-    """A picker of one reading, as a 1-tuple (itemgetter of one index gives a scalar)."""
-    def pick(readings: list[float]) -> Sequence[float]:
-        return (readings[index],)
-    return pick
-
-
-def sonar_column(index: int) -> str:
-    """The name of transducer ``index``'s reading column in logs and CSV files."""
-    return f"sonar_{index:02d}_m"
-
-
-def sonar_inputs(rulebase: RuleBase, readings: Mapping[int, npt.ArrayLike]
-                 ) -> dict[str, npt.NDArray[np.float64]]:
-    """The sonar-sourced inputs of ``rulebase`` from reading columns [m] by transducer
-    (min or mean of the indices, as the navigator reduces them); inputs whose transducers
-    are not all given are left out."""
-    out: dict[str, npt.NDArray[np.float64]] = {}
-    for name, var in rulebase.inputs.items():
-        src = var.source
-        if src.kind is not SourceKind.SONAR or not src.sonar_indices or \
-                any(i not in readings for i in src.sonar_indices):
-            continue
-        block = np.vstack([np.asarray(readings[i], dtype=np.float64) for i in src.sonar_indices])
-        out[name] = block.mean(axis=0) if src.reduce is Reduce.MEAN else block.min(axis=0)
-    return out

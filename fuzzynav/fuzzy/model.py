@@ -122,6 +122,11 @@ class SourceKind(enum.Enum):
     GOAL_DISTANCE = "goal_distance"  # distance to the goal [m]
     GOAL_RANGE = "goal_range"        # sonar range toward the goal, between two beams [m]
     GOAL_FREE = "goal_free"          # goal_range - goal distance: > 0 when the way is free [m]
+    TRAVEL_RANGE = "travel_range"    # free travel of the footprint along its direction [m]
+    GOAL_GAP = "goal_gap"            # goal distance - the best so far [m]
+    STALL_TIME = "stall_time"        # time since the goal distance last improved [s]
+    SUBGOAL_BEARING = "subgoal_bearing"    # the planned sub-goal's direction [deg]
+    SUBGOAL_DISTANCE = "subgoal_distance"  # the planned sub-goal's distance [m]
     PREVIOUS = "previous"            # an output's crisp value at the previous inference
 
 

@@ -160,13 +160,21 @@ _PREVIOUS_SOURCE: dict[str, Any] = {
 }
 
 #: The named sources (a string) and what each gives the rule base.
-SOURCE_NAMES = ("goal_bearing", "goal_distance", "goal_range", "goal_free")
+SOURCE_NAMES = ("goal_bearing", "goal_distance", "goal_range", "goal_free", "travel_range",
+                "goal_gap", "stall_time", "subgoal_bearing", "subgoal_distance")
 
 _SOURCE: dict[str, Any] = {
     "description": "Where a navigator takes the input from: goal_bearing [deg], "
                    "goal_distance [m], goal_range (the sonar range toward the goal, "
                    "interpolated between the two beams around it) [m], goal_free "
-                   "(goal_range - goal distance: > 0 when the way to the goal is free) [m], "
+                   "(the goal_range point's distance from the centre - goal distance: > 0 when "
+                   "the way to the goal is free) [m], travel_range (how far the footprint "
+                   "can move along the previous heading, and the sub-goal's bearing when a "
+                   "rule base uses it, 10 deg either side) [m], "
+                   "goal_gap (goal distance - the best so far) [m], stall_time (time "
+                   "since the goal distance last improved by 0.25 m) [s], "
+                   "subgoal_bearing [deg] and subgoal_distance [m] (the sub-goal the "
+                   "navigator plans on its own sonar map), "
                    "{sonar: [indices], reduce: min|mean} [m], or {previous: OUTPUT} (that "
                    "output's value at the previous inference); without a source the input "
                    "is supplied by name",

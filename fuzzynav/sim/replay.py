@@ -6,10 +6,15 @@ instants, feeding its ``previous`` sources from its own outputs, as in a run:
 - a run (its directory or trace.parquet): at every row flagged ``inference`` the rule base
   runs on the readings and estimate of the row before (what the navigator saw at the start
   of that step); with the run's own rule base and mode the outputs are the recorded
-  ``out_*`` bit for bit. Rule base, mode and goal default to the run's (summary.json);
+  ``out_*`` bit for bit, unless the rule base keeps memories of the readings
+  (``travel_range``'s echo memory, the sonar map behind ``subgoal_*``): the replay feeds
+  them the logged rows, all transducers at once, not the firing groups the run had, so
+  their inputs are close to the run's, not equal. Rule base, mode and goal default to the
+  run's (summary.json);
 - a robot log, CSV or Parquet: ``time_s``, ``sonar_00_m`` .. ``sonar_NN_m`` (index 0 = the
   platform's +x, counter-clockwise at 15 deg for 24) and, when the rule base uses the goal,
-  ``est_x_m``, ``est_y_m``, ``est_psi_rad``; one row = one new set of readings = one
+  ``est_x_m``, ``est_y_m``, ``est_psi_rad`` (the sub-goal and progress sources need them
+  too); one row = one new set of readings = one
   inference. A missing reading (an empty cell, NaN) or one at or beyond the maximum range
   means no echo and reads as the maximum range (``max_range_m``, the ring's 10.7 m).
 
@@ -52,7 +57,8 @@ __all__ = ["ReplayResult", "replay"]
 
 _ESTIMATE = ("est_x_m", "est_y_m", "est_psi_rad")
 _GOAL_KINDS = (SourceKind.GOAL_BEARING, SourceKind.GOAL_DISTANCE, SourceKind.GOAL_RANGE,
-               SourceKind.GOAL_FREE)
+               SourceKind.GOAL_FREE, SourceKind.GOAL_GAP, SourceKind.STALL_TIME,
+               SourceKind.SUBGOAL_BEARING, SourceKind.SUBGOAL_DISTANCE)
 
 
 @dataclass(frozen=True)
@@ -199,9 +205,10 @@ def _run(nav: Navigator, engine: Engine, data: _Log) -> ReplayResult:
     empty = np.zeros((n, len(engine.output_names)), dtype=bool)
     est = data.estimate if data.estimate is not None else np.zeros((n, 3))
     readings = data.readings.tolist()
+    times = [float(t) for t in data.times_s]
     for k in range(n):
         x, y, psi = est[k].tolist()
-        result = nav.infer_at(readings[k], x, y, psi)
+        result = nav.infer_at(readings[k], x, y, psi, t_s=times[k])
         ins[k] = nav.last_inputs
         outs[k] = list(result.outputs.values())
         empty[k] = [name in result.no_rule_fired for name in engine.output_names]

@@ -5,9 +5,10 @@ A disc of radius r can stand wherever its centre lies in the free space shrunk b
 polygonal arcs never come nearer an obstacle than r); start and goal are connected for it
 exactly when one piece of that space covers both (shapely decides, no grid). The route is
 found on a grid of the reachable space (`resolution_m`, 8-connected, no corner cutting,
-scipy's Dijkstra) and then shortened by cutting every corner the reachable space allows
-(a line of sight test): it lies in the reachable space, so the footprint can follow it, and
-it is within a few per cent of the true shortest path (exact in open space).
+scipy's Dijkstra: `fuzzynav.gridpath`) and then shortened by cutting every corner the
+reachable space allows (a line of sight test): it lies in the reachable space, so the
+footprint can follow it, and it is within a few per cent of the true shortest path (exact
+in open space).
 
 Difficulty figures of a world (`difficulty`), all about its shortest route:
 
@@ -28,11 +29,10 @@ from dataclasses import dataclass
 
 import numpy as np
 import shapely
-from scipy.sparse import coo_matrix  # type: ignore[import-untyped]
-from scipy.sparse.csgraph import dijkstra  # type: ignore[import-untyped]
 from shapely.geometry.base import BaseGeometry
 
 from fuzzynav._types import FloatArray
+from fuzzynav.gridpath import grid_route
 from fuzzynav.world.model import World
 
 __all__ = ["CLUTTER_BAND_M", "PASSAGE_CAP_M", "Difficulty", "Route", "difficulty",
@@ -51,7 +51,6 @@ _RELAX_HALVINGS = 5
 #: the radius by the factor cos(pi / (4 quad_segs)); buffering by r / cos(...) keeps every
 #: point of the reachable space at least r from every obstacle (conservative by ~0.5 %).
 _CHORD_FACTOR = 1.0 / math.cos(math.pi / (4 * _QUAD_SEGS))
-_STEPS = ((1, 0), (0, 1), (1, 1), (1, -1))  # half of the 8-neighbourhood; edges go both ways
 
 
 @dataclass(frozen=True)
@@ -122,46 +121,17 @@ def _grid_path(piece: BaseGeometry, start: tuple[float, float], goal: tuple[floa
     ys = ymin + (np.arange(ny) + 0.5) * res
     gx, gy = np.meshgrid(xs, ys)                      # (ny, nx)
     free = np.asarray(shapely.contains_xy(piece, gx, gy), dtype=bool)
+    if not free.any():
+        return None
     index = np.full(free.shape, -1, dtype=np.int64)
     index[free] = np.arange(int(free.sum()))
-    n = int(free.sum())
-    if n == 0:
-        return None
-    rows, cols, weights = [], [], []
-    for dx, dy in _STEPS:
-        ok = free & _shift(free, dx, dy)
-        if dx and dy:  # a diagonal step needs both cells it passes between free
-            ok &= _shift(free, dx, 0) & _shift(free, 0, dy)
-        src = index[ok]
-        dst = _shift(index, dx, dy)[ok]
-        rows.append(src)
-        cols.append(dst)
-        weights.append(np.full(src.size, res * math.hypot(dx, dy)))
-    src_all, dst_all = np.concatenate(rows), np.concatenate(cols)
-    graph = coo_matrix((np.concatenate(weights), (src_all, dst_all)), shape=(n, n)).tocsr()
     s, g = _nearest_cell(gx, gy, free, index, start), _nearest_cell(gx, gy, free, index, goal)
-    _, pred = dijkstra(graph, directed=False, indices=s, return_predecessors=True)
-    if g != s and pred[g] < 0:
+    flat_of = np.flatnonzero(free.ravel())
+    cells = grid_route(free, divmod(int(flat_of[s]), nx), divmod(int(flat_of[g]), nx),
+                       step_m=res)
+    if cells is None:
         return None
-    chain = [g]
-    while chain[-1] != s:
-        chain.append(int(pred[chain[-1]]))
-    flat_x, flat_y = gx[free], gy[free]
-    return [(float(flat_x[k]), float(flat_y[k])) for k in reversed(chain)]
-
-
-def _shift(a: np.ndarray, dx: int, dy: int) -> np.ndarray:
-    """``a`` moved so that out[i, j] = a[i + dy, j + dx] (False or -1 where there is none)."""
-    out = np.full_like(a, False if a.dtype == bool else -1)
-    rows_out, rows_in = _span(dy, a.shape[0])
-    cols_out, cols_in = _span(dx, a.shape[1])
-    out[rows_out, cols_out] = a[rows_in, cols_in]
-    return out
-
-
-def _span(d: int, n: int) -> tuple[slice, slice]:
-    """(destination, source) slices of a shift by ``d`` along an axis of length ``n``."""
-    return (slice(0, n - d), slice(d, n)) if d >= 0 else (slice(-d, n), slice(0, n + d))
+    return [(float(gx[c]), float(gy[c])) for c in cells]
 
 
 def _nearest_cell(gx: np.ndarray, gy: np.ndarray, free: np.ndarray, index: np.ndarray,

@@ -183,7 +183,8 @@ def test_goal_range_interpolates_between_the_beams_around_the_goal(
     got = nav.rule_inputs(0.0, 0.0, math.radians(-bearing_deg))
     expected = sum(w * readings[i] for i, w in weights.items())
     assert got["ahead"] == pytest.approx(expected, abs=1e-12)
-    assert got["margin"] == pytest.approx(expected - 10.0, abs=1e-12)
+    # goal_free: the echo's distance from the centre (the ring is 0.30 m out) vs the goal's
+    assert got["margin"] == pytest.approx(expected + 0.30 - 10.0, abs=1e-12)
 
 
 def test_previous_feeds_back_the_last_output_and_the_default_before() -> None:

@@ -99,7 +99,14 @@ def test_a_gaussian_into_fcl_becomes_points_with_the_largest_error_said() -> Non
 
 
 def test_what_has_no_stated_loss_is_refused_even_when_lossy(tmp_path: Path) -> None:
-    rb = load_rulebase(ROOT / "rulebases" / "navigator.yaml")
+    # a rule that tests one input twice (as "x is not a and x is not b" does)
+    rb = rulebase_from_dict({
+        "name": "twice",
+        "inputs": {"x": {"range": [0, 1], "terms": {"a": {"triangle": [0, 0, 0.5]},
+                                                    "b": {"triangle": [0.5, 1, 1]}}}},
+        "outputs": {"y": {"range": [0, 1], "default": 0,
+                          "terms": {"c": {"triangle": [0, 0.5, 1]}}}},
+        "rules": ["if x is not a and x is not b then y is c"]})
     with pytest.raises(ConversionError, match=r"not even with --lossy") as err:
         write_any(rb, tmp_path / "n.fis", lossy=True)
     assert "FIS tests each input at most once in a rule" in str(err.value)

@@ -232,7 +232,9 @@ def test_syntax_error_in_yaml(tmp_path: Path) -> None:
      r"inputs\.front\.source\.sonar: \[22, 22\] has non-unique elements"),
     ("source: goal_bearing", "source: goal_bearng",
      r"rb\.yaml:13:13: inputs\.bearing\.source: expected one of: goal_bearing, goal_distance, "
-     r"goal_range, goal_free, but got text 'goal_bearng'; did you mean 'goal_bearing'\?"),
+     r"goal_range, goal_free, travel_range, goal_gap, stall_time, subgoal_bearing, "
+     r"subgoal_distance, but got text 'goal_bearng'; "
+     r"did you mean 'goal_bearing'\?"),
     ("relative_to: bearing", "relative_to: speed",
      r"outputs\.heading\.relative_to: unknown input 'speed'; expected one of: bearing, front"),
     ("range: [0, 0.5]", "range: [0.5, 0.5]",

@@ -70,7 +70,9 @@ def test_misspelt_named_source_suggests(tmp_path: Path) -> None:
     text = _BASE.replace("source: goal_free", "source: goal_fre")
     with pytest.raises(RuleBaseError, match=r"inputs\.margin\.source: expected one of: "
                                             r"goal_bearing, goal_distance, goal_range, "
-                                            r"goal_free, but got text 'goal_fre'; did you mean "
+                                            r"goal_free, travel_range, goal_gap, stall_time, "
+                                            r"subgoal_bearing, subgoal_distance, "
+                                            r"but got text 'goal_fre'; did you mean "
                                             r"'goal_free'\?"):
         load_rulebase(_write(tmp_path, text))
 

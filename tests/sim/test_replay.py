@@ -17,7 +17,10 @@ from fuzzynav.sim.shipped import shipped_rulebase
 from fuzzynav.world import load_world
 
 ROOT = Path(__file__).resolve().parents[2]
-NAVIGATOR = load_rulebase(shipped_rulebase())
+# The pre-issue-14 navigator: goal, sonar and previous-output sources only. The shipped
+# one keeps a sonar map and an echo memory, which a replay rebuilds from the logged rows
+# (not the firing groups), so it is not bit for bit (see fuzzynav.sim.replay).
+NAVIGATOR = load_rulebase(ROOT / "tests" / "data" / "rulebases" / "reactive_navigator.yaml")
 AVOID = load_rulebase(ROOT / "rulebases" / "avoid.yaml")
 OFFICE = load_world(ROOT / "worlds" / "office.yaml")
 
@@ -112,7 +115,7 @@ def test_a_robot_csv_log_replays_like_the_trace(tmp_path: Path,
     log = tmp_path / "robot.csv"
     log.write_text("\n".join(lines) + "\n", encoding="utf-8")
     goal = (res.summary["goal"]["x_m"], res.summary["goal"]["y_m"])
-    rep = replay(log, shipped_rulebase(), mode=res.summary["mode"], goal=goal, max_range_m=5.0)
+    rep = replay(log, NAVIGATOR.file, mode=res.summary["mode"], goal=goal, max_range_m=5.0)
     for name in NAVIGATOR.outputs:
         assert rep.columns[f"out_{name}"].tobytes() == replay(out).columns[
             f"out_{name}"].tobytes()
@@ -123,7 +126,7 @@ def test_a_robot_csv_log_replays_like_the_trace(tmp_path: Path,
     table = seen[[*sonar, "est_x_m", "est_y_m", "est_psi_rad"]].copy()
     table.insert(0, "time_s", frame["time_s"].iloc[rows].to_numpy())
     table.to_parquet(tmp_path / "robot.parquet")
-    again = replay(tmp_path / "robot.parquet", shipped_rulebase(), mode=res.summary["mode"],
+    again = replay(tmp_path / "robot.parquet", NAVIGATOR.file, mode=res.summary["mode"],
                    goal=goal, max_range_m=5.0)
     assert again.columns["out_turn_rate"].tobytes() == rep.columns["out_turn_rate"].tobytes()
     assert isinstance(again.frame(), pd.DataFrame)

@@ -1,0 +1,193 @@
+"""The navigator's decision-making module: a sub-goal from its own sonar map (SPEC 9).
+
+The paper names "decision-making" modules beside obstacle avoidance; this one chooses where
+to go next and nothing else (the rule base still decides speed and heading). It plans on
+the `LocalMap` the navigator builds from its readings and the dead-reckoned estimate, never
+on the world:
+
+- the occupied cells are inflated by the footprint radius and a margin (`blocked`); cells
+  nearer an obstacle than the footprint plus ``soft_m`` cost more (the route keeps to the
+  middle of a passage); unknown cells are free (optimistic: an unexplored door is tried);
+- cells inside the band cost the more the deeper they lie in it;
+- a cost-to-go field from the goal (`fuzzynav.gridpath`, Dijkstra) is rebuilt every
+  ``period_s`` of the estimate's time; the cells of the band are passable at a high
+  price, so that a passage narrower than the band is still a way, and the platform, if
+  inside a band, is led out of it; occupied cells at a far higher one (a phantom echo of
+  the wide cone must not wall the platform in);
+- the sub-goal is the farthest point of the route within ``lookahead_m`` that is in sight
+  of the platform through unblocked cells (the goal itself when it is).
+
+Limit cycles of the reactive behaviours (round a pillar, in a room, in a dead end) end
+here: what the ring has seen stays in the map, so a dead end, once seen, costs more than
+the way not yet tried (frontier-style exploration with the goal as the target).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+from scipy.ndimage import distance_transform_edt  # type: ignore[import-untyped]
+
+from fuzzynav._types import BoolArray
+from fuzzynav.control.localmap import LocalMap
+from fuzzynav.gridpath import GridField, cost_field
+
+__all__ = ["Deliberation", "SubGoalPlanner"]
+
+_BLOCKED_COST = 8.0    # step cost factor through a blocked cell (passable, at a price)
+_OCCUPIED_COST = 100.0  # through an occupied one: ~10 m of detour a cell, a last resort
+_SOFT_COST = 4.0       # extra step cost factor at the edge of the blocked band
+_NEAR_REPLAN_M = 0.4   # a sub-goal this near is replaced at once
+_MARK_HIT_POINTS = False  # a blocked way marked on the map (tried: routes grew long)
+
+
+class SubGoalPlanner:
+    """Sub-goals toward a goal on a `LocalMap` (module docstring)."""
+
+    def __init__(self, local_map: LocalMap, *, footprint_radius_m: float = 0.45,
+                 margin_m: float = 0.0, soft_m: float = 0.4, lookahead_m: float = 1.5,
+                 period_s: float = 0.75) -> None:
+        self.map = local_map
+        self.inflate_m = footprint_radius_m + margin_m
+        self.soft_m = soft_m
+        self.lookahead_m = lookahead_m
+        self.period_s = period_s
+        self._planned_s = -math.inf
+        self._goal: tuple[float, float] | None = None
+        self._field: GridField | None = None
+        self._blocked: BoolArray = np.zeros(local_map.shape, dtype=bool)
+        #: The current sub-goal (x, y) [m] in the estimate's frame, and plans made so far.
+        self.subgoal: tuple[float, float] | None = None
+        self.plans = 0
+
+    def update(self, t_s: float, pose: tuple[float, float, float],
+               goal_xy: tuple[float, float]) -> tuple[float, float]:
+        """The sub-goal (x, y) [m] for the estimate ``pose`` at ``t_s``."""
+        x, y = pose[0], pose[1]
+        stale = t_s - self._planned_s >= self.period_s or goal_xy != self._goal
+        near = self.subgoal is not None and math.dist(self.subgoal, (x, y)) < _NEAR_REPLAN_M
+        if stale:
+            self._replan(t_s, goal_xy)
+        if stale or near or self.subgoal is None:
+            self.subgoal = self._pick((x, y), goal_xy)
+        return self.subgoal
+
+    def blocked_ahead(self, t_s: float, pose: tuple[float, float, float],
+                      bearing_rad: float, free_m: float) -> None:
+        """The safety layer found the way to the sub-goal (``bearing_rad`` in the platform
+        frame) blocked after ``free_m``: the spot the footprint would touch goes on the
+        map as an obstacle for good (a hit point, as in the Bug family: the route must
+        find another way), and the plan is made anew at the next update (at most every
+        ``period_s / 3``)."""
+        if _MARK_HIT_POINTS:
+            self.map.mark_blocked(pose, bearing_rad, free_m + self.inflate_m)
+        if t_s - self._planned_s >= self.period_s / 3.0:
+            self._planned_s = -math.inf
+
+    def _replan(self, t_s: float, goal_xy: tuple[float, float]) -> None:
+        m = self.map
+        occupied = m.occupied()
+        if occupied.any():
+            clearance = distance_transform_edt(~occupied) * m.resolution_m
+        else:
+            clearance = np.full(m.shape, np.inf)
+        self._blocked = clearance < self.inflate_m
+        soft = np.clip((self.inflate_m + self.soft_m - clearance) / self.soft_m, 0.0, 1.0)
+        cost = 1.0 + _SOFT_COST * soft * soft
+        # inside the band dearer the deeper, so that a route squeezed through a passage
+        # narrower than the band (a door, with the phantom echoes of its jambs) takes its
+        # middle
+        depth = np.clip((self.inflate_m - clearance) / self.inflate_m, 0.0, 1.0)
+        cost += np.where(self._blocked, _BLOCKED_COST * (0.5 + depth), 0.0)
+        cost[occupied] = _OCCUPIED_COST
+        self._field = cost_field(np.ones(m.shape, dtype=bool), m.cell(*goal_xy), cost,
+                                 step_m=m.resolution_m)
+        self._goal = goal_xy
+        self._planned_s = t_s
+        self.plans += 1
+
+    def _pick(self, here: tuple[float, float], goal_xy: tuple[float, float]
+              ) -> tuple[float, float]:
+        """The farthest route point within the lookahead that is in sight (module doc)."""
+        m = self.map
+        if self._field is None:
+            return goal_xy
+        max_cells = int(self.lookahead_m / m.resolution_m) + 2
+        path = self._field.path(m.cell(*here), max_cells)
+        if not path:
+            return goal_xy
+        steps = np.hypot(*np.diff(np.asarray(path, dtype=np.float64), axis=0).T)
+        along_m = np.concatenate(([0.0], np.cumsum(steps))) * m.resolution_m
+        ends = along_m[-1] <= self.lookahead_m and len(path) < max_cells
+        if ends and self._in_sight(here, goal_xy):
+            return goal_xy                 # the route ends at the goal within reach
+        path = path[:int(np.searchsorted(along_m, self.lookahead_m, side="right"))]
+        for cell in reversed(path[1:]):
+            point = m.centre(cell)
+            if self._in_sight(here, point):
+                return point
+        return m.centre(path[min(len(path) - 1, 3)])   # inside a blocked band: step out
+
+    def _in_sight(self, a: tuple[float, float], b: tuple[float, float]) -> bool:
+        """No blocked cell on the segment a-b (sampled at half a cell)."""
+        m = self.map
+        n = max(int(math.dist(a, b) / (0.5 * m.resolution_m)), 1) + 1
+        t = np.linspace(0.0, 1.0, n)
+        xs = a[0] + t * (b[0] - a[0])
+        ys = a[1] + t * (b[1] - a[1])
+        c = np.clip(((xs - m.origin[0]) / m.resolution_m).astype(np.int64), 0, m.shape[1] - 1)
+        r = np.clip(((ys - m.origin[1]) / m.resolution_m).astype(np.int64), 0, m.shape[0] - 1)
+        return not bool(self._blocked[r, c].any())
+
+
+class Deliberation:
+    """A navigator's map and planner, laid out at its first pose: the map covers the box
+    of that pose and the goal widened by ``margin_m`` on every side (what the platform
+    knows of where it is going), in cells of ``resolution_m``."""
+
+    def __init__(self, *, n_transducers: int, ring_radius_m: float,
+                 footprint_radius_m: float, max_range_m: float, margin_m: float = 8.0,
+                 resolution_m: float = 0.1) -> None:
+        self.n_transducers = n_transducers
+        self.ring_radius_m = ring_radius_m
+        self.footprint_radius_m = footprint_radius_m
+        self.max_range_m = max_range_m
+        self.margin_m = margin_m
+        self.resolution_m = resolution_m
+        self.planner: SubGoalPlanner | None = None
+
+    def add(self, pose: tuple[float, float, float], goal_xy: tuple[float, float],
+            indices: Sequence[int], ranges_m: Sequence[float]) -> None:
+        """Put one batch of readings on the map (laid out now if this is the first)."""
+        if self.planner is None:
+            self.planner = SubGoalPlanner(self._layout(pose, goal_xy),
+                                          footprint_radius_m=self.footprint_radius_m)
+        self.planner.map.add(pose, indices, ranges_m)
+
+    def blocked_ahead(self, t_s: float, pose: tuple[float, float, float],
+                      bearing_rad: float, free_m: float) -> None:
+        """See `SubGoalPlanner.blocked_ahead`."""
+        if self.planner is not None:
+            self.planner.blocked_ahead(t_s, pose, bearing_rad, free_m)
+
+    def subgoal(self, t_s: float, pose: tuple[float, float, float],
+                goal_xy: tuple[float, float]) -> tuple[float, float]:
+        """Bearing [rad] in the platform frame and distance [m] of the sub-goal."""
+        if self.planner is None:
+            self.planner = SubGoalPlanner(self._layout(pose, goal_xy),
+                                          footprint_radius_m=self.footprint_radius_m)
+        sx, sy = self.planner.update(t_s, pose, goal_xy)
+        dx, dy = sx - pose[0], sy - pose[1]
+        return (math.remainder(math.atan2(dy, dx) - pose[2], 2.0 * math.pi),
+                math.hypot(dx, dy))
+
+    def _layout(self, pose: tuple[float, float, float],
+                goal_xy: tuple[float, float]) -> LocalMap:
+        m = self.margin_m
+        bounds = (min(pose[0], goal_xy[0]) - m, min(pose[1], goal_xy[1]) - m,
+                  max(pose[0], goal_xy[0]) + m, max(pose[1], goal_xy[1]) + m)
+        return LocalMap(bounds, resolution_m=self.resolution_m,
+                        n_transducers=self.n_transducers, ring_radius_m=self.ring_radius_m,
+                        max_range_m=self.max_range_m)

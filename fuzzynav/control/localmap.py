@@ -1,0 +1,166 @@
+"""A sonar-built occupancy grid in the frame of the dead-reckoned estimate (SPEC 9).
+
+Moravec & Elfes' wide-angle sonar grid in log-odds form (NAVIGATION.md), kept as simple as
+the planner needs: each reading lowers the occupancy of the cells inside the middle of its
+cone nearer than the echo, and raises it on the arc at the echo's range (a reading at the
+maximum range is no echo: it only clears). Only what the robot senses goes in: the
+readings and the estimate they are placed by; drift is not corrected (the map serves local
+decisions, and the dead reckoning drifts ~0.5 % of the path).
+
+Evidence weights (log-odds): a hit counts more than a miss (`HIT`, `MISS`), and a reading
+of no echo clears much less (`MISS_NO_ECHO`): a beam grazing a specular wall reads no echo
+and must not erase what the beams at normal incidence saw; a cell that echoed
+`STICKY_HITS` times stays occupied whatever clears it later (the world is static, and a
+beam grazing a specular wall can read a far echo past it); echoes and clearing are taken
+out to `reach_m` only (the wide cone at long range says little about where the echo is).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+from fuzzynav._types import BoolArray, FloatArray, IntArray
+from fuzzynav.errors import ParameterError
+
+__all__ = ["HIT", "MISS", "MISS_NO_ECHO", "STICKY_HITS", "LocalMap"]
+
+HIT = 0.9        # log-odds added to a cell on an echo's arc
+MISS = 0.6       # log-odds taken off a cell inside the cone, nearer than the echo
+MISS_NO_ECHO = 0.1  # the same for a reading of no echo (free, or a plane at grazing incidence)
+STICKY_HITS = 3     # echoes that make a cell occupied for good
+_CLAMP = (-2.0, 3.0)
+_OCCUPIED = 0.5  # log-odds above which a cell counts as occupied
+_MAX_CELLS = 250_000
+
+
+class LocalMap:
+    """Occupancy of a rectangle of the estimate's frame in square cells.
+
+    ``bounds`` (xmin, ymin, xmax, ymax) [m]; ``resolution_m`` the cell side (coarsened so
+    that the grid stays under 250,000 cells); the ring geometry places each reading: the
+    transducer ``i`` sits at ``ring_radius_m`` on the axis ``i * 360 / n`` deg of the body,
+    its echo taken within ``hit_half_rad`` of the axis (anywhere within ``cone_half_rad``
+    when nearer than ``near_m``), the cells within
+    ``clear_half_rad`` nearer than the echo seen free; ``reach_m`` the farthest range used;
+    the cells within ``free_radius_m`` of the platform's centre are free (it is there).
+    """
+
+    def __init__(self, bounds: tuple[float, float, float, float], *,
+                 resolution_m: float = 0.1, n_transducers: int = 24,
+                 ring_radius_m: float = 0.30, hit_half_rad: float = math.radians(5.0),
+                 clear_half_rad: float = math.radians(10.0), reach_m: float = 3.0,
+                 near_m: float = 0.0, cone_half_rad: float = math.radians(15.0),
+                 free_radius_m: float = 0.4, max_range_m: float = 10.7) -> None:
+        xmin, ymin, xmax, ymax = (float(v) for v in bounds)
+        if not (xmax > xmin and ymax > ymin and resolution_m > 0.0):
+            raise ParameterError(f"bounds: expected xmin < xmax, ymin < ymax, but got {bounds}")
+        res = max(resolution_m, math.sqrt((xmax - xmin) * (ymax - ymin) / _MAX_CELLS))
+        self.resolution_m = res
+        self.origin = (xmin, ymin)
+        self.shape = (max(math.ceil((ymax - ymin) / res), 1),
+                      max(math.ceil((xmax - xmin) / res), 1))
+        self.log_odds: FloatArray = np.zeros(self.shape)
+        #: Echoes counted per cell: a cell with `STICKY_HITS` stays occupied (the world
+        #: is static; grazing beams that see past a specular wall must not erase it).
+        self.hits = np.zeros(self.shape, dtype=np.int32)
+        self.ring_radius_m = ring_radius_m
+        self.reach_m = reach_m
+        self.max_range_m = max_range_m
+        self.axes_rad = np.arange(n_transducers) * (2.0 * math.pi / n_transducers)
+        step = 0.7 * res  # samples closer than a cell: every cell the cone crosses is hit
+        self._radii = np.arange(0.0, reach_m, step)
+        n_clear = max(math.ceil(2.0 * clear_half_rad * reach_m / step), 1) + 1
+        self._clear_offsets = np.linspace(-clear_half_rad, clear_half_rad, n_clear)
+        n_hit = max(math.ceil(2.0 * hit_half_rad * reach_m / step), 1) + 1
+        self._hit_offsets = np.linspace(-hit_half_rad, hit_half_rad, n_hit)
+        n_near = max(math.ceil(2.0 * cone_half_rad * near_m / step), 1) + 1
+        self._near_offsets = np.linspace(-cone_half_rad, cone_half_rad, n_near)
+        self.near_m = near_m
+        self.updates = 0
+        k = int(free_radius_m / res)
+        offsets = np.arange(-k, k + 1) * res
+        self._disc = np.hypot(*np.meshgrid(offsets, offsets)) <= free_radius_m
+
+    def cell(self, x_m: float, y_m: float) -> tuple[int, int]:
+        """The (row, col) of the cell holding (x, y), clipped to the grid."""
+        c = int((x_m - self.origin[0]) / self.resolution_m)
+        r = int((y_m - self.origin[1]) / self.resolution_m)
+        return (min(max(r, 0), self.shape[0] - 1), min(max(c, 0), self.shape[1] - 1))
+
+    def centre(self, cell: tuple[int, int]) -> tuple[float, float]:
+        """The (x, y) [m] of a cell's centre."""
+        res = self.resolution_m
+        return (self.origin[0] + (cell[1] + 0.5) * res, self.origin[1] + (cell[0] + 0.5) * res)
+
+    def occupied(self) -> BoolArray:
+        """Cells whose evidence says occupied (unknown cells are not)."""
+        return np.asarray((self.log_odds > _OCCUPIED) | (self.hits >= STICKY_HITS))
+
+    def add(self, pose: tuple[float, float, float], indices: Sequence[int],
+            ranges_m: Sequence[float]) -> None:
+        """Take one batch of readings [m] of transducers ``indices``, placed by ``pose``
+        (the estimate when they arrived)."""
+        x, y, psi = pose
+        self._free_here(x, y)
+        axes = psi + self.axes_rad[np.asarray(indices, dtype=np.int64)]
+        ranges = np.asarray(ranges_m, dtype=np.float64)
+        tx = x + self.ring_radius_m * np.cos(axes)
+        ty = y + self.ring_radius_m * np.sin(axes)
+        # clear: the middle of each cone nearer than its echo (less a cell), within reach
+        limit = np.minimum(ranges - self.resolution_m, self.reach_m)
+        miss = np.where(ranges < self.max_range_m, MISS, MISS_NO_ECHO)
+        keep = self._radii[None, :] < limit[:, None]                      # (k, radii)
+        ang = axes[:, None] + self._clear_offsets[None, :]                 # (k, offsets)
+        rad = np.where(keep, self._radii[None, :], np.nan)
+        fx = tx[:, None, None] + rad[:, None, :] * np.cos(ang)[:, :, None]
+        fy = ty[:, None, None] + rad[:, None, :] * np.sin(ang)[:, :, None]
+        for amount in np.unique(miss):   # one or two weights: a batch clears a cell once
+            sel = miss == amount
+            self._bump(fx[sel], fy[sel], -float(amount))
+        # hit: the middle of the arc, the whole arc for a near echo (where it may be matters
+        # most there, and the whole arc is only a few cells wide)
+        echo = (ranges < self.max_range_m) & (ranges <= self.reach_m)
+        for offsets, which in ((self._hit_offsets, echo & (ranges >= self.near_m)),
+                               (self._near_offsets, echo & (ranges < self.near_m))):
+            if which.any():
+                ha = axes[which, None] + offsets[None, :]
+                r = ranges[which, None]
+                flat = self._bump(tx[which, None] + r * np.cos(ha),
+                                  ty[which, None] + r * np.sin(ha), HIT)
+                self.hits.ravel()[flat] += 1
+        self.updates += 1
+
+    def mark_blocked(self, pose: tuple[float, float, float], bearing_rad: float,
+                     distance_m: float) -> None:
+        """Mark the cell ``distance_m`` from the platform's centre along ``bearing_rad``
+        (platform frame) occupied for good: where the safety layer found the way blocked."""
+        a = pose[2] + bearing_rad
+        cell = self.cell(pose[0] + distance_m * math.cos(a), pose[1] + distance_m * math.sin(a))
+        self.log_odds[cell] = _CLAMP[1]
+        self.hits[cell] = max(int(self.hits[cell]), STICKY_HITS)
+
+    def _free_here(self, x_m: float, y_m: float) -> None:
+        """The cells under the platform are free: it stands there (what a phantom echo of
+        the wide cone put there is wiped)."""
+        r0, c0 = self.cell(x_m, y_m)
+        k = self._disc.shape[0] // 2
+        r_lo, c_lo = max(r0 - k, 0), max(c0 - k, 0)
+        r_hi, c_hi = min(r0 + k + 1, self.shape[0]), min(c0 + k + 1, self.shape[1])
+        disc = self._disc[r_lo - r0 + k:r_hi - r0 + k, c_lo - c0 + k:c_hi - c0 + k]
+        self.log_odds[r_lo:r_hi, c_lo:c_hi][disc] = _CLAMP[0]
+        self.hits[r_lo:r_hi, c_lo:c_hi][disc] = 0
+
+    def _bump(self, xs: FloatArray, ys: FloatArray, amount: float) -> IntArray:
+        """Add ``amount`` once to every cell holding one of the (finite) points; their
+        flat indices."""
+        res = self.resolution_m
+        c = np.floor((xs.ravel() - self.origin[0]) / res)
+        r = np.floor((ys.ravel() - self.origin[1]) / res)
+        ok = np.isfinite(c) & (c >= 0) & (c < self.shape[1]) & (r >= 0) & (r < self.shape[0])
+        flat = np.unique(r[ok].astype(np.int64) * self.shape[1] + c[ok].astype(np.int64))
+        grid = self.log_odds.ravel()
+        grid[flat] = np.clip(grid[flat] + amount, *_CLAMP)
+        return flat

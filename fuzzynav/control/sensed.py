@@ -1,0 +1,155 @@
+"""Navigator sources computed from the readings and the estimate only (SPEC 9, issue 14).
+
+- `travel_range`: how far the footprint circle can move along a direction of travel before
+  it touches an echo, over a sector of directions (a swept-corridor test, as in VFH+ and the
+  curvature-velocity methods). Each reading is taken as an echo anywhere on the arc of its
+  cone at its range from the transducer (the worst place: a post between the cone's axis
+  and its edge), measured from the platform's centre: transducer ring radius + range.
+- `EchoMemory`: the near echoes of the last seconds, kept in the frame of the dead-reckoned
+  estimate, so that `travel_range` also counts what a beam saw a moment ago and reads as
+  no echo now (a sharp corner between the rays, a plane turned specular as the body turned):
+  a sonar-built local map of the shortest memory.
+- `Progress`: memory of the progress to the goal: the best goal distance so far, and the
+  time since it last improved by a step. Bug-family leave conditions and trap escapes
+  (NAVIGATION.md) need exactly this; it is reset when the goal changes (a new sub-goal).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+__all__ = ["PROGRESS_STEP_M", "EchoMemory", "Progress", "TravelGeometry", "travel_range"]
+
+#: The goal distance must beat its best by this much to count as progress [m]: below it,
+#: sonar noise and dead-reckoning jitter would reset the stall clock while circling.
+PROGRESS_STEP_M = 0.25
+
+
+class TravelGeometry:
+    """The fixed geometry of `travel_range`: the ring, the cone and the footprint.
+
+    ``footprint_radius_m`` is the circle that must not touch; ``ring_radius_m`` where the
+    transducers sit; ``half_cone_rad`` half the beam width (the echo may lie anywhere on
+    the arc); ``half_sector_rad`` the directions either side of the direction of travel that
+    must be clear too (the heading may change between inferences, the body turns while a
+    reading ages); ``cap_m`` the largest value reported.
+    """
+
+    def __init__(self, n_transducers: int, *, ring_radius_m: float = 0.30,
+                 half_cone_rad: float = math.radians(15.0),
+                 footprint_radius_m: float = 0.45,
+                 half_sector_rad: float = math.radians(10.0), cap_m: float = 4.0,
+                 arc_samples: int = 5, sector_samples: int = 5) -> None:
+        self.n_transducers = n_transducers
+        self.ring_radius_m = ring_radius_m
+        self.footprint_radius_m = footprint_radius_m
+        self.cap_m = cap_m
+        step = 2.0 * math.pi / n_transducers
+        arc = [half_cone_rad * (2.0 * k / (arc_samples - 1) - 1.0) for k in range(arc_samples)]
+        #: Per transducer, the angles [rad] of its echo arc's sample points.
+        self.arcs = [tuple(i * step + a for a in arc) for i in range(n_transducers)]
+        self.sector = tuple(half_sector_rad * (2.0 * k / (sector_samples - 1) - 1.0)
+                            for k in range(sector_samples))
+        # the same as arrays, for the vectorised sweep
+        self.arc_cos = np.cos(np.asarray(self.arcs))         # (transducers, arc samples)
+        self.arc_sin = np.sin(np.asarray(self.arcs))
+        self.sector_rad = np.asarray(self.sector)
+
+
+def travel_range(readings: Sequence[float], direction_rad: float,
+                 geometry: TravelGeometry,
+                 remembered: Sequence[tuple[float, float]] = ()) -> float:
+    """Free travel [m] of the footprint along ``direction_rad`` (platform frame) and every
+    direction within the sector around it: the least distance the circle can move straight
+    before touching an echo point, 0 if one is already inside it, at most ``cap_m``.
+    ``remembered`` are more echo points (x, y) [m] in the platform frame."""
+    g = geometry
+    r2 = g.footprint_radius_m ** 2
+    d = g.ring_radius_m + np.asarray(readings, dtype=np.float64)
+    near = d - g.footprint_radius_m < g.cap_m       # farther ones cannot limit below the cap
+    px = (d[near, None] * g.arc_cos[near]).ravel()
+    py = (d[near, None] * g.arc_sin[near]).ravel()
+    if len(remembered):
+        extra = np.asarray(remembered, dtype=np.float64).reshape(-1, 2)
+        px = np.concatenate((px, extra[:, 0]))
+        py = np.concatenate((py, extra[:, 1]))
+    if px.size == 0:
+        return g.cap_m
+    p2 = px * px + py * py
+    if bool((p2 < r2).any()):
+        return 0.0                                  # already inside the footprint
+    angles = direction_rad + g.sector_rad
+    along = px[:, None] * np.cos(angles) + py[:, None] * np.sin(angles)   # (points, dirs)
+    lateral2 = p2[:, None] - along * along
+    ahead = (lateral2 < r2) & (along > 0.0)         # in the swept band, in front
+    if not bool(ahead.any()):
+        return g.cap_m
+    free = along[ahead] - np.sqrt(r2 - lateral2[ahead])
+    return float(max(min(free.min(), g.cap_m), 0.0))
+
+
+class EchoMemory:
+    """Echo points nearer than ``keep_m`` (range) seen in the last ``memory_s`` seconds.
+
+    `add` takes one batch of readings with the estimate (x, y, ψ) they are placed by; each
+    echo is the arc of its cone (the sample angles of a `TravelGeometry`), stored in the
+    estimate's frame. `points` gives those still young enough in the platform frame of a
+    new estimate.
+    """
+
+    def __init__(self, geometry: TravelGeometry, *, memory_s: float = 2.0,
+                 keep_m: float = 0.8) -> None:
+        self.geometry = geometry
+        self.memory_s = memory_s
+        self.keep_m = keep_m
+        self._batches: list[tuple[float, list[tuple[float, float]]]] = []
+
+    def add(self, t_s: float, pose: tuple[float, float, float], indices: Sequence[int],
+            ranges_m: Sequence[float]) -> None:
+        x, y, psi = pose
+        g = self.geometry
+        pts: list[tuple[float, float]] = []
+        for i, r in zip(indices, ranges_m, strict=True):
+            if r < self.keep_m:
+                d = g.ring_radius_m + r
+                pts.extend((x + d * math.cos(psi + a), y + d * math.sin(psi + a))
+                           for a in g.arcs[i])
+        if pts:
+            self._batches.append((t_s, pts))
+
+    def points(self, t_s: float, pose: tuple[float, float, float]) -> list[tuple[float, float]]:
+        young = t_s - self.memory_s
+        self._batches = [b for b in self._batches if b[0] >= young]
+        x, y, psi = pose
+        c, s = math.cos(psi), math.sin(psi)
+        return [((px - x) * c + (py - y) * s, (py - y) * c - (px - x) * s)
+                for _, pts in self._batches for px, py in pts]
+
+
+class Progress:
+    """Best goal distance so far and the time since it last improved by `PROGRESS_STEP_M`.
+
+    `update(t_s, distance_m)` once per inference; then ``gap_m`` = distance - best (>= 0:
+    how much farther than the best so far) and ``stall_s`` = the time since the last
+    improvement (since the first update before any).
+    """
+
+    def __init__(self) -> None:
+        self.best_m = math.inf
+        self.anchor_m = math.inf      # the goal distance at the last improvement
+        self.since_s = math.nan
+        self.gap_m = 0.0
+        self.stall_s = 0.0
+
+    def update(self, t_s: float, distance_m: float) -> None:
+        if math.isnan(self.since_s):
+            self.since_s = t_s
+        if distance_m <= self.anchor_m - PROGRESS_STEP_M or math.isinf(self.anchor_m):
+            self.anchor_m = distance_m
+            self.since_s = t_s
+        self.best_m = min(self.best_m, distance_m)
+        self.gap_m = distance_m - self.best_m
+        self.stall_s = t_s - self.since_s

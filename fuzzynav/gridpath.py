@@ -1,0 +1,125 @@
+"""Shortest paths on an occupancy grid (L0: numpy and scipy, no geometry library).
+
+One kernel for both planners: the world's footprint route (`fuzzynav.world.planning`, on
+the free cells of the known map) and the navigator's sub-goal planner
+(`fuzzynav.control.deliberate`, on the grid it builds from its own readings). Cells are
+8-connected; a diagonal step needs both cells it passes between passable (no corner
+cutting); a step costs its length times the mean of the two cells' costs (1 for a plain
+cell, more near obstacles), scipy's Dijkstra does the search.
+
+Grids are indexed ``[row, col]`` = ``[y, x]``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.sparse import coo_matrix  # type: ignore[import-untyped]
+from scipy.sparse.csgraph import dijkstra  # type: ignore[import-untyped]
+
+from fuzzynav._types import BoolArray, FloatArray, IntArray
+
+__all__ = ["GridField", "cost_field", "grid_route", "path_cells"]
+
+_STEPS = ((1, 0), (0, 1), (1, 1), (1, -1))  # (dx, dy): half the 8-neighbourhood, both ways
+
+
+class GridField:
+    """The result of a search from one cell: cost to reach it from every cell, and for
+    each cell the next cell on its way there (-1: none), as flat indices into the grid."""
+
+    def __init__(self, shape: tuple[int, int], cost: FloatArray, toward: IntArray) -> None:
+        self.shape = shape
+        self.cost = cost        # (ny, nx) [cell lengths x cost], inf where unreachable
+        self.toward = toward    # (ny, nx) flat index of the next cell, -1 at the source
+
+    def path(self, cell: tuple[int, int], max_cells: int | None = None) -> list[tuple[int, int]]:
+        """The cells from ``cell`` to the source (both included, at most ``max_cells``);
+        [] if the source cannot be reached from ``cell``."""
+        if not math.isfinite(self.cost[cell]):
+            return []
+        nx = self.shape[1]
+        flat = self.toward.ravel()
+        k = cell[0] * nx + cell[1]
+        out = [cell]
+        limit = max_cells if max_cells is not None else self.cost.size
+        while flat[k] >= 0 and len(out) < limit:
+            k = int(flat[k])
+            out.append((k // nx, k % nx))
+        return out
+
+
+def _shift(a: np.ndarray, dx: int, dy: int) -> np.ndarray:
+    """``a`` moved so that out[i, j] = a[i + dy, j + dx] (False or -1 where there is none)."""
+    out = np.full_like(a, False if a.dtype == bool else -1)
+    rows_out, rows_in = _span(dy, a.shape[0])
+    cols_out, cols_in = _span(dx, a.shape[1])
+    out[rows_out, cols_out] = a[rows_in, cols_in]
+    return out
+
+
+def _span(d: int, n: int) -> tuple[slice, slice]:
+    """(destination, source) slices of a shift by ``d`` along an axis of length ``n``."""
+    return (slice(0, n - d), slice(d, n)) if d >= 0 else (slice(-d, n), slice(0, n + d))
+
+
+def _graph(free: BoolArray, cell_cost: FloatArray | None,
+           step_m: float) -> tuple[IntArray, coo_matrix]:
+    """The free cells' numbering (-1 for blocked) and their step graph (CSR)."""
+    index = np.full(free.shape, -1, dtype=np.int64)
+    n = int(free.sum())
+    index[free] = np.arange(n)
+    rows, cols, weights = [], [], []
+    for dx, dy in _STEPS:
+        ok = free & _shift(free, dx, dy)
+        if dx and dy:  # a diagonal step needs both cells it passes between free
+            ok &= _shift(free, dx, 0) & _shift(free, 0, dy)
+        src = index[ok]
+        dst = _shift(index, dx, dy)[ok]
+        step = np.full(src.size, step_m * math.hypot(dx, dy))
+        if cell_cost is not None:
+            flat = cell_cost[free]
+            step *= 0.5 * (flat[src] + flat[dst])
+        rows.append(src)
+        cols.append(dst)
+        weights.append(step)
+    graph = coo_matrix((np.concatenate(weights), (np.concatenate(rows), np.concatenate(cols))),
+                       shape=(n, n)).tocsr()
+    return index, graph
+
+
+def cost_field(free: BoolArray, source: tuple[int, int],
+               cell_cost: FloatArray | None = None, *, step_m: float = 1.0) -> GridField:
+    """Search from ``source`` (a free cell) over the ``free`` cells; ``cell_cost`` (same
+    shape, >= 1 where free) weights each step by its cells' mean cost; ``step_m`` is the
+    cell size (the costs come out in its unit)."""
+    free = np.asarray(free, dtype=bool)
+    index, graph = _graph(free, cell_cost, step_m)
+    cost = np.full(free.shape, np.inf)
+    toward = np.full(free.shape, -1, dtype=np.int64)
+    s = int(index[source])
+    if s < 0:
+        return GridField(free.shape, cost, toward)
+    dist, pred = dijkstra(graph, directed=False, indices=s, return_predecessors=True)
+    flat_of = np.flatnonzero(free.ravel())       # free-cell number -> flat grid index
+    cost[free] = dist
+    pred_flat = np.where(pred >= 0, flat_of[np.maximum(pred, 0)], -1)
+    toward[free] = pred_flat
+    return GridField(free.shape, cost, toward)
+
+
+def grid_route(free: BoolArray, start: tuple[int, int], goal: tuple[int, int], *,
+               step_m: float = 1.0) -> list[tuple[int, int]] | None:
+    """The cells of a shortest 8-connected route from ``start`` to ``goal`` over the
+    ``free`` cells (both free), or None if there is none."""
+    cells = cost_field(free, start, step_m=step_m).path(goal)
+    return cells[::-1] or None
+
+
+def path_cells(points_rc: FloatArray, shape: tuple[int, int]) -> IntArray:
+    """Row, col cells (clipped to the grid) of points given in fractional cell units."""
+    rc = np.floor(np.asarray(points_rc, dtype=np.float64)).astype(np.int64)
+    rc[:, 0] = np.clip(rc[:, 0], 0, shape[0] - 1)
+    rc[:, 1] = np.clip(rc[:, 1], 0, shape[1] - 1)
+    return rc
