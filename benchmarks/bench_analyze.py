@@ -60,7 +60,9 @@ def main() -> None:
     rows = {n: m.ravel() for n, m in zip(names, mesh, strict=True)}
     engines = [rb.engine("board"), rb.engine("float")]
     t_plain = _median(lambda: _plain_batch(rows, engines), reps)
-    sk_rate = _skfuzzy_batch_rate(rb, {n: v[:300] for n, v in rows.items()})
+    # fresh rows for every repetition, as bench_fuzzy gives scikit-fuzzy
+    sk_rate = _skfuzzy_batch_rate(rb, [{n: v[k * 300:(k + 1) * 300] for n, v in rows.items()}
+                                       for k in range(3)])
     t_sk = GRID ** len(names) / sk_rate
     table = [
         ("analyze, 20^5 grid [s]", f"< {REQUIRED_S:g}", t_analyze, "-"),

@@ -172,6 +172,7 @@ def _circling() -> Engine:
                 "terms": {"set": {"triangle": [c - w, c, c + w]}}}
     return rulebase_from_dict({
         "name": "circling",
+        "board": {"chips": 2},      # 3 outputs on chips of 2 output ports
         "inputs": {"front": {"range": [0, 11], "source": {"sonar": [23, 0, 1]},
                              "terms": {"any": {"trapezoid": [0, 0, 11, 11]}}}},
         "outputs": {"speed": peak(0.3, 0.1), "heading": peak(0.0, 10.0),
