@@ -97,7 +97,7 @@ def _parts(world: World, engine: Engine, repeats: int) -> dict[str, float]:
     return {
         "platform": _per_call_us(lambda: robot.step_polar(0.3, 0.2, 0.1), 20_000, repeats),
         "scan_group": _per_call_us(lambda: ring.scan_group(world, pose, 2, rng), 2_000, repeats),
-        "infer": _per_call_us(lambda: nav._infer(x, y, psi), 2_000, repeats),
+        "infer": _per_call_us(lambda: nav._infer(0.0, x, y, psi), 2_000, repeats),
     }
 
 
