@@ -29,6 +29,7 @@ import statistics
 import time
 import warnings
 from collections.abc import Callable
+from dataclasses import replace
 
 import numpy as np
 from _table import print_table  # the script's own folder is on sys.path
@@ -41,10 +42,12 @@ from fuzzynav.fuzzy.model import (
     Consequent,
     InputVariable,
     Is,
+    Operators,
     OutputVariable,
     Rule,
     RuleBase,
 )
+from fuzzynav.fuzzy.operators import SNorm, TNorm
 
 SEED = 20260101
 # 1990 chips, as many as the rules take (the 250-rule base of 8 inputs needs dozens)
@@ -225,6 +228,40 @@ def _measure_calls(rb: RuleBase, reps: int) -> list[_Row]:
     return table
 
 
+#: Operator sets beyond max-min (the general float engine), each timed like max-min float.
+OTHER_OPERATORS = {
+    "product/prob. sum": Operators(conjunction=TNorm.ALGEBRAIC_PRODUCT,
+                                   disjunction=SNorm.ALGEBRAIC_SUM,
+                                   implication=TNorm.ALGEBRAIC_PRODUCT,
+                                   aggregation=SNorm.ALGEBRAIC_SUM),
+    "einstein/bounded sum": Operators(conjunction=TNorm.EINSTEIN_PRODUCT,
+                                      disjunction=SNorm.EINSTEIN_SUM,
+                                      implication=TNorm.MINIMUM,
+                                      aggregation=SNorm.BOUNDED_SUM),
+}
+
+
+def _measure_operators(rb: RuleBase, reps: int, float_row: tuple[float, float]
+                       ) -> list[_Row]:
+    """The same rule base with other operators (float mode): issue 13 asks <= 2x the
+    max-min float figures, single call and batch (``float_row``: their us and rows/s)."""
+    rng = np.random.default_rng(SEED + 1)
+    n_single = 5 * reps * 400
+    table: list[_Row] = []
+    for name, ops in OTHER_OPERATORS.items():
+        eng = Engine(replace(rb, operators=ops), "float")
+        probe = _rows(rb, n_single, rng)
+        rows = [{k: float(probe[k][i]) for k in rb.inputs} for i in range(n_single)]
+        t = _single_call_s(eng, rows, reps)
+        table.append((f"infer (float, {name}) [us]", f"<= {2 * float_row[0]:.1f}", t * 1e6,
+                      float_row[0], f"{t * 1e6 / float_row[0]:.2f}x max-min"))
+        tb = _batch_s(eng, [_rows(rb, 100_000, rng) for _ in range(reps)])
+        table.append((f"infer_batch (float, {name}) [rows/s]",
+                      f">= {float_row[1] / 2:,.0f}", 1e5 / tb, float_row[1],
+                      f"{float_row[1] / (1e5 / tb):.2f}x max-min"))
+    return table
+
+
 def _measure_compile(reps: int, with_skfuzzy: bool) -> list[_Row]:
     """Compiling a 250-rule base (8 inputs x 5 terms, 3 outputs x 7 terms)."""
     big = obstacle_rulebase(250, n_inputs=8, n_outputs=3, n_terms=5, n_out_terms=7)
@@ -258,6 +295,13 @@ def main() -> None:
     table = _measure_calls(obstacle_rulebase(40), reps)
     table += _measure_compile(reps, args.skfuzzy_compile)
     _print(table)
+    float_row = (next(r[2] for r in table if r[0] == "infer (float) [us]"),
+                 next(r[2] for r in table if r[0] == "infer_batch (float) [rows/s]"))
+    print()
+    print_table(("other operators, same rule base", "required", "fuzzynav", "max-min float",
+                 "ratio"), [(a, b, f"{c:,.1f}", f"{d:,.1f}", e)
+                            for a, b, c, d, e in _measure_operators(obstacle_rulebase(40),
+                                                                    reps, float_row)])
     _print_others(obstacle_rulebase(40), reps)
 
 
