@@ -65,7 +65,6 @@ outputs:
     range: [0.0, 0.5]
     default: 0.0
     terms:
-      slow: {triangle: [0.1, 0.15, 0.2]}
       cruise: {triangle: [0.25, 0.38, 0.5]}
       fast: {trapezoid: [0.43, 0.45, 0.5, 0.5]}
   speed_limit:                         # the safety bound: speed <= max(speed_limit, 0) [m/s]

@@ -91,7 +91,7 @@ def test_rewrite_then_already_formatted(tmp_path: Path) -> None:
 def test_shipped_rulebases_are_canonical() -> None:
     # issue 12 item 2; .ci/run runs the same command
     files = sorted((ROOT / "rulebases").glob("*.yaml"))
-    assert len(files) == 5
+    assert len(files) == 6
     result = _run("fmt", "--check", *files)
     assert result.exit_code == 0, result.output
     assert result.stdout == "".join(f"{f}: already formatted\n" for f in files)
