@@ -151,9 +151,14 @@ def _controllers(doc: Document, problems: list[Problem]) -> tuple[str, ...]:
 
 def _shipped_or_given(path: str | Path) -> str | Path:
     given = Path(path)
-    if given.exists() or given.name != str(path) or given.stem not in shipped_suites():
+    if given.exists() or given.name != str(path):
         return path
-    return shipped_suite(given.name)
+    if given.stem in shipped_suites():
+        return shipped_suite(given.name)
+    names = shipped_suites()
+    raise InputFileError([Problem(str(path), None, None, "", "no such file, nor a shipped "
+                                  f"suite ({', '.join(names)})"
+                                  f"{did_you_mean(given.stem, names)}")])
 
 
 def _plans(doc: Document, problems: list[Problem]) -> tuple[FamilyPlan, ...]:

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from fuzzynav.errors import ParameterError
+from fuzzynav.errors import InputFileError, ParameterError
 from fuzzynav.rulebase import load_rulebase
 from fuzzynav.sim.shipped import (
     DEFAULT_NAVIGATOR,
@@ -95,3 +95,6 @@ def test_shipped_suites_by_name_and_bench_takes_a_bare_name(tmp_path: Path,
     assert load_suite("ci.yaml").name == "mine"      # a file here wins over the shipped one
     with pytest.raises(ParameterError, match=r"shipped suite 'nope' not found in"):
         shipped_suite("nope")
+    with pytest.raises(InputFileError, match=r"cii: no such file, nor a shipped suite "
+                                             r"\(ci, test, train\); did you mean 'ci'\?"):
+        load_suite("cii")
