@@ -20,7 +20,7 @@ from scipy.sparse.csgraph import dijkstra  # type: ignore[import-untyped]
 
 from fuzzynav._types import BoolArray, FloatArray, IntArray
 
-__all__ = ["GridField", "cost_field", "grid_route", "path_cells"]
+__all__ = ["GridField", "cost_field", "grid_route"]
 
 _STEPS = ((1, 0), (0, 1), (1, 1), (1, -1))  # (dx, dy): half the 8-neighbourhood, both ways
 
@@ -115,11 +115,3 @@ def grid_route(free: BoolArray, start: tuple[int, int], goal: tuple[int, int], *
     ``free`` cells (both free), or None if there is none."""
     cells = cost_field(free, start, step_m=step_m).path(goal)
     return cells[::-1] or None
-
-
-def path_cells(points_rc: FloatArray, shape: tuple[int, int]) -> IntArray:
-    """Row, col cells (clipped to the grid) of points given in fractional cell units."""
-    rc = np.floor(np.asarray(points_rc, dtype=np.float64)).astype(np.int64)
-    rc[:, 0] = np.clip(rc[:, 0], 0, shape[0] - 1)
-    rc[:, 1] = np.clip(rc[:, 1], 0, shape[1] - 1)
-    return rc

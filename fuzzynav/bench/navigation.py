@@ -20,6 +20,7 @@ from fuzzynav.sim.navigation import (
     navigation_engine,
     run_navigation,
     simulate,
+    start_and_goal,
 )
 from fuzzynav.sim.runconfig import RunConfig
 from fuzzynav.world.model import World
@@ -92,20 +93,13 @@ def run_map_aided(world: World, rulebase: RuleBase | Engine, config: RunConfig |
     itself is the one via point (the mapless run)."""
     config = config or RunConfig()
     engine = navigation_engine(rulebase, config)
-    start = config.start if config.start is not None else world.start
-    goal = config.goal if config.goal is not None else world.goal
-    if start is None or goal is None:  # run_navigation says it the usual way
-        return run_navigation(world, engine, config, seed=seed, observers=observers)
-    route = plan_via_points(world, (start[0], start[1]), goal, config.footprint_radius_m)
+    start, goal = start_and_goal(world, config)
+    route = plan_via_points(world, start[:2], goal, config.footprint_radius_m)
     via = _thinned(route.points[1:]) if route is not None else [goal]
-    navigator = Navigator(engine, via[0], n_transducers=config.sonar.n_transducers,
-                          ring_radius_m=config.sonar.ring_radius_m,
-                          half_cone_deg=config.sonar.beam_width_deg / 2.0,
-                          footprint_radius_m=config.footprint_radius_m,
-                          max_range_m=config.sonar.max_range_m)
+    navigator = Navigator.for_settings(engine, via[0], config)
     controller = SubGoalNavigator(navigator, via)
-    result = simulate(world, controller, config, seed=seed, start=(start[0], start[1], start[2]),
-                      goal=goal, engine=engine, observers=observers)
+    result = simulate(world, controller, config, seed=seed, start=start, goal=goal,
+                      engine=engine, observers=observers)
     extra: dict[str, Any] = {"rulebase": engine.rulebase.name,
                              "rulebase_file": engine.rulebase.file, "mode": engine.mode.value,
                              "via_points_m": [list(p) for p in via],

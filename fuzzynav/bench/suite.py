@@ -153,9 +153,9 @@ def _shipped_or_given(path: str | Path) -> str | Path:
     given = Path(path)
     if given.exists() or given.name != str(path):
         return path
-    if given.stem in shipped_suites():
-        return shipped_suite(given.name)
     names = shipped_suites()
+    if given.stem in names:
+        return shipped_suite(given.name)
     raise InputFileError([Problem(str(path), None, None, "", "no such file, nor a shipped "
                                   f"suite ({', '.join(names)})"
                                   f"{did_you_mean(given.stem, names)}")])

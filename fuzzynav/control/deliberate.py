@@ -40,7 +40,6 @@ _BLOCKED_COST = 8.0    # step cost factor through a blocked cell (passable, at a
 _OCCUPIED_COST = 100.0  # through an occupied one: ~10 m of detour a cell, a last resort
 _SOFT_COST = 4.0       # extra step cost factor at the edge of the blocked band
 _NEAR_REPLAN_M = 0.4   # a sub-goal this near is replaced at once
-_MARK_HIT_POINTS = False  # a blocked way marked on the map (tried: routes grew long)
 
 
 class SubGoalPlanner:
@@ -74,15 +73,10 @@ class SubGoalPlanner:
             self.subgoal = self._pick((x, y), goal_xy)
         return self.subgoal
 
-    def blocked_ahead(self, t_s: float, pose: tuple[float, float, float],
-                      bearing_rad: float, free_m: float) -> None:
-        """The safety layer found the way to the sub-goal (``bearing_rad`` in the platform
-        frame) blocked after ``free_m``: the spot the footprint would touch goes on the
-        map as an obstacle for good (a hit point, as in the Bug family: the route must
-        find another way), and the plan is made anew at the next update (at most every
-        ``period_s / 3``)."""
-        if _MARK_HIT_POINTS:
-            self.map.mark_blocked(pose, bearing_rad, free_m + self.inflate_m)
+    def blocked_ahead(self, t_s: float) -> None:
+        """The safety layer found the way to the sub-goal blocked: the plan is made anew at
+        the next update (at most every ``period_s / 3``). (Marking the blocked spot on the
+        map as a Bug-style hit point was tried: routes in `cluttered` grew long.)"""
         if t_s - self._planned_s >= self.period_s / 3.0:
             self._planned_s = -math.inf
 
@@ -166,11 +160,10 @@ class Deliberation:
                                           footprint_radius_m=self.footprint_radius_m)
         self.planner.map.add(pose, indices, ranges_m)
 
-    def blocked_ahead(self, t_s: float, pose: tuple[float, float, float],
-                      bearing_rad: float, free_m: float) -> None:
+    def blocked_ahead(self, t_s: float) -> None:
         """See `SubGoalPlanner.blocked_ahead`."""
         if self.planner is not None:
-            self.planner.blocked_ahead(t_s, pose, bearing_rad, free_m)
+            self.planner.blocked_ahead(t_s)
 
     def subgoal(self, t_s: float, pose: tuple[float, float, float],
                 goal_xy: tuple[float, float]) -> tuple[float, float]:

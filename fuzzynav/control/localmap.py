@@ -133,15 +133,6 @@ class LocalMap:
                 self.hits.ravel()[flat] += 1
         self.updates += 1
 
-    def mark_blocked(self, pose: tuple[float, float, float], bearing_rad: float,
-                     distance_m: float) -> None:
-        """Mark the cell ``distance_m`` from the platform's centre along ``bearing_rad``
-        (platform frame) occupied for good: where the safety layer found the way blocked."""
-        a = pose[2] + bearing_rad
-        cell = self.cell(pose[0] + distance_m * math.cos(a), pose[1] + distance_m * math.sin(a))
-        self.log_odds[cell] = _CLAMP[1]
-        self.hits[cell] = max(int(self.hits[cell]), STICKY_HITS)
-
     def _free_here(self, x_m: float, y_m: float) -> None:
         """The cells under the platform are free: it stands there (what a phantom echo of
         the wide cone put there is wiped)."""

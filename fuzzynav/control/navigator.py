@@ -58,6 +58,7 @@ import math
 from collections.abc import Mapping, Sequence
 
 from fuzzynav.control.deliberate import Deliberation
+from fuzzynav.control.protocol import ControllerSettings
 from fuzzynav.control.sensed import EchoMemory, Progress, TravelGeometry, travel_range
 from fuzzynav.control.sources import (
     GAP,
@@ -102,6 +103,17 @@ class Navigator:
     ``goal_free`` and ``travel_range`` (the sonar ring's and the footprint the simulator
     judges).
     """
+
+    @classmethod
+    def for_settings(cls, engine: Engine, goal_xy: tuple[float, float],
+                     settings: ControllerSettings) -> Navigator:
+        """A navigator with the run's sonar and footprint geometry (a `RunConfig`): the one
+        construction every runner shares, so each sees the same ``travel_range``."""
+        sonar = settings.sonar
+        return cls(engine, goal_xy, n_transducers=sonar.n_transducers,
+                   ring_radius_m=sonar.ring_radius_m, half_cone_deg=sonar.beam_width_deg / 2.0,
+                   footprint_radius_m=settings.footprint_radius_m,
+                   max_range_m=sonar.max_range_m)
 
     def __init__(self, engine: Engine, goal_xy: tuple[float, float], *,
                  n_transducers: int = 24,
@@ -306,7 +318,7 @@ class Navigator:
         toward = travel_range(self.readings, bearing, self._travel, points)
         if toward >= _BLOCKED_M:
             return (bearing, distance), toward
-        self.deliberation.blocked_ahead(t_s, pose, bearing, toward)
+        self.deliberation.blocked_ahead(t_s)
         best, best_free = bearing, toward
         for detour in _DETOURS_RAD:
             free = travel_range(self.readings, bearing + detour, self._travel, points)

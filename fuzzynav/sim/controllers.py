@@ -82,7 +82,7 @@ def navigator_factory(engine: Engine) -> ControllerFactory:
 
     def make(goal_xy: tuple[float, float], config: ControllerSettings,
              rng: np.random.Generator, /) -> Controller:
-        return Navigator(engine, goal_xy, n_transducers=config.sonar.n_transducers)
+        return Navigator.for_settings(engine, goal_xy, config)
 
     return make
 

@@ -263,11 +263,7 @@ def run_navigation(world: World, rulebase: RuleBase | Engine, config: RunConfig 
     cfg = RunConfig() if config is None else config
     engine = navigation_engine(rulebase, cfg)
     start, goal = start_and_goal(world, cfg)
-    navigator = Navigator(engine, goal, n_transducers=cfg.sonar.n_transducers,
-                          ring_radius_m=cfg.sonar.ring_radius_m,
-                          half_cone_deg=cfg.sonar.beam_width_deg / 2.0,
-                          footprint_radius_m=cfg.footprint_radius_m,
-                          max_range_m=cfg.sonar.max_range_m)
+    navigator = Navigator.for_settings(engine, goal, cfg)
     result = simulate(world, navigator, cfg, seed=seed, start=start, goal=goal,
                       engine=engine, observers=observers, record_fuzzy=record_fuzzy)
     result.summary.update(rulebase=engine.rulebase.name, rulebase_file=engine.rulebase.file,

@@ -9,13 +9,12 @@ rule whose weight moved is written again by `rule_text` with its new weight.
 from __future__ import annotations
 
 import dataclasses
-import io
 from collections.abc import Mapping, Sequence
 from typing import Any
 
 from fuzzynav.errors import Problem, RuleBaseError
 from fuzzynav.fuzzy.model import RuleBase
-from fuzzynav.rulebase.fmt import _yaml, rule_text
+from fuzzynav.rulebase.fmt import _yaml, dump_canonical, rule_text
 from fuzzynav.rulebase.grammar import parse_rule
 from fuzzynav.rulebase.lint import WARNING, board_problems
 from fuzzynav.rulebase.loader import rulebase_from_document
@@ -52,9 +51,7 @@ def candidate_text(text: str, groups: Sequence[Group], units: Mapping[str, float
             node = node[key]
         for knob in group.knobs:
             node[knob.index] = _number(node[knob.index], values[knob.index])
-    out = io.StringIO()
-    _yaml().dump(data, out)
-    return out.getvalue()
+    return dump_canonical(data)
 
 
 def rulebase_problems(text: str, file: str) -> tuple[RuleBase | None, list[Problem]]:
