@@ -4,7 +4,7 @@ suites, SPEC, and that the held-out suite shares no world with the training suit
 from __future__ import annotations
 
 import hashlib
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -72,6 +72,9 @@ def read_setup(rulebase: str | Path, suite: str | Path, holdout: str | Path, *,
     if problems:
         raise InputFileError(problems)
     assert rb_doc is not None and train is not None and test is not None
+    # A suite's controllers are benched beside a rule base by `run_bench`; a tune judges
+    # the rule base alone, so they are left out of every trial and of the held-out figures.
+    train, test = replace(train, controllers=()), replace(test, controllers=())
     text = Path(rulebase).read_text(encoding="utf-8")
     unfit = rulebase_problems(text, str(rulebase))[1]
     if unfit:   # the start must pass fuzzynav check: every candidate is held to it
