@@ -125,18 +125,18 @@ def explain(run: str | Path, time_s: float, *, rulebase: str | Path | RuleBase |
     result = engine.infer_row(values)
     matches = all(result.outputs[n] == float(cols[f"out_{n}"][row]) for n in engine.output_names)
     texts = engine.compiled.rule_texts
+    fired = result.fired_rules()
+    by_name = dict(zip(engine.input_names, values, strict=True))
     seen = row - 1
     return Explanation(
         time_s=float(cols["time_s"][row]), row=row, rulebase=rb.name, mode=engine.mode,
         inputs=tuple(_input(rb, n, v) for n, v in zip(engine.input_names, values, strict=True)),
-        fired=tuple((r, s, texts[r]) for r, s in result.fired_rules()),
-        outputs=tuple(_output(rb, engine.mode, n, result,
-                              dict(zip(engine.input_names, values, strict=True)))
-                      for n in engine.output_names),
+        fired=tuple((r, s, texts[r]) for r, s in fired),
+        outputs=tuple(_output(rb, engine.mode, n, result, by_name) for n in engine.output_names),
         readings_m=np.array([float(cols[n][seen]) for n in sonar]),
         estimate=(float(cols["est_x_m"][seen]), float(cols["est_y_m"][seen]),
                   float(cols["est_psi_rad"][seen])),
-        matches_run=matches, **_blocks(rb, result.fired_rules()))
+        matches_run=matches, **_blocks(rb, fired))
 
 
 def _blocks(rb: RuleBase, fired: list[tuple[int, float]]) -> dict[str, Any]:

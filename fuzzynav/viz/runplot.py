@@ -152,10 +152,12 @@ def _strongest(ax: Axes, t: np.ndarray, rule: np.ndarray,
         ax.plot(t, np.where(rule >= 0, rule, np.nan), ".", ms=1.5, color="tab:purple")
         ax.set_ylabel("strongest rule")
         return
-    block_of = np.full(int(max(max(r) for r in blocks.values() if r)) + 2, np.nan)
+    block_of = np.full(max((max(r) for r in blocks.values() if r), default=-1) + 1, np.nan)
     for k, rules in enumerate(blocks.values()):
         block_of[list(rules)] = k
-    ax.plot(t, block_of[np.where(rule >= 0, rule, -1)], ".", ms=1.5, color="tab:purple")
+    drawn = np.where(rule >= 0, block_of[np.clip(rule, 0, max(len(block_of) - 1, 0))]
+                     if len(block_of) else np.nan, np.nan)   # -1: no rule fired
+    ax.plot(t, drawn, ".", ms=1.5, color="tab:purple")
     ax.set_yticks(range(len(blocks)), list(blocks), fontsize=7)
     ax.set_ylim(-0.5, len(blocks) - 0.5)
     ax.set_ylabel("strongest block")
