@@ -228,6 +228,8 @@ def _variable(reader: _Reader, kind: str, spec: dict[str, Any], data: dict[str, 
     if not (isinstance(rng, list) and len(rng) == 2 and None not in rng):
         d.error(no, col, f"{kind.lower()} '{name}': expected Range=[lo hi]")
         d.unread((group, name, "range"))
+        if group == "outputs":     # its default is the range's middle: not a second problem
+            d.unread((group, name, "default"))
     else:
         out["range"] = rng
         d.at((group, name, "range"), no, col)
@@ -268,7 +270,8 @@ def _index(d: Draft, where: tuple[int, int], value: float, variable: str,
     if whole == 0 and hundredths == 99:           # fuzzylite writes 'any' as .99
         return f"{variable} is {'not ' if value < 0 else ''}any"
     if not 0 < whole <= len(terms):
-        d.error(*where, f"{variable!r} has {len(terms)} terms, but the rule uses {num(k)}")
+        d.error(*where, f"{variable!r}: expected a term index 1..{len(terms)} (or 0: not "
+                        f"tested), but the rule uses {num(k)}")
         return None
     if hundredths and hundredths not in FIS_HEDGES:
         d.error(*where, f"term index {num(k)}: expected a hedge decimal (.05 somewhat, .2 "
@@ -307,9 +310,13 @@ def _rule(d: Draft, where: tuple[int, int], text: str, variables: tuple[
     ants = [number(p) for p in m.group(1).split()]
     cons = [number(p) for p in m.group(2).split()]
     weight, connection = number(m.group(3)), m.group(4)
-    if len(ants) != len(inputs) or len(cons) != len(outputs) or None in ants + cons:
+    if len(ants) != len(inputs) or len(cons) != len(outputs):
         d.error(no, col, f"expected {len(inputs)} input and {len(outputs)} output indices, "
                          f"but got {len(ants)} and {len(cons)}")
+        return None
+    bad = [p for p in (*m.group(1).split(), *m.group(2).split()) if number(p) is None]
+    if bad:
+        d.error(no, col, f"expected a number as a term index, but got '{bad[0]}'")
         return None
     if connection not in ("1", "2") or weight is None:
         d.error(no, col + text.index(":"), "expected a weight and a connection 1 (and) or 2 (or)")

@@ -247,7 +247,11 @@ def _defaults(draft: Draft) -> None:
     for name, spec in draft.data.get("outputs", {}).items():
         line = spec.pop("_default_line", None)
         widen_empty_range(draft, name, spec, line)
-        if "range" not in spec or isinstance(spec.get("default"), float):
+        if isinstance(spec.get("default"), float):
+            continue
+        if "range" not in spec:     # the range's problem is said; its middle is unknown
+            spec.pop("default", None)
+            draft.unread(("outputs", name, "default"))
             continue
         lo, hi = spec["range"]
         said = "default nan (fuzzylite's no-rule value)" if "default" in spec else \
