@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from fuzzynav.errors import RuleBaseError
+from fuzzynav.filekind import FileKind, other_kind
 from fuzzynav.fuzzy.model import RuleBase
 from fuzzynav.rulebase.loader import rulebase_from_document
 from fuzzynav.yamlsource import Document, load_document
@@ -91,14 +92,15 @@ def _tidy(value: float) -> float:
 def load_template(path: str | Path) -> Template:
     """Read and check a template; `RuleBaseError` lists every problem, located."""
     loaded = load_document(path, keep_going=True)
+    other = other_kind(path, FileKind.RULEBASE, loaded)   # a world given as a template...
+    if other:
+        raise RuleBaseError(other)
     if isinstance(loaded, list):
         raise RuleBaseError(loaded)
     if not isinstance(loaded.data, dict):
         raise RuleBaseError([loaded.problem((), "expected a mapping (a rule-base template)")])
     data = copy.deepcopy(loaded.data)
     placed, problems = _placed_terms(loaded, data)
-    if problems:
-        raise RuleBaseError(problems)
     doc = Document(loaded.file, data, loaded.value_pos, loaded.key_pos,
                    loaded.build_problems, loaded.dropped)
     try:
@@ -108,7 +110,14 @@ def load_template(path: str | Path) -> Template:
     has_rules = data.get("rules") not in (None, [], {})
     if not has_rules:
         data["rules"] = _stand_in_rule(data)    # the loader wants one; dropped below
-    rb = rulebase_from_document(doc, lines=lines)
+    try:
+        rb = rulebase_from_document(doc, lines=lines)
+    except RuleBaseError as exc:    # every problem at once, none twice for one `terms: N`
+        said = [q.key_path for q in problems] + ([] if has_rules else ["rules"])
+        raise RuleBaseError(problems + [p for p in exc.problems if not any(
+            p.key_path.startswith(k) for k in said)]) from None
+    if problems:
+        raise RuleBaseError(problems)
     if not has_rules:
         rb = dataclasses.replace(rb, rules=(), blocks=())
     return Template(rb, placed, loaded.file, has_rules)

@@ -228,3 +228,17 @@ def test_help_names_the_methods() -> None:
     assert r.exit_code == 0
     for word in ("wang-mendel:", "wang-mendel+fit:", "fit:", "--holdout", "--seed"):
         assert word in r.output
+
+
+def test_a_template_lists_its_placement_and_loader_problems_together(tmp_path: Path) -> None:
+    bad = tmp_path / "tpl.yaml"
+    bad.write_text("name: t\nengine: {mode: board}\ninputs:\n"
+                   "  front: {range: [0, 4], source: {sonar: [0], reduce: mni}, terms: 12}\n"
+                   "outputs:\n  turn_rate: {range: [-60, 60], default: 0, terms: 4}\n"
+                   "rules: []\n", encoding="utf-8")
+    with pytest.raises(RuleBaseError) as err:
+        load_template(bad)
+    found = [p.key_path for p in err.value.problems]
+    assert found == ["inputs.front.source.reduce", "inputs.front.terms"]
+    with pytest.raises(RuleBaseError, match=r"this is a world .* not a rule base"):
+        load_template(Path(__file__).resolve().parents[2] / "worlds" / "office.yaml")
