@@ -12,8 +12,8 @@ instants, feeding its ``previous`` sources from its own outputs, as in a run:
   (``travel_range``'s echo memory, the sonar map behind ``subgoal_*``) are the run's too,
   bit for bit. An older trace is fed all transducers at once, an inference a row: those
   memories are then close to the run's, not equal. Rule base, mode and goal default to
-  the run's (summary.json); the navigator's ring and footprint are the default ones (the
-  run's if it used the default `RunConfig` sonar);
+  the run's (summary.json); the navigator's ring and footprint are the run's (the trace's
+  metadata keeps them; a trace written before it did replays with the default ones);
 - a robot log, CSV or Parquet: ``time_s``, ``sonar_00_m`` .. ``sonar_NN_m`` (index 0 = the
   platform's +x, counter-clockwise at 15 deg for 24) and, when the rule base uses the goal,
   ``est_x_m``, ``est_y_m``, ``est_psi_rad`` (the sub-goal and progress sources need them
@@ -60,6 +60,7 @@ if TYPE_CHECKING:
 __all__ = ["ReplayResult", "replay"]
 
 _ESTIMATE = ("est_x_m", "est_y_m", "est_psi_rad")
+_GEOMETRY_KEYS = ("ring_radius_m", "half_cone_deg", "footprint_radius_m", "max_range_m")
 _GOAL_KINDS = (SourceKind.GOAL_BEARING, SourceKind.GOAL_DISTANCE, SourceKind.GOAL_RANGE,
                SourceKind.GOAL_FREE, SourceKind.GOAL_GAP, SourceKind.STALL_TIME,
                SourceKind.SUBGOAL_BEARING, SourceKind.SUBGOAL_DISTANCE)
@@ -120,8 +121,18 @@ def replay(log: str | Path, rulebase: str | Path | RuleBase | None = None, *,
             else _robot_log(path, rb, uses_goal,
                             SonarRing().max_range_m if max_range_m is None else max_range_m))
     nav = Navigator(engine, where, n_transducers=data.readings.shape[1],
-                    named_inputs=named_inputs)
+                    named_inputs=named_inputs, **_geometry(record))
     return _run(nav, engine, data)
+
+
+def _geometry(record: RunRecord | None) -> dict[str, Any]:
+    """The run's ring and footprint (`navigator_geometry`, in the trace's metadata), so a
+    run with its own sonar or footprint replays with them; {} (the defaults) for a robot
+    log or a trace written before they were kept."""
+    kept = record.metadata.get("geometry") if record is not None else None
+    if not isinstance(kept, dict):
+        return {}
+    return {k: float(v) for k, v in kept.items() if k in _GEOMETRY_KEYS}
 
 
 def _run_record(path: Path) -> RunRecord | None:

@@ -278,3 +278,30 @@ def test_groups_handed_over_in_one_row_are_fed_in_firing_order() -> None:
                          ("act", 0.5),
                          ("sense", ((2, 5), [8.0, 11.0])), ("sense", ((0, 3), [6.0, 9.0])),
                          ("act", 0.6)]
+
+
+def test_a_run_with_its_own_ring_and_footprint_replays_with_them(tmp_path: Path) -> None:
+    """The trace keeps the navigator's geometry (ring radius, cone, footprint, range): the
+    sub-goal navigator's travel test and map depend on it, so a run on another ring
+    replays bit for bit only with it; without it (an older trace) the inputs differ."""
+    import pyarrow.parquet as pq
+
+    deliberate = load_rulebase(shipped_rulebase("navigator_deliberate.yaml"))
+    ring = SonarRing(ring_radius_m=0.25, beam_width_deg=24.0, max_range_m=6.0)
+    cfg = RunConfig(duration_s=12.0, sonar=ring, footprint_radius_m=0.38)
+    res = run_navigation(OFFICE, deliberate, cfg, seed=4)
+    out = _write(res, tmp_path / "run")
+    assert res.trace.metadata["geometry"] == {
+        "ring_radius_m": 0.25, "half_cone_deg": 12.0, "footprint_radius_m": 0.38,
+        "max_range_m": 6.0}
+    flagged = res.trace.frame().query("inference")
+    rep = replay(out)
+    for name in (*deliberate.inputs, *(f"out_{n}" for n in deliberate.outputs)):
+        column = name if name.startswith("out_") else f"in_{name}"
+        assert rep.columns[column].tobytes() == flagged[column].to_numpy().tobytes(), name
+    table = pq.read_table(out / "trace.parquet")
+    kept = json.loads(table.schema.metadata[b"fuzzynav"])
+    del kept["geometry"]
+    old = tmp_path / "old.parquet"
+    pq.write_table(table.replace_schema_metadata({"fuzzynav": json.dumps(kept)}), old)
+    assert not np.array_equal(replay(old).columns["in_travel"], flagged["in_travel"].to_numpy())
