@@ -3,7 +3,11 @@
 Per run: ``success`` (goal reached), ``path_ratio`` = path length / shortest path (goals
 only), ``ideal_time_s`` = shortest path / v_max, ``time_ratio`` = time taken / ideal time
 (goals only), and ``run_score`` = success x ideal time / max(time taken, ideal time) (1 for
-the goal reached along the shortest path at full speed, 0 for a failure).
+the goal reached along the shortest path at full speed, 0 for a failure); ``drift``: a
+time-out whose dead-reckoned estimate ended within the goal radius of the goal (the
+navigator believed it had arrived: its odometry error exceeded the goal radius, a failure
+of dead reckoning rather than of steering; the table's ``drift`` column counts them among
+the time-outs).
 
 The **score** of a bench is the mean ``run_score`` over its runs (a run that raised counts
 0): success weighted by how close to the ideal time the goal was reached (an SPL-like
@@ -39,7 +43,21 @@ def derived_columns(frame: Any) -> Any:
     out["time_ratio"] = np.where(goal, out.get("time_s", np.nan) / out["ideal_time_s"], np.nan)
     taken = np.maximum(out.get("time_s", np.inf), out["ideal_time_s"])
     out["run_score"] = np.where(goal, out["ideal_time_s"] / taken, 0.0)
+    out["drift"] = (outcome == "time_limit") & (_estimated_goal_distance_m(out)
+                                                <= out.get("goal_radius_m", np.nan))
     return out
+
+
+def _estimated_goal_distance_m(frame: Any) -> Any:
+    """Per run the distance of the final estimated pose to the goal [m] (NaN without)."""
+    def xy(column: str, axis: str) -> Any:
+        if column not in frame:
+            return np.full(len(frame), np.nan)
+        return np.array([p[axis] if isinstance(p, dict) and p.get(axis) is not None
+                         else np.nan for p in frame[column]], dtype=np.float64)
+
+    return np.hypot(xy("final_estimated_pose", "x_m") - xy("goal", "x_m"),
+                    xy("final_estimated_pose", "y_m") - xy("goal", "y_m"))
 
 
 @dataclass(frozen=True)
@@ -51,6 +69,7 @@ class FamilyRow:
     goal: float
     collision: float
     time_out: float
+    drift: float                # time-outs at the estimated goal (module docstring)
     errors: int
     mean_time_s: float          # of the runs that reached the goal (NaN if none)
     path_ratio: float           # mean path / shortest path, goals only
@@ -73,7 +92,8 @@ def _row(name: str, part: Any) -> FamilyRow:
     clearance = part.get("min_clearance_m")
     return FamilyRow(
         family=name, runs=n, goal=share("goal_reached"), collision=share("collision"),
-        time_out=share("time_limit"), errors=int(part["error"].notna().sum()),
+        time_out=share("time_limit"), drift=float(part["drift"].mean()) if n else 0.0,
+        errors=int(part["error"].notna().sum()),
         mean_time_s=float(goals["time_s"].mean()) if len(goals) else math.nan,
         path_ratio=float(goals["path_ratio"].mean()) if len(goals) else math.nan,
         min_clearance_m=float(clearance.min()) if clearance is not None and n else math.nan,

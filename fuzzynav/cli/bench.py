@@ -51,7 +51,8 @@ def bench(suite_file: str, *, out_dir: str, rulebase: str | None, mode: str | No
           controller: str | None,
           map_aided: bool, workers: int | None, scheduler: str | None, retry_failed: bool,
           progress: bool | None, batch_size: int) -> None:
-    """Run every world of SUITE; print goal, collision and time-out rates by family.
+    """Run every world of SUITE; print goal, collision and time-out rates by family
+    (drift: the time-outs whose dead-reckoned estimate ended at the goal).
 
     SUITE is a suite file, or the name of a shipped suite: ci, test or train."""
     import sys
@@ -97,14 +98,16 @@ def _table(report: BenchReport, label: str, rows: tuple[FamilyRow, ...], total: 
     head = (f"{report.name}{' (map-aided)' if report.map_aided else ''}{by}: "
             f"{rows[-1].runs} runs")
     lines = [head, f"{'family':<10} {'runs':>5} {'goal':>6} {'coll.':>6} {'t-out':>6} "
-                   f"{'err':>4} {'time[s]':>8} {'path/sp':>8} {'min cl[m]':>10} {'score':>6}"]
+                   f"{'drift':>6} {'err':>4} {'time[s]':>8} {'path/sp':>8} {'min cl[m]':>10} "
+                   f"{'score':>6}"]
     for r in rows:
         lines.append(f"{r.family:<10} {r.runs:>5} {_pct(r.goal)} {_pct(r.collision)} "
-                     f"{_pct(r.time_out)} {r.errors:>4} {_num(r.mean_time_s, 8, 1)} "
+                     f"{_pct(r.time_out)} {_pct(r.drift)} {r.errors:>4} "
+                     f"{_num(r.mean_time_s, 8, 1)} "
                      f"{_num(r.path_ratio, 8, 2)} {_num(r.min_clearance_m, 10, 3)} "
                      f"{r.score:>6.3f}")
     lines.append(f"score {total:.3f} (mean over runs of success x ideal time / time "
-                 "taken; README)")
+                 "taken; README); drift: time-outs ended with the estimate at the goal")
     return "\n".join(lines)
 
 

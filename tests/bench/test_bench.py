@@ -55,8 +55,8 @@ def test_tiny_bench_end_to_end(tiny: Path, tmp_path: Path) -> None:
     assert rows["all"]["goal"] == pytest.approx((frame["outcome"] == "goal_reached").mean())
     lines = result.output.splitlines()
     assert lines[0] == "tiny: 2 runs"
-    assert lines[1].split() == ["family", "runs", "goal", "coll.", "t-out", "err", "time[s]",
-                                "path/sp", "min", "cl[m]", "score"]
+    assert lines[1].split() == ["family", "runs", "goal", "coll.", "t-out", "drift", "err",
+                                "time[s]", "path/sp", "min", "cl[m]", "score"]
     assert lines[3].split()[:3] == ["file", "1", "100%"]
     assert f"score {summary['score']:.3f}" in result.output
     assert (tmp_path / "bench.png").read_bytes()[:4] == b"\x89PNG"
