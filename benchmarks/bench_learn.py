@@ -17,10 +17,11 @@ core). Targets (issue 17): >= 95 % held out, within 2 points of the tree, <= 102
 <= 60 s. ``--fresh``: the same learnt base and anchor also classify a second log, of six
 other generated worlds (`wallfollow_logs.FRESH`) that no choice was made on.
 
-``--uci FILE``: the UCI "Wall-Following Robot Navigation" data (24 ultrasound readings and
-the class per line, 5456 rows), its classes mapped to turn rates (`UCI_RATES`), US1..US24
-taken as sonar indices 0..23 (US1 faces forward; counter-clockwise assumed), template
-``templates/wall_follow_left.yaml``.
+``--uci [FILE]``: the UCI "Wall-Following Robot Navigation" data (24 ultrasound readings and
+the class per line, 5456 rows; default ``data/sensor_readings_24.data``, see
+``data/README.md``), its classes mapped to turn rates (`UCI_RATES`), US1..US24 taken as
+sonar indices 0..23 in the file's order, template ``templates/uci_wall_follow.yaml``
+(chosen on the training rows alone: its header says how).
 """
 
 from __future__ import annotations
@@ -44,11 +45,14 @@ HERE = Path(__file__).resolve().parent
 UCI_RATES = {"Move-Forward": 0.0, "Slight-Right-Turn": -18.0, "Sharp-Right-Turn": -41.0,
              "Slight-Left-Turn": 18.0}
 HOLDOUT = 0.25
+UCI_FILE = "sensor_readings_24.data"
 
 
 def uci_log(path: Path, out: Path) -> tuple[Path, dict[str, float]]:
     """The UCI file as a log of ``sonar_NN_m`` columns and ``turn_rate``."""
-    raw = pd.read_csv(path, header=None)
+    raw = pd.read_csv(path, header=None, comment="#")
+    if not str(raw.iloc[0, 0]).replace(".", "", 1).isdigit():   # a copy with a header line
+        raw = raw.iloc[1:].reset_index(drop=True)
     log = pd.DataFrame({f"sonar_{i:02d}_m": raw[i].astype(float) for i in range(24)})
     log["turn_rate"] = raw[24].str.strip().map(UCI_RATES)
     log.to_csv(out, index=False)
@@ -109,7 +113,7 @@ def one(log: Path, template: Path, rates: dict[str, float], *, seed: int, method
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--log", type=Path)
-    parser.add_argument("--uci", type=Path)
+    parser.add_argument("--uci", type=Path, nargs="?", const=HERE / "data" / UCI_FILE)
     parser.add_argument("--seeds", default="0,1,2")
     parser.add_argument("--method", default="tree")
     parser.add_argument("--template", type=Path)
@@ -122,7 +126,7 @@ def main() -> None:
         fresh = None
         if args.uci is not None:
             log, rates = uci_log(args.uci, Path(tmp) / "uci.csv")
-            template = HERE / "templates" / "wall_follow_left.yaml"
+            template = HERE / "templates" / "uci_wall_follow.yaml"
         else:
             log, rates = args.log or Path(tmp) / "log.csv", ACTIONS
             if args.log is None:
