@@ -25,6 +25,7 @@ SCHEMAS: dict[str, tuple[str, str]] = {
     "calibration": ("fuzzynav.calibfile", "SCHEMA"),
     "suite": ("fuzzynav.bench.suite", "SUITE_SCHEMA"),
     "tune": ("fuzzynav.tune.spec", "SPEC_SCHEMA"),
+    "map": ("fuzzynav.world.mapimport", "MAP_SCHEMA"),   # ROS map_server YAML (from-map)
 }
 
 

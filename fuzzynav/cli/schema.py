@@ -21,7 +21,7 @@ __all__ = ["schema"]
 @click.argument("kind", type=click.Choice(list(SCHEMAS)), metavar="KIND")
 def schema(kind: str) -> None:
     """Print the JSON Schema of KIND files (rulebase, world, viapoints, sweep, calibration,
-    suite, tune: a tune SPEC) on stdout."""
+    suite, tune: a tune SPEC, map: a ROS map_server YAML for `world from-map`) on stdout."""
     from fuzzynav.batch.schemas import file_schema
 
     click.echo(json.dumps(file_schema(kind), indent=2))

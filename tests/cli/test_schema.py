@@ -99,3 +99,19 @@ def test_every_kind_prints_a_schema_its_shipped_files_satisfy(kind: str, example
     schema = json.loads(result.stdout)
     jsonschema.Draft7Validator.check_schema(schema)
     jsonschema.validate(load_document(example).data, schema)
+
+
+def test_the_map_kind_is_ros_map_server_yaml(tmp_path: Path) -> None:
+    """`fuzzynav schema map` describes what `world from-map` reads: a ROS map file passes,
+    one with a misspelt key or a non-numeric resolution does not."""
+    result = CliRunner().invoke(main, ["schema", "map"])
+    assert result.exit_code == 0, result.output
+    schema = json.loads(result.stdout)
+    jsonschema.Draft7Validator.check_schema(schema)
+    good = {"image": "room.pgm", "resolution": 0.05, "origin": [-10.0, -10.0, 0.0],
+            "negate": 0, "occupied_thresh": 0.65, "free_thresh": 0.196, "mode": "trinary"}
+    jsonschema.validate(good, schema)
+    validator = jsonschema.Draft7Validator(schema)
+    assert not validator.is_valid({**good, "resolution": "fine"})
+    assert not validator.is_valid({k: v for k, v in good.items() if k != "image"})
+    assert not validator.is_valid({**good, "ocupied_thresh": 0.6})
