@@ -24,6 +24,8 @@ setup(
                  Extension("fuzzynav.sensors._cwedge", ["fuzzynav/sensors/_cwedge.c"],
                            optional=True),
                  Extension("fuzzynav.control._cgrid", ["fuzzynav/control/_cgrid.c"],
+                           optional=True),
+                 Extension("fuzzynav.robot._cplatform", ["fuzzynav/robot/_cplatform.c"],
                            optional=True)],
     cmdclass={"build_ext": BuildExt},
 )

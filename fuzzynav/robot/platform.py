@@ -32,6 +32,7 @@ from fuzzynav.robot.contacts import (
     detected_state,
     split_cycle,
 )
+from fuzzynav.robot.cycle_kernel import compiled_step, kernel_constants
 from fuzzynav.robot.odometry import Estimate, chord_factor
 from fuzzynav.robot.params import (
     AssemblyKind,
@@ -97,7 +98,7 @@ class Platform(PlatformReadout):
 
     __slots__ = (
         "_boost", "_bounds", "_counts", "_cpr_scale", "_detected", "_drive", "_ev", "_fwd_nom",
-        "_gain", "_h", "_inv_cpr", "_inv_nom", "_inv_true", "_longitudinal", "_noise",
+        "_gain", "_h", "_inv_cpr", "_inv_nom", "_inv_true", "_kconst", "_longitudinal", "_noise",
         "_noise_at", "_pending", "_predictive", "_rng", "_sense", "_stamped", "_tau",
         "_tv", "_w_max", "_window", "command", "estimate", "params", "truth",
     )  # fmt: skip
@@ -151,6 +152,10 @@ class Platform(PlatformReadout):
         self._ev = self.estimate._v
         self._detected = self.estimate._c
         self.command: Triple = tuple(shaft_speeds_rad_s)  # type: ignore[assignment]
+        #: the compiled cycle's constants, None where it does not run this platform
+        self._kconst = kernel_constants(self) if (
+            self._longitudinal and not self._predictive and self._window is None
+            and not self._cpr_scale) else None
 
     # -- commands ---------------------------------------------------------------------------
     def step(self, vx_m_s: float, vy_m_s: float, psidot_rad_s: float) -> None:
@@ -183,7 +188,16 @@ class Platform(PlatformReadout):
         self._advance(c0, c1, c2)
 
     def step_polar(self, speed_m_s: float, theta_rad: float, psidot_rad_s: float) -> None:
-        """One control cycle with target speeds (|V| [m/s], θ [rad], ψ̇ [rad/s]), eqs. 8-9."""
+        """One control cycle with target speeds (|V| [m/s], θ [rad], ψ̇ [rad/s]), eqs. 8-9.
+        The common cycle of the default platform runs compiled (`cycle_kernel`: the same
+        bits), any other in Python."""
+        if self._kconst is not None and compiled_step(self, speed_m_s, theta_rad,
+                                                      psidot_rad_s):
+            return
+        self.step(speed_m_s * math.cos(theta_rad), speed_m_s * math.sin(theta_rad), psidot_rad_s)
+
+    def step_python(self, speed_m_s: float, theta_rad: float, psidot_rad_s: float) -> None:
+        """`step_polar` in Python only (the compiled cycle's reference and fallback)."""
         self.step(speed_m_s * math.cos(theta_rad), speed_m_s * math.sin(theta_rad), psidot_rad_s)
 
     def step_shaft_speeds(self, w1: float, w2: float, w3: float) -> None:

@@ -57,6 +57,7 @@ from fuzzynav.control.navigator import Navigator
 from fuzzynav.errors import ParameterError
 from fuzzynav.fuzzy.engine import Engine
 from fuzzynav.fuzzy.model import Mode, RuleBase
+from fuzzynav.robot.cycle_kernel import step_many
 from fuzzynav.sensors.groupscan import scan_group_many
 from fuzzynav.sim.loop import Outcome
 from fuzzynav.sim.navigation import (
@@ -87,7 +88,8 @@ _MAX_ROWS = 360_002  # preallocated x, y rows: up to a simulated hour (then they
 class _Robot:
     """One run of the batch: its loop, recorder, time limit and identity."""
 
-    __slots__ = ("goal", "index", "limit", "nav", "recorder", "seed", "sim", "start", "world")
+    __slots__ = ("goal", "index", "limit", "nav", "platform", "recorder", "seed", "sim", "start",
+                 "world")
 
     def __init__(self, index: int, world: World, engine: Engine, config: RunConfig, *,
                  seed: int, traces: bool) -> None:
@@ -106,6 +108,7 @@ class _Robot:
             trace.firings = FiringCount(trace.firings.columns)  # type: ignore[assignment]
             # small chunks: a thousand runs' lists of pending Python floats add up
             trace.inferences.flush_at = 16 * trace.inferences.width
+        self.platform = self.sim.plant.platform
         self.limit = TimeLimit(config.duration_s)
         self.recorder.start(self.sim)
         self.limit.start(self.sim)
@@ -189,13 +192,19 @@ class NavigationBatch:
         """One cycle of ``robots`` with the commands ``held``; the indices that ended."""
         firings: list[tuple[float, int, Pose]] = []
         fired: list[tuple[_Robot, int]] = []
+        commands, starts = [], []
         for robot, command in zip(robots, held, strict=True):
             if external:  # nobody places the arrived readings for an inference
                 robot.nav.drop_arrived()
             sim = robot.sim
-            t0 = sim.steps * sim.dt_s
+            commands.append(sim.commanded(sim.steps * sim.dt_s, command))
+            starts.append(sim.firing_start())
+        # every platform's cycle in one call (`NavigationSimulation.advance` in three parts)
+        step_many([robot.platform for robot in robots], commands)
+        for robot, command, start in zip(robots, commands, starts, strict=True):
+            sim = robot.sim
             before = len(firings)
-            sim.advance(sim.commanded(t0, command), t0, firings)
+            sim.advanced(command, sim.steps * sim.dt_s, start, firings)
             if len(firings) > before:
                 fired += [(robot, k) for k in range(before, len(firings))]
         if fired:

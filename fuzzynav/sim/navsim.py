@@ -139,17 +139,30 @@ class NavigationSimulation(Simulation):
         """The platform's cycle from ``t0`` under ``command``, the sonar fired; the outcome.
         With ``firings`` (a batch) the firings due, (time [s], group, true pose), are
         appended there to be cast together, and the outcome is left to `judge`."""
+        start = self.firing_start()
+        self._plant_step(*command)
+        return self.advanced(command, t0, start, firings)
+
+    def firing_start(self) -> tuple[float, float, float] | None:
+        """The true pose now if a sonar group fires during the coming cycle, else None (a
+        lockstep batch asks before it steps all the platforms at once)."""
+        if self._next_firing_s < (self.steps + 1) * self.dt_s - _EPS_S:
+            return self._truth.pose
+        return None
+
+    def advanced(self, command: tuple[float, float, float], t0: float,
+                 start: tuple[float, float, float] | None,
+                 firings: list[tuple[float, int, tuple[float, float, float]]] | None
+                 ) -> Outcome | None:
+        """The rest of `advance` once the platform has stepped under ``command``: the
+        groups due fired from ``start`` (`firing_start`'s) on, the step counted."""
         steps = self.steps
         t1 = (steps + 1) * self.dt_s
-        if self._next_firing_s < t1 - _EPS_S:  # a group fires during this period
-            start = self._truth.pose
-            self._plant_step(*command)
+        if start is not None:  # a group fires during this period
             if firings is None:
                 self._fire(t0, t1, start)
             else:
                 firings += self._firings(t0, t1, start)
-        else:
-            self._plant_step(*command)
         self.command = command
         self.steps = steps + 1
         return self.judge(t1) if firings is None else None
