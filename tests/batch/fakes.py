@@ -63,7 +63,13 @@ def crashing_run(world: Any, engine: Any, config: Any, *, seed: int) -> FakeResu
 
 def logged_finish(result: Any) -> Any:
     """A `Lockstep.finish` that leaves the result as it is and logs each run a batch
-    finished (to FUZZYNAV_FAKE_LOG, in the worker), so a test knows what had finished."""
-    with open(os.environ["FUZZYNAV_FAKE_LOG"], "a", encoding="utf-8") as handle:
+    finished (to FUZZYNAV_FAKE_LOG, in the worker), so a test knows what had finished.
+    Once any run is logged, each later one first waits FUZZYNAV_FAKE_PAUSE_S [s] (default
+    0): a Ctrl-C sent at the first finished run then finds the batches still in flight,
+    however fast the runs are and however late the signal comes on a loaded machine."""
+    log = Path(os.environ["FUZZYNAV_FAKE_LOG"])
+    if log.is_file() and log.read_text(encoding="utf-8"):
+        time.sleep(float(os.environ.get("FUZZYNAV_FAKE_PAUSE_S", "0")))
+    with open(log, "a", encoding="utf-8") as handle:
         handle.write(f"{result.summary['seed']}\n")
     return result

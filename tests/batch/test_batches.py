@@ -253,6 +253,7 @@ def test_ctrl_c_on_a_pool_keeps_the_finished_runs_of_the_batches_in_flight(
     one = _rows(tmp_path / "one")
     log = tmp_path / "finished.log"
     monkeypatch.setenv("FUZZYNAV_FAKE_LOG", str(log))  # the spawned workers inherit it
+    monkeypatch.setenv("FUZZYNAV_FAKE_PAUSE_S", "0.3")  # the later runs wait: still in flight
     plan = load_sweep(sweep)
     specs = expand(plan)
     kw: dict[str, Any] = dict(manifest={}, leading=["world", "rulebase", "mode", "seed"],

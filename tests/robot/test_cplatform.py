@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from fuzzynav.robot import _cplatform
+from fuzzynav.robot import _cplatform, cycle_kernel
 from fuzzynav.robot.cycle_kernel import COMPILED, step_many
 from fuzzynav.robot.params import AssemblyKind, OdometryScheme, PlatformParams, SensorParams
 from fuzzynav.robot.platform import Platform
@@ -112,3 +112,21 @@ def test_the_kernel_refuses_what_is_not_a_platform_cycle() -> None:
     with pytest.raises(TypeError, match="packed cycle constants"):
         _cplatform.step_polar(p, 0.1, 0.0, 0.0)
     assert _state(p) == before  # nothing changed
+
+
+def test_without_the_compiled_module_every_cycle_is_python_s(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    """Where no C compiler built `_cplatform`: no constants, `step_many` steps each
+    platform in Python, with the same bits as the compiled cycle."""
+    commands = _commands(np.random.default_rng(3), 300)
+    compiled = [Platform(DEFAULT, np.random.default_rng(i)) for i in range(3)]
+    expected = []
+    for command in commands:
+        step_many(compiled, [command] * 3)
+        expected.append([_state(p) for p in compiled])
+    monkeypatch.setattr(cycle_kernel, "_cplatform", None)
+    plain = [Platform(DEFAULT, np.random.default_rng(i)) for i in range(3)]
+    assert [p._kconst for p in plain] == [None] * 3
+    for command, states in zip(commands, expected, strict=True):
+        step_many(plain, [command] * 3)
+        assert [_state(p) for p in plain] == states
