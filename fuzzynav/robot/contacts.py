@@ -173,7 +173,9 @@ def crossing_time(
     """Time in [lo, hi] at which φ(t), monotone there, meets ``boundary`` (crossed upward
     when ``up``), by Halley's iteration. Its array twin, `switching.crossing_times` (the
     batch's), repeats this arithmetic and stopping rule: equal to the bit
-    (tests/robot/test_twins.py); change both together.
+    (tests/robot/test_twins.py), and so does the compiled platform cycle
+    (robot/_cplatform.c, with `first_exit` and `split_cycle`; tests/robot/test_cplatform.py);
+    change them together.
 
     φ is convex or concave over a whole cycle (φ'' has the sign of s - w0), so iterating from
     the endpoint where g g'' > 0 (Fourier's condition, g = φ - boundary) converges

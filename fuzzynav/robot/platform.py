@@ -206,6 +206,9 @@ class Platform(PlatformReadout):
         self._advance(w1, w2, w3)
 
     # -- the cycle ---------------------------------------------------------------------------
+    # Twinned in C: robot/_cplatform.c repeats `step`'s, `_advance`'s, `_advance_split`'s and
+    # `_sense_and_reckon`'s arithmetic for the loop platform (`cycle_kernel`), equal to the
+    # bit (tests/robot/test_cplatform.py): change both together.
     # One flat function per half of the cycle with the constants unpacked from one tuple: at
     # ~40 ns per attribute access, splitting further would cost more than the arithmetic.
     def _advance(self, c0: float, c1: float, c2: float) -> None:

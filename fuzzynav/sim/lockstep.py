@@ -8,6 +8,10 @@ runs each phase of a step (`NavigationSimulation.commanded`, ``advance``, ``judg
 for all robots still running, and does together what can be done together without
 changing a bit:
 
+- **platform**: every robot's 100 Hz cycle in one call of the compiled loop-platform
+  kernel (`fuzzynav.robot.cycle_kernel.step_many`; `NavigationSimulation.advance` taken
+  apart as ``firing_start``, the platforms' cycles, ``advanced``), the same kernel a single
+  run's `Platform.step_polar` calls, so the bits are the single run's;
 - **sonar**: every robot fires the same group at the same step (one schedule); the poses
   are cast together, per world (`fuzzynav.sensors.groupscan.scan_group_many`: the compiled
   kernel's ``cast_many`` is its ``cast`` in a loop), each robot's noise from its own stream;
@@ -24,22 +28,25 @@ sin, cos, exp and atan2 agree bit for bit with `math`'s on float64 (300,000 argu
 but ``np.hypot`` differs from Python 3.11's own ``math.hypot`` in 1,191 of 300,000, and
 ``np.remainder`` is a floor modulo, not IEEE ``math.remainder``. So an array twin of the
 platform and navigator would need its own hypot and remainder and a proof of equal
-operation order. The platform cycle and the navigator's inputs stay per robot (the single
-run's code, called per robot), and only the sonar cast and the board inference are batched:
-a lockstep batch is faster than single runs by what those save, far from the 20x of issue
-16 (see benchmarks/bench_batch.py and README). `PlatformBatch` now equals `Platform` bit for
-bit given one Generator per platform (tests/robot/test_twins.py), but it steps all its
-columns with one noise cursor, while this batch steps subsets (finished robots drop out,
-`step_until_readings`, `restart`): using it here needs masked steps first
-(benchmarks/proto_platform_lockstep.py measures the gain it would bring).
+operation order. The navigator's inputs, the judge and the record stay per robot (the
+single run's code, called per robot); the platform cycle, the sonar cast and the board
+inference are batched: a lockstep batch is faster than single runs by what those save, far
+from the 20x of issue 16 (benchmarks/bench_batch.py, benchmarks/profile_batch.py and README:
+the Python left costs ~15 us a robot-step, spread over every phase). `PlatformBatch`
+equals `Platform` bit for bit given one Generator per platform (tests/robot/test_twins.py),
+but it steps all its columns with one noise cursor, while this batch steps subsets
+(finished robots drop out, `step_until_readings`, `restart`); the compiled cycle steps any
+subset in place.
 
 Tried and left out: an array twin of the common platform cycle (no contact switch) that
 reads each `Platform`'s state lists, steps them on (N, 3) arrays and writes them back,
 falling back to `Platform.step_polar` for the ~5 % of cycles with a switch. It was bit for
 bit the scalar cycle (3,000 cycles x 64 platforms, random commands), but slower: 0.7-0.9x
 of the scalar loop at N = 256 (CPU time, under load), the gathering and writing back per
-platform costing what the arithmetic saved. A gain needs the state to live in arrays, with
-the judge, the record and the navigators' inputs reading them there.
+platform costing what the arithmetic saved. A judge filter in C (which robots have
+readings due or are near an obstacle or the goal; the others' judge skipped) cost about
+what it saved (~1.7 us a robot for its attribute reads). A further gain needs the state to
+live in arrays, with the judge, the record and the navigators' inputs reading them there.
 
 Finished robots drop out: the batch steps only the robots still running.
 """
