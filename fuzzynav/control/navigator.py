@@ -211,6 +211,12 @@ class Navigator:
             self._unread.difference_update(indices)
         self._fresh = True
 
+    @property
+    def news(self) -> bool:
+        """Whether readings came since the last `due` (else `due` has nothing to do and
+        changes nothing: a lockstep batch asks this first, as `act` does)."""
+        return self._fresh or bool(self._arrived)
+
     def act(self, t_s: float, x_m: float, y_m: float, psi_rad: float) -> Command:
         """The body command for the estimate (x, y, ψ) at ``t_s``: a new one when readings
         arrived since the last call and the ring has reported in full, else the held one."""

@@ -307,6 +307,8 @@ class NavigationBatch:
         """The navigators' inferences due now: together (board) or row by row."""
         due: list[tuple[_Robot, list[float]]] = []
         for robot in robots:
+            if not robot.nav.news:  # most cycles: nothing arrived (~0.5 us a robot saved)
+                continue
             sim = robot.sim
             x, y, psi = sim.plant.estimate()
             values = robot.nav.due(sim.steps * sim.dt_s, x, y, psi)
