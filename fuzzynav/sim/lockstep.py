@@ -8,6 +8,10 @@ runs each phase of a step (`NavigationSimulation.commanded`, ``advance``, ``judg
 for all robots still running, and does together what can be done together without
 changing a bit:
 
+- **platform**: every robot's 100 Hz cycle in one call of the compiled loop-platform
+  kernel (`fuzzynav.robot.cycle_kernel.step_many`; `NavigationSimulation.advance` taken
+  apart as ``firing_start``, the platforms' cycles, ``advanced``), the same kernel a single
+  run's `Platform.step_polar` calls, so the bits are the single run's;
 - **sonar**: every robot fires the same group at the same step (one schedule); the poses
   are cast together, per world (`fuzzynav.sensors.groupscan.scan_group_many`: the compiled
   kernel's ``cast_many`` is its ``cast`` in a loop), each robot's noise from its own stream;
@@ -24,22 +28,25 @@ sin, cos, exp and atan2 agree bit for bit with `math`'s on float64 (300,000 argu
 but ``np.hypot`` differs from Python 3.11's own ``math.hypot`` in 1,191 of 300,000, and
 ``np.remainder`` is a floor modulo, not IEEE ``math.remainder``. So an array twin of the
 platform and navigator would need its own hypot and remainder and a proof of equal
-operation order. The platform cycle and the navigator's inputs stay per robot (the single
-run's code, called per robot), and only the sonar cast and the board inference are batched:
-a lockstep batch is faster than single runs by what those save, far from the 20x of issue
-16 (see benchmarks/bench_batch.py and README). `PlatformBatch` now equals `Platform` bit for
-bit given one Generator per platform (tests/robot/test_twins.py), but it steps all its
-columns with one noise cursor, while this batch steps subsets (finished robots drop out,
-`step_until_readings`, `restart`): using it here needs masked steps first
-(benchmarks/proto_platform_lockstep.py measures the gain it would bring).
+operation order. The navigator's inputs, the judge and the record stay per robot (the
+single run's code, called per robot); the platform cycle, the sonar cast and the board
+inference are batched: a lockstep batch is faster than single runs by what those save, far
+from the 20x of issue 16 (benchmarks/bench_batch.py, benchmarks/profile_batch.py and README:
+the Python left costs ~15 us a robot-step, spread over every phase). `PlatformBatch`
+equals `Platform` bit for bit given one Generator per platform (tests/robot/test_twins.py),
+but it steps all its columns with one noise cursor, while this batch steps subsets
+(finished robots drop out, `step_until_readings`, `restart`); the compiled cycle steps any
+subset in place.
 
 Tried and left out: an array twin of the common platform cycle (no contact switch) that
 reads each `Platform`'s state lists, steps them on (N, 3) arrays and writes them back,
 falling back to `Platform.step_polar` for the ~5 % of cycles with a switch. It was bit for
 bit the scalar cycle (3,000 cycles x 64 platforms, random commands), but slower: 0.7-0.9x
 of the scalar loop at N = 256 (CPU time, under load), the gathering and writing back per
-platform costing what the arithmetic saved. A gain needs the state to live in arrays, with
-the judge, the record and the navigators' inputs reading them there.
+platform costing what the arithmetic saved. A judge filter in C (which robots have
+readings due or are near an obstacle or the goal; the others' judge skipped) cost about
+what it saved (~1.7 us a robot for its attribute reads). A further gain needs the state to
+live in arrays, with the judge, the record and the navigators' inputs reading them there.
 
 Finished robots drop out: the batch steps only the robots still running.
 """
@@ -57,6 +64,7 @@ from fuzzynav.control.navigator import Navigator
 from fuzzynav.errors import ParameterError
 from fuzzynav.fuzzy.engine import Engine
 from fuzzynav.fuzzy.model import Mode, RuleBase
+from fuzzynav.robot.cycle_kernel import step_many
 from fuzzynav.sensors.groupscan import scan_group_many
 from fuzzynav.sim.loop import Outcome
 from fuzzynav.sim.navigation import (
@@ -87,7 +95,8 @@ _MAX_ROWS = 360_002  # preallocated x, y rows: up to a simulated hour (then they
 class _Robot:
     """One run of the batch: its loop, recorder, time limit and identity."""
 
-    __slots__ = ("goal", "index", "limit", "nav", "recorder", "seed", "sim", "start", "world")
+    __slots__ = ("goal", "index", "limit", "nav", "platform", "recorder", "seed", "sim", "start",
+                 "world")
 
     def __init__(self, index: int, world: World, engine: Engine, config: RunConfig, *,
                  seed: int, traces: bool) -> None:
@@ -106,6 +115,7 @@ class _Robot:
             trace.firings = FiringCount(trace.firings.columns)  # type: ignore[assignment]
             # small chunks: a thousand runs' lists of pending Python floats add up
             trace.inferences.flush_at = 16 * trace.inferences.width
+        self.platform = self.sim.plant.platform
         self.limit = TimeLimit(config.duration_s)
         self.recorder.start(self.sim)
         self.limit.start(self.sim)
@@ -189,13 +199,19 @@ class NavigationBatch:
         """One cycle of ``robots`` with the commands ``held``; the indices that ended."""
         firings: list[tuple[float, int, Pose]] = []
         fired: list[tuple[_Robot, int]] = []
+        commands, starts = [], []
         for robot, command in zip(robots, held, strict=True):
             if external:  # nobody places the arrived readings for an inference
                 robot.nav.drop_arrived()
             sim = robot.sim
-            t0 = sim.steps * sim.dt_s
+            commands.append(sim.commanded(sim.steps * sim.dt_s, command))
+            starts.append(sim.firing_start())
+        # every platform's cycle in one call (`NavigationSimulation.advance` in three parts)
+        step_many([robot.platform for robot in robots], commands)
+        for robot, command, start in zip(robots, commands, starts, strict=True):
+            sim = robot.sim
             before = len(firings)
-            sim.advance(sim.commanded(t0, command), t0, firings)
+            sim.advanced(command, sim.steps * sim.dt_s, start, firings)
             if len(firings) > before:
                 fired += [(robot, k) for k in range(before, len(firings))]
         if fired:
@@ -291,6 +307,8 @@ class NavigationBatch:
         """The navigators' inferences due now: together (board) or row by row."""
         due: list[tuple[_Robot, list[float]]] = []
         for robot in robots:
+            if not robot.nav.news:  # most cycles: nothing arrived (~0.5 us a robot saved)
+                continue
             sim = robot.sim
             x, y, psi = sim.plant.estimate()
             values = robot.nav.due(sim.steps * sim.dt_s, x, y, psi)
