@@ -24,6 +24,8 @@ setup(
                  Extension("fuzzynav.sensors._cwedge", ["fuzzynav/sensors/_cwedge.c"],
                            optional=True),
                  Extension("fuzzynav.control._cgrid", ["fuzzynav/control/_cgrid.c"],
+                           optional=True),
+                 Extension("fuzzynav.fuzzy._cfuzzy", ["fuzzynav/fuzzy/_cfuzzy.c"],
                            optional=True)],
     cmdclass={"build_ext": BuildExt},
 )

@@ -19,12 +19,18 @@ from __future__ import annotations
 
 from bisect import bisect_left
 from collections.abc import Sequence
+from types import ModuleType
 from typing import Any
 
 import numpy as np
 
 from fuzzynav._types import FloatArray, IntArray
 from fuzzynav.fuzzy.defuzzify import MAX_LEVEL_TABLE, _BucketSearch, _envelopes
+
+try:
+    from fuzzynav.fuzzy import _cfuzzy as cfuzzy
+except ImportError:  # a source tree without its build step: the numpy batch
+    cfuzzy = None  # type: ignore[assignment]
 
 __all__ = ["ExactCentroid", "curve_knots", "knots", "level_integrals"]
 
@@ -131,15 +137,22 @@ def level_integrals(env: FloatArray, xs: FloatArray, a: FloatArray
 
 
 class ExactCentroid:
-    """(sum agg, sum x agg) as exact integrals; the interface of `FloatCentroid`."""
+    """(sum agg, sum x agg) as exact integrals; the interface of `FloatCentroid`.
 
-    def __init__(self, terms: Sequence[Any], lo: float, hi: float, resolution: int) -> None:
+    ``compiled``: `batch` runs the compiled kernel (`fuzzynav.fuzzy._cfuzzy`, where it was
+    built and the subsets are tabulated): the numpy path's bits without its temporaries.
+    """
+
+    def __init__(self, terms: Sequence[Any], lo: float, hi: float, resolution: int, *,
+                 compiled: bool = True) -> None:
         self.xs, self.grades = knots(terms, lo, hi, resolution)
         self.lo, self.hi = lo, hi
         n_terms = self.grades.shape[0]
         breaks = np.unique(np.concatenate([self.grades.ravel(), [0.0, 1.0]]))
         self.tabulated = (1 << n_terms) * breaks.size * 8 <= MAX_LEVEL_TABLE * 4
         self._n_terms = n_terms
+        #: The compiled batch (None: numpy's), and its arguments after the activations.
+        self.kernel: ModuleType | None = None
         if not self.tabulated:      # `_direct` computes the same integrals row by row
             return
         self._breaks = breaks.tolist()
@@ -164,6 +177,12 @@ class ExactCentroid:
         self._lower = np.concatenate([[0.0], breaks[:-1]])
         self._inv = np.concatenate([[1.0], np.where(width > 0, 1.0 / width, 0.0)])
         self._rows: dict[int, list[tuple[float, ...]]] = {}
+        if compiled and cfuzzy is not None and 1 <= n_terms <= 30:
+            self.kernel = cfuzzy
+            search = self._search
+            self._kernel_args = (n_terms, np.ascontiguousarray(coef.reshape(-1, 8)),
+                                 search._below.astype(np.int64), search._padded,
+                                 self._lower, self._inv, search._scale, search.depth)
 
     def _row(self, subset: int, term: int) -> list[tuple[float, ...]]:
         """Per break interval: (lower, 1/width, G and H coefficients of S + t minus S)."""
@@ -200,6 +219,11 @@ class ExactCentroid:
 
     def batch(self, acts_tn: FloatArray) -> tuple[FloatArray, FloatArray]:
         """(integral agg, integral x agg) per column of ``acts_tn`` (T terms, N rows)."""
+        if self.kernel is not None:
+            den, num = np.empty(acts_tn.shape[1]), np.empty(acts_tn.shape[1])
+            if self.kernel.centroid_batch(np.ascontiguousarray(acts_tn, dtype=np.float64),
+                                          *self._kernel_args, den, num) >= 0:
+                return den, num     # (-1: a NaN or negative activation; numpy decides)
         acts = np.minimum(np.ascontiguousarray(acts_tn.T), 1.0)
         if not self.tabulated:
             return self._direct(acts)
