@@ -192,9 +192,212 @@ done:
     return PyLong_FromSsize_t(result);
 }
 
+/* numpy's minimum and maximum on doubles without NaN (none gets here): a tie gives the
+ * second operand, as numpy does (so even a zero's sign is numpy's). These forms compile to
+ * minsd / maxsd, no branches (the values are in random order). */
+static inline double np_min(double a, double b) { return a < b ? a : b; }
+static inline double np_max(double a, double b) { return a > b ? a : b; }
+
+/* `Trapezoid.__call__` at x (a triangle is the trapezoid a, b, b, c): p = (a, b - a, d,
+ * d - c, b > a, d > c); clip(min(rise, fall), 0, 1) as numpy clips (x < 0: +0, x > 1: 1,
+ * else x, NaN kept), then NaN -> 0 (nan_to_num). */
+static inline double trapezoid(const double *p, double x) {
+    const double rise = p[4] != 0.0 ? (x - p[0]) / p[1] : (x >= p[0] ? INFINITY : -INFINITY);
+    const double fall = p[5] != 0.0 ? (p[2] - x) / p[3] : (x <= p[2] ? INFINITY : -INFINITY);
+    if (rise != rise || fall != fall) return 0.0;   /* numpy's minimum keeps a NaN */
+    const double m = np_min(rise, fall);
+    return np_min(1.0, np_max(0.0, m));   /* m < 0: +0, m > 1: 1, else m (-0 too) */
+}
+
+typedef struct {
+    Py_buffer v[14];
+    int held;
+} Views;
+
+static const void *view(Views *vs, PyObject *obj, Py_ssize_t count, int writable,
+                        const char *name) {
+    if (get(obj, &vs->v[vs->held], 8, count, writable, name) < 0) return NULL;
+    return vs->v[vs->held++].buf;
+}
+
+/* Every index of `idx` (n) in [0, bound), else an error. */
+static int indices_in(const int64_t *idx, Py_ssize_t n, Py_ssize_t bound, const char *name) {
+    for (Py_ssize_t i = 0; i < n; i++) {
+        if (idx[i] < 0 || idx[i] >= bound) {
+            PyErr_Format(PyExc_ValueError, "%s: expected indices in [0, %zd), got %lld",
+                         name, bound, (long long)idx[i]);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+/* A CSR list: start (n + 1) rising (every list non-empty) from 0 to n_items. */
+static int csr(const int64_t *start, Py_ssize_t n, Py_ssize_t n_items, const char *name) {
+    if (start[0] != 0 || start[n] != n_items) goto bad;
+    for (Py_ssize_t i = 0; i < n; i++)
+        if (start[i + 1] <= start[i]) goto bad;
+    return 0;
+bad:
+    PyErr_Format(PyExc_ValueError, "%s: expected rising offsets from 0 to %zd", name, n_items);
+    return -1;
+}
+
+typedef struct {
+    Py_ssize_t n_rows, n_inputs, n_lits, n_chips, chip_width, n_rules, n_slots;
+    const double *xs, *given, *par, *weight;
+    const int64_t *kind, *input, *row, *chip_lit, *rule_start, *rule_chip, *slot_start;
+    const int64_t *slot_chip;
+} Plan;
+
+/* One row k: literals, chip strengths, the strongest rule, the slots' activations. The
+ * plan's fields are read into locals: the stores into lit and str could alias them. */
+static int front_row(const Plan *pl, Py_ssize_t k, double *restrict lit,
+                     double *restrict str, double *restrict acts, int64_t *strongest) {
+    const Py_ssize_t n = pl->n_rows, n_lits = pl->n_lits, n_chips = pl->n_chips;
+    const Py_ssize_t width = pl->chip_width, n_rules = pl->n_rules, n_slots = pl->n_slots;
+    const int64_t *restrict kind = pl->kind;
+    const double *restrict xs = pl->xs + k;
+    for (Py_ssize_t l = 0; l < n_lits; l++) {
+        double mu;
+        if (kind[l] == 2) {
+            mu = pl->given[pl->row[l] * n + k];     /* numpy's, negated there if need be */
+            if (mu != mu) return -1;
+        } else {
+            mu = trapezoid(pl->par + 6 * l, xs[pl->input[l] * n]);
+            if (kind[l] == 1) mu = 1.0 - mu;
+        }
+        lit[l] = mu;
+    }
+    const int64_t *restrict ids = pl->chip_lit;
+    const double *restrict weight = pl->weight;
+    for (Py_ssize_t c = 0; c < n_chips; c++) {      /* `RulePlan.strengths_batch` */
+        double s = lit[ids[0]];
+        for (Py_ssize_t j = 1; j < width; j++) s = np_min(s, lit[ids[j]]);
+        str[c] = s * weight[c];                      /* a weight of 1 changes no bit */
+        ids += width;
+    }
+    double top = 0.0;                               /* `rule_firing_batch`, `_strongest` */
+    int64_t best = -1;
+    if (pl->rule_chip == NULL) {                    /* rule r is chip rule r */
+        for (Py_ssize_t r = 0; r < n_rules; r++) {
+            const double f = str[r];
+            best = f > top ? r : best;      /* the first of the greatest (no branch) */
+            top = f > top ? f : top;
+        }
+    } else {
+        const int64_t *restrict start = pl->rule_start, *restrict chips = pl->rule_chip;
+        for (Py_ssize_t r = 0; r < n_rules; r++) {
+            double f = str[chips[start[r]]];
+            for (int64_t j = start[r] + 1; j < start[r + 1]; j++) f = np_max(f, str[chips[j]]);
+            best = f > top ? r : best;
+            top = f > top ? f : top;
+        }
+    }
+    strongest[k] = best;
+    str[n_chips] = 0.0;                             /* the padding row */
+    const int64_t *restrict start = pl->slot_start, *restrict chips = pl->slot_chip;
+    for (Py_ssize_t s = 0; s < n_slots; s++) {       /* `activations_batch` */
+        double a = str[chips[start[s]]];
+        for (int64_t j = start[s] + 1; j < start[s + 1]; j++) a = np_max(a, str[chips[j]]);
+        acts[s * n + k] = a;
+    }
+    return 0;
+}
+
+/* front_batch(xs (I, N), kind (L), input (L), row (L), par (L, 6), given (G, N),
+ *             chip_lit (C, W), weight (C), rule_start (R + 1), rule_chip, slot_start
+ *             (S + 1), slot_chip, acts (S, N), strongest (N)):
+ * the float max-min front of a batch: literal values (kind 0: a trapezoid of par, 1: its
+ * negation, 2: row `row` of `given`), chip rule strengths (the min of its W literals
+ * (the last one repeated to pad: no bit changes), then the weight), the strongest rule
+ * (first of the greatest firing, -1 if none > 0; a rule's firing is the max over its chip
+ * rules) and per output term slot the max over its chip rules (index C: a zero). 0, or -1
+ * (acts and strongest partly written) if a given literal is NaN (numpy then decides). */
+static PyObject *py_front_batch(PyObject *mod, PyObject *args) {
+    PyObject *o[14];
+    if (!PyArg_ParseTuple(args, "OOOOOOOOOOOOOO", &o[0], &o[1], &o[2], &o[3], &o[4], &o[5],
+                          &o[6], &o[7], &o[8], &o[9], &o[10], &o[11], &o[12], &o[13]))
+        return NULL;
+    Views vs = {.held = 0};
+    Plan pl;
+    int status = -2;
+    double *lit = NULL;
+    int64_t *strongest = (int64_t *)view(&vs, o[13], -1, 1, "strongest");
+    if (!strongest) goto done;
+    pl.n_rows = vs.v[0].len / 8;
+    if (!(pl.kind = view(&vs, o[1], -1, 0, "kind"))) goto done;
+    pl.n_lits = vs.v[1].len / 8;
+    if (!(pl.input = view(&vs, o[2], pl.n_lits, 0, "input"))) goto done;
+    if (!(pl.row = view(&vs, o[3], pl.n_lits, 0, "row"))) goto done;
+    if (!(pl.par = view(&vs, o[4], 6 * pl.n_lits, 0, "par"))) goto done;
+    if (!(pl.xs = view(&vs, o[0], -1, 0, "xs"))) goto done;
+    if (!(pl.given = view(&vs, o[5], -1, 0, "given"))) goto done;
+    if (!(pl.weight = view(&vs, o[7], -1, 0, "weight"))) goto done;
+    pl.n_chips = vs.v[7].len / 8;
+    if (!(pl.chip_lit = view(&vs, o[6], -1, 0, "chip_lit"))) goto done;
+    if (!(pl.rule_start = view(&vs, o[8], -1, 0, "rule_start"))) goto done;
+    pl.n_rules = vs.v[9].len / 8 - 1;
+    if (!(pl.rule_chip = view(&vs, o[9], -1, 0, "rule_chip"))) goto done;
+    if (!(pl.slot_start = view(&vs, o[10], -1, 0, "slot_start"))) goto done;
+    pl.n_slots = vs.v[11].len / 8 - 1;
+    if (!(pl.slot_chip = view(&vs, o[11], -1, 0, "slot_chip"))) goto done;
+    double *acts = (double *)view(&vs, o[12], pl.n_slots * pl.n_rows, 1, "acts");
+    if (!acts) goto done;
+    if (pl.n_rows < 1 || pl.n_chips < 1 || pl.n_rules < 0 || pl.n_slots < 0) {
+        PyErr_SetString(PyExc_ValueError, "expected rows, chip rules, rule_start and "
+                        "slot_start");
+        goto done;
+    }
+    pl.n_inputs = vs.v[5].len / 8 / pl.n_rows;
+    const Py_ssize_t n_given = vs.v[6].len / 8 / pl.n_rows;
+    pl.chip_width = vs.v[8].len / 8 / pl.n_chips;
+    if (pl.n_inputs * pl.n_rows * 8 != vs.v[5].len || n_given * pl.n_rows * 8 != vs.v[6].len
+        || pl.chip_width < 1 || pl.chip_width * pl.n_chips * 8 != vs.v[8].len) {
+        PyErr_SetString(PyExc_ValueError, "xs, given, chip_lit: expected (inputs, rows), "
+                        "(given, rows), (chip rules, width >= 1) items");
+        goto done;
+    }
+    const Py_ssize_t n_rule_chips = vs.v[10].len / 8, n_slot_chips = vs.v[12].len / 8;
+    if (csr(pl.rule_start, pl.n_rules, n_rule_chips, "rule_start") < 0
+        || csr(pl.slot_start, pl.n_slots, n_slot_chips, "slot_start") < 0
+        || indices_in(pl.chip_lit, pl.n_chips * pl.chip_width, pl.n_lits, "chip_lit") < 0
+        || indices_in(pl.rule_chip, n_rule_chips, pl.n_chips, "rule_chip") < 0
+        || indices_in(pl.slot_chip, n_slot_chips, pl.n_chips + 1, "slot_chip") < 0
+        || indices_in(pl.input, pl.n_lits, pl.n_inputs, "input") < 0)
+        goto done;
+    int identity = pl.n_rules == pl.n_chips;    /* then rule r alone may be chip rule r */
+    for (Py_ssize_t r = 0; r < pl.n_rules && identity; r++)
+        identity = pl.rule_start[r] == r && pl.rule_chip[r] == r;
+    if (identity) pl.rule_chip = NULL;
+    for (Py_ssize_t l = 0; l < pl.n_lits; l++) {
+        if (pl.kind[l] < 0 || pl.kind[l] > 2 || (pl.kind[l] == 2 && (pl.row[l] < 0
+                                                                    || pl.row[l] >= n_given))) {
+            PyErr_SetString(PyExc_ValueError, "kind, row: expected 0, 1, or 2 with a row "
+                            "of given");
+            goto done;
+        }
+    }
+    lit = PyMem_Malloc(sizeof(double) * (pl.n_lits + pl.n_chips + 1));
+    if (!lit) {
+        PyErr_NoMemory();
+        goto done;
+    }
+    status = 0;
+    for (Py_ssize_t k = 0; k < pl.n_rows && status == 0; k++)
+        status = front_row(&pl, k, lit, lit + pl.n_lits, acts, strongest);
+done:
+    PyMem_Free(lit);
+    for (int i = 0; i < vs.held; i++) PyBuffer_Release(&vs.v[i]);
+    if (status == -2) return NULL;
+    return PyLong_FromLong(status);
+}
+
 static PyMethodDef methods[] = {
     {"centroid_batch", py_centroid_batch, METH_VARARGS,
      "ExactCentroid.batch (tabulated) row by row: the same bits."},
+    {"front_batch", py_front_batch, METH_VARARGS,
+     "Literals, strengths, strongest rule and activations of a float max-min batch."},
     {NULL, NULL, 0, NULL},
 };
 

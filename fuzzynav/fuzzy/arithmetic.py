@@ -28,6 +28,7 @@ from fuzzynav.errors import ParameterError
 from fuzzynav.fuzzy.compile import CompiledRuleBase
 from fuzzynav.fuzzy.defuzzify import FloatCentroid
 from fuzzynav.fuzzy.exact import ExactCentroid
+from fuzzynav.fuzzy.maxminrows import compiled_front
 from fuzzynav.fuzzy.membership import MembershipFunction, Trapezoid, Triangle
 from fuzzynav.fuzzy.model import Integration, Mode, RuleBase
 from fuzzynav.fuzzy.rules import RulePlan
@@ -45,15 +46,17 @@ def round_half_up(values: FloatArray) -> IntArray:
     return np.floor(np.asarray(values, dtype=np.float64) + 0.5).astype(np.int64)
 
 
-def output_centroid(rb: RuleBase, output: int) -> FloatCentroid | ExactCentroid:
+def output_centroid(rb: RuleBase, output: int, *, compiled: bool = True
+                    ) -> FloatCentroid | ExactCentroid:
     """The float centroid of output number ``output``: exact integration (the default),
     the midpoint rule at the output's resolution (fuzzylite's), or MATLAB's sums over
-    points that include both ends (see `Integration`)."""
+    points that include both ends (see `Integration`). ``compiled``: exact integration's
+    batch may run the compiled kernel (the same bits)."""
     out = list(rb.outputs.values())[output]
     n = out.resolution or rb.resolution
     terms = list(out.terms.values())
     if rb.integration is Integration.EXACT:
-        return ExactCentroid(terms, out.lo, out.hi, n)
+        return ExactCentroid(terms, out.lo, out.hi, n, compiled=compiled)
     if rb.integration is Integration.SAMPLES:
         xs = np.linspace(out.lo, out.hi, n)
     else:
@@ -151,7 +154,8 @@ class FloatArithmetic:
     full_scale = 1.0            # firing strengths are already in [0, 1]
     zero = 0.0                  # a strength that did not fire
 
-    def __init__(self, rb: RuleBase, compiled: CompiledRuleBase, plan: RulePlan) -> None:
+    def __init__(self, rb: RuleBase, compiled: CompiledRuleBase, plan: RulePlan, *,
+                 kernel: bool = True) -> None:
         self._plan = plan
         if rb.resolution < 2:
             raise ParameterError(f"engine.resolution: expected at least 2 samples, "
@@ -164,7 +168,11 @@ class FloatArithmetic:
         lit_masks = _chip_masks(compiled)
         self._classes = [self._input_classes(lits, mfs, compiled, lit_masks)
                          for lits in _literals_by_input(compiled)]
-        self.centroids = [output_centroid(rb, o) for o in range(len(rb.outputs))]
+        self.centroids = [output_centroid(rb, o, compiled=kernel)
+                          for o in range(len(rb.outputs))]
+        #: literals to activations of a batch in one compiled pass (None: numpy's)
+        self.front = compiled_front(self._lits, compiled.literal_input, compiled,
+                                    plan) if kernel else None
         self._bounds = [(o.lo, o.hi) for o in rb.outputs.values()]
         self._outs = [(c.scalar, lo, hi)
                       for c, (lo, hi) in zip(self.centroids, plan.output_slices, strict=True)]

@@ -103,7 +103,10 @@ def _strongest(firing: npt.NDArray[Any]) -> npt.NDArray[np.int64]:
 class Engine:
     """A rule base compiled for one arithmetic; holds tables, not per-call state."""
 
-    def __init__(self, rulebase: RuleBase, mode: Mode | str | None = None) -> None:
+    def __init__(self, rulebase: RuleBase, mode: Mode | str | None = None, *,
+                 compiled: bool = True) -> None:
+        """``compiled``: float max-min batches may run the compiled kernel
+        (`fuzzynav.fuzzy._cfuzzy`, where it was built): the same results, faster."""
         self._rulebase = rulebase
         self._mode = _parse_mode(rulebase.mode if mode is None else mode)
         general = float_only(rulebase)
@@ -121,7 +124,7 @@ class Engine:
         elif general:
             arith = GeneralArithmetic(rulebase, lambda o: output_centroid(rulebase, o))
         else:
-            arith = FloatArithmetic(rulebase, self._compiled, self._plan)
+            arith = FloatArithmetic(rulebase, self._compiled, self._plan, kernel=compiled)
         self._arith = arith
         self._lock = [o.lock_previous for o in rulebase.outputs.values()]
         self._names = self._compiled.input_names
@@ -355,16 +358,28 @@ class Engine:
                 if kept is not None and not none.all():
                     kept[o] = float(values[o][rows][np.flatnonzero(~none)[-1]])
             return
-        strengths = self._arith.strengths_batch(xs)
-        acts = self._plan.activations_batch(strengths)
-        firing = self._plan.rule_firing_batch(strengths)
-        strongest[rows] = _strongest(firing)
+        acts = self._activations(xs, rows, strongest)
         for o, (_, (lo, hi), centroid, _, _) in enumerate(self._out_plan):
             assert centroid is not None
             den, num = centroid.batch(acts[lo:hi])
             none = ~(den > 0)
             empty[o][rows] = none
             values[o][rows] = self._arith.crisp_batch(o, den, num)
+
+    def _activations(self, xs: Sequence[FloatArray], rows: slice,
+                     strongest: npt.NDArray[np.int64]) -> npt.NDArray[Any]:
+        """(slots, N) activations of a chunk (float, or the board's grades); its rows'
+        strongest rules into ``strongest[rows]``. Float max-min: the compiled front where
+        built (the same bits), else numpy's stages."""
+        front = self._arith.front if isinstance(self._arith, FloatArithmetic) else None
+        fast = front.batch(xs) if front is not None else None
+        if fast is not None:
+            strongest[rows] = fast[1]
+            return fast[0]
+        assert not isinstance(self._arith, GeneralArithmetic)
+        strengths = self._arith.strengths_batch(xs)
+        strongest[rows] = _strongest(self._plan.rule_firing_batch(strengths))
+        return self._plan.activations_batch(strengths)
 
     def _columns(self, inputs: Mapping[str, npt.ArrayLike]) -> list[FloatArray]:
         cols: list[FloatArray] = []
