@@ -1,20 +1,26 @@
-/* The compiled kernel of the float max-min batch (optional).
+/* The compiled kernels of float max-min inference (optional).
  *
- * exact.py holds the numpy version, the reference: `ExactCentroid.batch` in its tabulated
- * case. This loop computes the same values with the same operations in the same order,
- * row by row instead of column by column, so no (rows, terms) temporaries are made (their
- * page faults were most of the batch's time): the stable descending sort of the
- * activations (numpy's argsort of -a, kind="stable"), the break interval (searchsorted
- * "left": the count of breaks below a), x = (a - lower[i]) * inv[i], the Horner forms of
- * G and H, and numpy's pairwise summation of the (n_cols) differences per row (numpy's
- * `add.reduce` along a contiguous axis: a plain loop from 0.0 below 8 items, else 8
- * accumulators in blocks of <= 128, halves above), plain IEEE double compiled without
- * contraction to FMA (-ffp-contract=off): the same bits (tests/fuzzy/test_cfuzzy.py).
+ * Each computes what a numpy or Python path computes, the reference and the fallback, with
+ * the same operations in the same order, plain IEEE double compiled without contraction to
+ * FMA (-ffp-contract=off): the same bits (tests/fuzzy/test_cfuzzy.py, test_cfront.py).
+ * Row by row instead of column by column, so the batch makes no (terms or rules, rows)
+ * temporaries (their page faults were most of the batch's time).
+ *
+ * centroid_batch: `ExactCentroid.batch` (exact.py) in its tabulated case: the stable
+ * descending sort of the activations (numpy's argsort of -a, kind="stable"), the break
+ * interval (searchsorted "left": the count of breaks below a), x = (a - lower[i]) * inv[i],
+ * the Horner forms of G and H, and numpy's pairwise summation of the (n_cols) differences
+ * per row (numpy's `add.reduce` along a contiguous axis: a plain loop from 0.0 below 8
+ * items, else 8 accumulators in blocks of <= 128, halves above).
+ * centroid_row: `ExactCentroid.scalar`, its own order (Python's sort of the pairs).
+ * front_batch: literals to activations (maxminrows.py: numpy's min, max and clip copied,
+ * ties and the sign of zero included).
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
 #include <math.h>
 #include <stdint.h>
+#include <string.h>
 
 #define MAX_TERMS 30   /* a subset is an int bitmask; tabulation stops far below this */
 
@@ -393,9 +399,125 @@ done:
     return PyLong_FromLong(status);
 }
 
+/* ---- one row: `ExactCentroid.scalar` ---- */
+
+typedef struct {
+    Py_ssize_t n_terms, n_breaks;
+    double *coef, *breaks, *lower, *inv;    /* copies, in one block */
+} RowTable;
+
+static void row_table_free(PyObject *capsule) {
+    PyMem_Free(PyCapsule_GetPointer(capsule, "fuzzynav.fuzzy._cfuzzy.RowTable"));
+}
+
+/* row_table(n_terms, coef (2^T * B, 8), breaks (B), lower (B), inv (B)): a capsule holding
+ * copies of the tables for `centroid_row`. */
+static PyObject *py_row_table(PyObject *mod, PyObject *args) {
+    PyObject *o[4];
+    int n_terms;
+    if (!PyArg_ParseTuple(args, "iOOOO", &n_terms, &o[0], &o[1], &o[2], &o[3])) return NULL;
+    if (n_terms < 1 || n_terms > MAX_TERMS) {
+        PyErr_Format(PyExc_ValueError, "n_terms: expected 1 to %d, got %d", MAX_TERMS, n_terms);
+        return NULL;
+    }
+    Views vs = {.held = 0};
+    PyObject *result = NULL;
+    if (!view(&vs, o[1], -1, 0, "breaks")) goto done;
+    const Py_ssize_t nb = vs.v[0].len / 8, n_coef = ((Py_ssize_t)1 << n_terms) * nb * 8;
+    if (nb < 1 || !view(&vs, o[0], n_coef, 0, "coef") || !view(&vs, o[2], nb, 0, "lower")
+        || !view(&vs, o[3], nb, 0, "inv"))
+        goto done;
+    RowTable *tb = PyMem_Malloc(sizeof(RowTable) + sizeof(double) * (n_coef + 3 * nb));
+    if (!tb) {
+        PyErr_NoMemory();
+        goto done;
+    }
+    tb->n_terms = n_terms;
+    tb->n_breaks = nb;
+    tb->coef = (double *)(tb + 1);
+    tb->breaks = tb->coef + n_coef;
+    tb->lower = tb->breaks + nb;
+    tb->inv = tb->lower + nb;
+    memcpy(tb->coef, vs.v[1].buf, sizeof(double) * n_coef);
+    memcpy(tb->breaks, vs.v[0].buf, sizeof(double) * nb);
+    memcpy(tb->lower, vs.v[2].buf, sizeof(double) * nb);
+    memcpy(tb->inv, vs.v[3].buf, sizeof(double) * nb);
+    result = PyCapsule_New(tb, "fuzzynav.fuzzy._cfuzzy.RowTable", row_table_free);
+    if (!result) PyMem_Free(tb);
+done:
+    for (int i = 0; i < vs.held; i++) PyBuffer_Release(&vs.v[i]);
+    return result;
+}
+
+/* centroid_row(table, acts): `ExactCentroid.scalar` for one row of T activations (a
+ * sequence of floats): the active terms (a > 0) sorted down by (a, term) as Python sorts
+ * the pairs (ties: the higher term first), then per term, with a = min(act, 1), its
+ * interval (bisect_left), x = (a - lower) * inv and the Horner forms of the differences of
+ * the subset's coefficients with and without the term, summed in that order. */
+static PyObject *py_centroid_row(PyObject *mod, PyObject *const *args, Py_ssize_t nargs) {
+    if (nargs != 2) {
+        PyErr_SetString(PyExc_TypeError, "centroid_row: expected (table, acts)");
+        return NULL;
+    }
+    const RowTable *tb = PyCapsule_GetPointer(args[0], "fuzzynav.fuzzy._cfuzzy.RowTable");
+    if (!tb) return NULL;
+    PyObject *seq = PySequence_Fast(args[1], "acts: expected a sequence of floats");
+    if (!seq) return NULL;
+    if (PySequence_Fast_GET_SIZE(seq) != tb->n_terms) {
+        PyErr_Format(PyExc_ValueError, "acts: expected %zd activations, got %zd",
+                     tb->n_terms, PySequence_Fast_GET_SIZE(seq));
+        Py_DECREF(seq);
+        return NULL;
+    }
+    PyObject **items = PySequence_Fast_ITEMS(seq);
+    double val[MAX_TERMS];
+    int ord[MAX_TERMS], n_active = 0;
+    for (int t = 0; t < tb->n_terms; t++) {
+        const double a = PyFloat_AsDouble(items[t]);
+        if (a == -1.0 && PyErr_Occurred()) {
+            Py_DECREF(seq);
+            return NULL;
+        }
+        if (!(a > 0.0)) continue;
+        int j = n_active++;              /* insertion: down by a, then by term */
+        while (j > 0 && (val[j - 1] < a || (val[j - 1] == a && ord[j - 1] < t))) {
+            val[j] = val[j - 1];
+            ord[j] = ord[j - 1];
+            j--;
+        }
+        val[j] = a;
+        ord[j] = t;
+    }
+    Py_DECREF(seq);
+    const Py_ssize_t nb = tb->n_breaks;
+    double den = 0.0, num = 0.0;
+    Py_ssize_t subset = 0;
+    for (int j = 0; j < n_active; j++) {
+        const double a = val[j] < 1.0 ? val[j] : 1.0;      /* Python's min(act, 1.0) */
+        Py_ssize_t lo = 0, hi = nb;                         /* bisect_left(breaks, a) */
+        while (lo < hi) {
+            const Py_ssize_t mid = (lo + hi) / 2;
+            if (tb->breaks[mid] < a) lo = mid + 1; else hi = mid;
+        }
+        const Py_ssize_t i = lo < nb ? lo : nb - 1;
+        const Py_ssize_t with = subset | (Py_ssize_t)1 << ord[j];
+        const double *c1 = tb->coef + (with * nb + i) * 8, *c0 = tb->coef + (subset * nb + i) * 8;
+        double d[8];
+        for (int m = 0; m < 8; m++) d[m] = c1[m] - c0[m];   /* `ExactCentroid._row` */
+        const double x = (a - tb->lower[i]) * tb->inv[i];
+        den += d[0] + x * (d[1] + x * d[2]);
+        num += d[4] + x * (d[5] + x * (d[6] + x * d[7]));
+        subset = with;
+    }
+    return Py_BuildValue("(dd)", den, num);
+}
+
 static PyMethodDef methods[] = {
     {"centroid_batch", py_centroid_batch, METH_VARARGS,
      "ExactCentroid.batch (tabulated) row by row: the same bits."},
+    {"row_table", py_row_table, METH_VARARGS, "The tables of centroid_row, copied."},
+    {"centroid_row", (PyCFunction)(void (*)(void))py_centroid_row, METH_FASTCALL,
+     "ExactCentroid.scalar for one row: the same bits."},
     {"front_batch", py_front_batch, METH_VARARGS,
      "Literals, strengths, strongest rule and activations of a float max-min batch."},
     {NULL, NULL, 0, NULL},

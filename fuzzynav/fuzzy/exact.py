@@ -139,8 +139,9 @@ def level_integrals(env: FloatArray, xs: FloatArray, a: FloatArray
 class ExactCentroid:
     """(sum agg, sum x agg) as exact integrals; the interface of `FloatCentroid`.
 
-    ``compiled``: `batch` runs the compiled kernel (`fuzzynav.fuzzy._cfuzzy`, where it was
-    built and the subsets are tabulated): the numpy path's bits without its temporaries.
+    ``compiled``: `batch` and `scalar` run the compiled kernel (`fuzzynav.fuzzy._cfuzzy`,
+    where it was built and the subsets are tabulated): the bits of the numpy batch (without
+    its temporaries) and of the Python row.
     """
 
     def __init__(self, terms: Sequence[Any], lo: float, hi: float, resolution: int, *,
@@ -153,6 +154,7 @@ class ExactCentroid:
         self._n_terms = n_terms
         #: The compiled batch (None: numpy's), and its arguments after the activations.
         self.kernel: ModuleType | None = None
+        self._row_table: object = None      # `scalar`'s tables in the kernel
         if not self.tabulated:      # `_direct` computes the same integrals row by row
             return
         self._breaks = breaks.tolist()
@@ -183,6 +185,8 @@ class ExactCentroid:
             self._kernel_args = (n_terms, np.ascontiguousarray(coef.reshape(-1, 8)),
                                  search._below.astype(np.int64), search._padded,
                                  self._lower, self._inv, search._scale, search.depth)
+            self._row_table = cfuzzy.row_table(n_terms, self._kernel_args[1], breaks,
+                                               self._lower, self._inv)
 
     def _row(self, subset: int, term: int) -> list[tuple[float, ...]]:
         """Per break interval: (lower, 1/width, G and H coefficients of S + t minus S)."""
@@ -196,6 +200,8 @@ class ExactCentroid:
 
     def scalar(self, acts: Sequence[float]) -> tuple[float, float]:
         """(integral agg, integral x agg) for one row of activations."""
+        if self._row_table is not None:      # the same operations in C (the same bits)
+            return cfuzzy.centroid_row(self._row_table, acts)
         if not self.tabulated:
             den_a, num_a = self._direct(np.asarray([acts], dtype=np.float64))
             return float(den_a[0]), float(num_a[0])

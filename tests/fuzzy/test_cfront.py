@@ -1,10 +1,11 @@
 """The compiled front of the float max-min batch (`fuzzynav.fuzzy.maxminrows`,
 `_cfuzzy.front_batch`) against the numpy path it replaces, bit for bit (``==`` and the
-sign bits): on random rule bases (triangles, trapezoids with vertical edges, shoulders,
-gaussians and bells evaluated by numpy, negated literals, weights, OR antecedents, rules
-with two consequents, output terms no rule concludes), inputs at every break point, -0.0
-and outside the range; the whole `infer_batch` of the engine with and without the kernel;
-the guards of its arguments. The kernel must be built (pip install builds it)."""
+sign bits), and single calls with and without the compiled centroid row: on random rule
+bases (triangles, trapezoids with vertical edges, shoulders, gaussians and bells evaluated
+by numpy, negated literals, weights, OR antecedents, rules with two consequents, output
+terms no rule concludes), inputs at every break point, -0.0 and outside the range; the
+whole `infer_batch` of the engine with and without the kernel; the guards of its
+arguments. The kernel must be built (pip install builds it)."""
 
 from __future__ import annotations
 
@@ -132,9 +133,12 @@ def test_infer_batch_with_the_kernel_is_without_it(seed: int,
         assert _same(a[name], b[name])
         assert (a.no_rule_fired[name] == b.no_rule_fired[name]).all()
     assert (a.strongest_rule == b.strongest_rule).all()
-    # ... and each row is the single call's (its own code: the same values to rounding)
-    for k in range(0, 9000, 450):
-        one = fast.infer({n: float(c[k]) for n, c in cols.items()})
+    # ... and each row is the single call's (its own code: the same values to rounding),
+    # whose compiled centroid (`centroid_row`) gives the Python row's bits
+    for k in range(0, 9000, 90):
+        row = {n: float(c[k]) for n, c in cols.items()}
+        one = fast.infer(row)
+        assert one.outputs == slow.infer(row).outputs
         for name in rb.outputs:
             assert one.outputs[name] == pytest.approx(float(a[name][k]), abs=1e-12)
 

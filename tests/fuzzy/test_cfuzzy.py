@@ -189,3 +189,31 @@ def test_the_kernel_checks_its_arguments() -> None:
                                scale, depth, out, np.empty(4))
     with pytest.raises(ValueError, match="not C-contiguous"):
         _cfuzzy.centroid_batch(np.full((4, 2), 0.5).T, *c._kernel_args, out, np.empty(4))
+
+
+@pytest.mark.parametrize("n_terms", [1, 2, 3, 5, 9, 11])
+def test_compiled_centroid_row_is_the_python_row_s_bits(n_terms: int) -> None:
+    """`scalar` (its own order: terms by (activation, term) down, ties the higher term
+    first, the subset's coefficient differences summed one term after another)."""
+    rng = np.random.default_rng(200 + n_terms)
+    terms = _terms(rng, n_terms)
+    fast = ExactCentroid(terms, 0.0, 10.0, 24)
+    slow = ExactCentroid(terms, 0.0, 10.0, 24, compiled=False)
+    assert fast._row_table is not None and slow._row_table is None
+    acts = _activations(rng, fast, n_terms, 2000, n_terms)
+    for k in range(2000):
+        row = acts[:, k].tolist()
+        got, want = fast.scalar(row), slow.scalar(row)
+        assert got == want and np.signbit(got).tolist() == np.signbit(want).tolist(), row
+        assert fast.scalar(tuple(row)) == want
+
+
+def test_compiled_centroid_row_checks_its_arguments() -> None:
+    c = ExactCentroid([Triangle(0.0, 1.0, 2.0), Triangle(1.0, 2.0, 3.0)], 0.0, 3.0, 24)
+    assert c.scalar([0.0, 0.0]) == (0.0, 0.0)
+    with pytest.raises(ValueError, match="acts: expected 2 activations, got 3"):
+        c.scalar([0.5, 0.5, 0.5])
+    with pytest.raises(TypeError, match="must be real number"):
+        c.scalar([0.5, "x"])      # type: ignore[list-item]
+    with pytest.raises(ValueError, match="PyCapsule_GetPointer called with invalid"):
+        _cfuzzy.centroid_row(object(), [0.5, 0.5])
