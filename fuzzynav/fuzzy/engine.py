@@ -105,8 +105,8 @@ class Engine:
 
     def __init__(self, rulebase: RuleBase, mode: Mode | str | None = None, *,
                  compiled: bool = True) -> None:
-        """``compiled``: float max-min batches may run the compiled kernel
-        (`fuzzynav.fuzzy._cfuzzy`, where it was built): the same results, faster."""
+        """``compiled``: float max-min runs the compiled kernels where built (the same bits;
+        `fuzzynav.fuzzy._cfuzzy`): batches' literals to centroids, a row's centroid."""
         self._rulebase = rulebase
         self._mode = _parse_mode(rulebase.mode if mode is None else mode)
         general = float_only(rulebase)
@@ -368,9 +368,8 @@ class Engine:
 
     def _activations(self, xs: Sequence[FloatArray], rows: slice,
                      strongest: npt.NDArray[np.int64]) -> npt.NDArray[Any]:
-        """(slots, N) activations of a chunk (float, or the board's grades); its rows'
-        strongest rules into ``strongest[rows]``. Float max-min: the compiled front where
-        built (the same bits), else numpy's stages."""
+        """(slots, N) activations of a chunk (or the board's grades), its strongest rules
+        into ``strongest[rows]``: the compiled front where built (the same bits), or numpy."""
         front = self._arith.front if isinstance(self._arith, FloatArithmetic) else None
         fast = front.batch(xs) if front is not None else None
         if fast is not None:
