@@ -122,7 +122,8 @@ class Engine:
             self._placement = check_board_capacity(self._compiled, rulebase.board)
             arith = BoardArithmetic(rulebase, self._compiled, self._plan)
         elif general:
-            arith = GeneralArithmetic(rulebase, lambda o: output_centroid(rulebase, o))
+            arith = GeneralArithmetic(
+                rulebase, lambda o: output_centroid(rulebase, o, compiled=compiled))
         else:
             arith = FloatArithmetic(rulebase, self._compiled, self._plan, kernel=compiled)
         self._arith = arith

@@ -9,11 +9,14 @@ arguments. The kernel must be built (pip install builds it)."""
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
 from fuzzynav.fuzzy import _cfuzzy
 from fuzzynav.fuzzy.engine import Engine, _strongest
+from fuzzynav.fuzzy.general import GeneralArithmetic
 from fuzzynav.fuzzy.maxminrows import MaxMinRows
 from fuzzynav.fuzzy.membership import Bell, Gaussian, Term, Trapezoid, Triangle
 from fuzzynav.fuzzy.model import (
@@ -24,11 +27,13 @@ from fuzzynav.fuzzy.model import (
     Integration,
     Is,
     Mode,
+    Operators,
     Or,
     OutputVariable,
     Rule,
     RuleBase,
 )
+from fuzzynav.fuzzy.operators import TNorm
 
 
 def _input_terms(rng: np.random.Generator, lo: float, hi: float, curves: bool
@@ -225,3 +230,24 @@ def test_the_front_checks_its_arguments() -> None:
         call(acts=np.empty((f.n_slots, n + 1)))
     with pytest.raises(ValueError, match="xs, given, chip_lit"):
         call(xs=np.zeros(4 * n + 1))
+
+
+def test_the_general_engine_s_level_centroid_with_and_without_the_kernel() -> None:
+    """A product conjunction makes the engine general; min implication and max aggregation
+    keep its exact level-set centroid (`ExactCentroid`), whose compiled batch and row give
+    the same bits."""
+    rb = replace(_rulebase(8), operators=Operators(conjunction=TNorm.ALGEBRAIC_PRODUCT))
+    fast, slow = Engine(rb, "float"), Engine(rb, "float", compiled=False)
+    assert isinstance(fast._arith, GeneralArithmetic)
+    kinds = [plan[0] for plan in fast._arith._plans]
+    assert kinds == ["level", "level"]
+    assert fast._arith._plans[0][1].kernel is _cfuzzy
+    assert slow._arith._plans[0][1].kernel is None
+    cols = _inputs(rb, np.random.default_rng(8), 5000)
+    a, b = fast.infer_batch(cols), slow.infer_batch(cols)
+    for name in rb.outputs:
+        assert _same(a[name], b[name])
+    assert (a.strongest_rule == b.strongest_rule).all()
+    for k in range(0, 5000, 100):
+        row = {n: float(c[k]) for n, c in cols.items()}
+        assert fast.infer(row).outputs == slow.infer(row).outputs
