@@ -7,6 +7,8 @@ install builds it; CI runs these tests)."""
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 import pytest
 
@@ -64,6 +66,15 @@ def _activations(rng: np.random.Generator, c: ExactCentroid, n_terms: int, n_row
     return acts
 
 
+@functools.cache
+def _pair(n_terms: int) -> tuple[ExactCentroid, ExactCentroid]:
+    """(compiled, numpy) centroids of ``n_terms`` random terms (made once: 2^11 subsets
+    take seconds to tabulate)."""
+    terms = _terms(np.random.default_rng(100 + n_terms), n_terms)
+    return (ExactCentroid(terms, 0.0, 10.0, 24),
+            ExactCentroid(terms, 0.0, 10.0, 24, compiled=False))
+
+
 def _same(a: np.ndarray, b: np.ndarray) -> bool:
     return bool((a == b).all() and (np.signbit(a) == np.signbit(b)).all())
 
@@ -71,9 +82,7 @@ def _same(a: np.ndarray, b: np.ndarray) -> bool:
 @pytest.mark.parametrize("n_terms", [1, 2, 3, 5, 9, 11])
 def test_compiled_centroid_batch_is_numpy_s_bit_for_bit(n_terms: int) -> None:
     rng = np.random.default_rng(100 + n_terms)
-    terms = _terms(rng, n_terms)
-    fast = ExactCentroid(terms, 0.0, 10.0, 24)
-    slow = ExactCentroid(terms, 0.0, 10.0, 24, compiled=False)
+    fast, slow = _pair(n_terms)
     assert fast.tabulated and fast.kernel is _cfuzzy and slow.kernel is None
     for most_active in sorted({0, 1, n_terms // 2, n_terms}):
         acts = _activations(rng, fast, n_terms, 3000, most_active)
@@ -196,9 +205,7 @@ def test_compiled_centroid_row_is_the_python_row_s_bits(n_terms: int) -> None:
     """`scalar` (its own order: terms by (activation, term) down, ties the higher term
     first, the subset's coefficient differences summed one term after another)."""
     rng = np.random.default_rng(200 + n_terms)
-    terms = _terms(rng, n_terms)
-    fast = ExactCentroid(terms, 0.0, 10.0, 24)
-    slow = ExactCentroid(terms, 0.0, 10.0, 24, compiled=False)
+    fast, slow = _pair(n_terms)
     assert fast._row_table is not None and slow._row_table is None
     acts = _activations(rng, fast, n_terms, 2000, n_terms)
     for k in range(2000):
