@@ -26,6 +26,8 @@ setup(
                  Extension("fuzzynav.control._cgrid", ["fuzzynav/control/_cgrid.c"],
                            optional=True),
                  Extension("fuzzynav.robot._cplatform", ["fuzzynav/robot/_cplatform.c"],
+                           optional=True),
+                 Extension("fuzzynav.fuzzy._cfuzzy", ["fuzzynav/fuzzy/_cfuzzy.c"],
                            optional=True)],
     cmdclass={"build_ext": BuildExt},
 )
