@@ -16,9 +16,10 @@ plan, the float centroid rows made on first use), so no repetition finds them wa
 the one before; scikit-fuzzy runs with cache=False. The board's centroid code tables are
 built once per engine before any timing (a one-time build, timed by bench_rulebase_load).
 
-A second table times the same rule base with other operators (issue 13: <= 2x max-min float)
-in turns with max-min float, so that both meet the same load, and gives the time ratio's
-median and range over the turns. A third table times pyfuzzylite and simpful on the same
+A second table times the same rule base with other operators (issue 13: <= 2x the max-min
+float figures, i.e. <= 80 us a call and >= 250,000 rows/s) in turns with max-min float, so
+that both meet the same load, and gives the time ratio's median and range over the turns.
+A third table times pyfuzzylite and simpful on the same
 rule base in the same run, fresh inputs for each (benchmarks/_others.py), with their worst
 difference to fuzzynav's float mode.
 """
@@ -263,8 +264,10 @@ def _turns(engines: tuple[Engine, Engine], work: Callable[[Engine], None], turns
 
 def _measure_operators(rb: RuleBase, reps: int) -> list[_Row]:
     """The same rule base with other operators (float mode): issue 13 asks <= 2x the
-    max-min float figures, single call and batch, here timed in turns with max-min float
-    (fresh rows for every call, cold memos for every turn); the ratio's range over turns."""
+    max-min float figures (its targets: <= 80 us a call, >= 250,000 rows/s), here timed in
+    turns with max-min float (fresh rows for every call, cold memos for every turn), with
+    the time ratio to max-min and its range over turns beside (information: max-min runs
+    compiled, these sets on numpy)."""
     rng = np.random.default_rng(SEED + 1)
     max_min = Engine(rb, "float")
     table: list[_Row] = []
@@ -279,7 +282,7 @@ def _measure_operators(rb: RuleBase, reps: int) -> list[_Row]:
 
         base, other = _turns(engines, calls, 5 * reps)
         ratios = [b / a for a, b in zip(base, other, strict=True)]
-        table.append((f"infer (float, {name}) [us]", "<= 2x max-min",
+        table.append((f"infer (float, {name}) [us]", "<= 80 (2x 40)",
                       statistics.median(other) / 400 * 1e6,
                       statistics.median(base) / 400 * 1e6, _ratio(ratios)))
         batches = iter([_rows(rb, 100_000, rng) for _ in range(2 * reps)])
@@ -289,7 +292,7 @@ def _measure_operators(rb: RuleBase, reps: int) -> list[_Row]:
 
         base, other = _turns(engines, batch, reps)
         ratios = [b / a for a, b in zip(base, other, strict=True)]
-        table.append((f"infer_batch (float, {name}) [rows/s]", "<= 2x max-min",
+        table.append((f"infer_batch (float, {name}) [rows/s]", ">= 250,000 (500,000 / 2)",
                       1e5 / statistics.median(other), 1e5 / statistics.median(base),
                       _ratio(ratios)))
     return table
