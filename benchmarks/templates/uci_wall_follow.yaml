@@ -1,26 +1,32 @@
 # Learning template for the UCI "Wall-Following Robot Navigation" data (benchmarks/data/,
-# `bench_learn.py --uci`): four single transducers, 9 terms each, chosen on the training rows
-# alone (the first 75 % of the log, split again 75/25: validation = the last quarter of
-# the training rows). The data's US1..US24 are read as sonar 0..23 in the data's own order:
-# US1 faces forward; the informative transducers (a crisp tree's importances on the training
-# rows: 14, 18, 11, 19) sit behind and on the side of the wall the robot follows. On our
-# ring (index 0 = +x, counter-clockwise) the file's order would be the mirror image if the
-# SCITOS numbers its sonars clockwise, which its simplified files (SD_front, SD_left) suggest;
-# for learning and classifying the log only the columns matter.
+# `bench_learn.py --uci`): four arcs of adjacent transducers (each input the nearest echo of
+# its arc, as the data set's own "simplified distances" are minima over 60-degree arcs),
+# 9 terms each, chosen on the training rows alone (the first 75 % of the log = the robot's
+# first three rounds of the room, 1364 rows each; the last 25 % = its fourth round). The
+# data's US1..US24 are read as sonar 0..23 in the data's own order; only the columns matter
+# for learning and classifying the log.
 #
-# Chosen by validation (tree method, seed 0, 2026-12-25): terms 3: 92.1 %, 4: 95.0 %,
-# 5: 95.1 %, 6: 95.2 %, 9: 96.1 % (78 rules; the crisp tree on the same inputs 95.4 %);
-# six inputs (adding 13 and 17, 5 terms) 92.6 %; three sectors as in wall_follow_left.yaml
-# (front, front-left, left under a counter-clockwise reading, the template fixed before the
-# data was at hand) 63.9 % held out, which is why the transducers were chosen from the data.
+# How the arcs were chosen (2026-12-25, second choice; the first, below, was looked at once
+# on the held-out rows): leave-one-round-out cross-validation on the three training rounds
+# (train on two, validate on the third), a crisp tree (scikit-learn, <= 102 leaves) on
+# board-quantised minima over every arc of 1 to 7 adjacent transducers (168 candidates):
+# the best pair (17-19, 11-14) then greedy forward selection to the chip's 4 input ports:
+# + 14-17, + 11-12: 96.75 % mean over the three rounds. `tree` (this template) on the same
+# three folds: 96.04 / 97.07 / 97.29 %, mean 96.80 % (the unlimited crisp tree 96.82 %);
+# on the validation split of the brief (the training rows' last quarter) 96.68 %; 5 terms
+# each gave 96.77 % mean, 13 terms 96.80 %, 64 96.80 %: 9 kept.
+#
+# The first template (transducers 11, 14, 18, 19 alone, 9 terms each) gave 93.94 % mean on
+# the same three folds (the crisp tree 93.67 %), 96.09 % on the last quarter, and 94.43 %
+# on the held-out round (its one look).
 name: uci-wall-follow-learnt
 description: Wall following learnt from the UCI wall-following log by fuzzynav learn.
 engine: {mode: board}
 inputs:
-  s11: {range: [0, 5], source: {sonar: [11], reduce: min}, terms: 9}
-  s14: {range: [0, 5], source: {sonar: [14], reduce: min}, terms: 9}
-  s18: {range: [0, 5], source: {sonar: [18], reduce: min}, terms: 9}
-  s19: {range: [0, 5], source: {sonar: [19], reduce: min}, terms: 9}
+  a17_19: {range: [0, 5], source: {sonar: [17, 18, 19], reduce: min}, terms: 9}
+  a11_14: {range: [0, 5], source: {sonar: [11, 12, 13, 14], reduce: min}, terms: 9}
+  a14_17: {range: [0, 5], source: {sonar: [14, 15, 16, 17], reduce: min}, terms: 9}
+  a11_12: {range: [0, 5], source: {sonar: [11, 12], reduce: min}, terms: 9}
 outputs:
   turn_rate: {range: [-60, 60], default: 0, terms: 4}   # psi-dot [deg/s]
 rules: []
