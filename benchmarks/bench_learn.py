@@ -21,7 +21,7 @@ other generated worlds (`wallfollow_logs.FRESH`) that no choice was made on.
 the class per line, 5456 rows; default ``data/sensor_readings_24.data``, see
 ``data/README.md``), its classes mapped to turn rates (`UCI_RATES`), US1..US24 taken as
 sonar indices 0..23 in the file's order, template ``templates/uci_wall_follow.yaml``
-(chosen on the training rows alone: its header says how).
+(chosen on the training rows alone: its header says how, `uci_arcs.py` repeats it).
 """
 
 from __future__ import annotations
