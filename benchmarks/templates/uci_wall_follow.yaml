@@ -1,6 +1,7 @@
 # Learning template for the UCI "Wall-Following Robot Navigation" data (benchmarks/data/,
 # `bench_learn.py --uci`): four arcs of adjacent transducers (each input the nearest echo of
-# its arc, as the data set's own "simplified distances" are minima over 60-degree arcs),
+# its arc, as the data set's own "simplified distances" are minima over 60-degree arcs by
+# UCI's description, as recalled),
 # 9 terms each, chosen on the training rows alone (the first 75 % of the log = the robot's
 # first three rounds of the room, 1364 rows each; the last 25 % = its fourth round). The
 # data's US1..US24 are read as sonar 0..23 in the data's own order; only the columns matter
