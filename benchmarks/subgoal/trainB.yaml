@@ -1,4 +1,4 @@
-# Paired sub-goal navigator comparisons (README "The sub-goal choice, fourth session"): train
+# Paired sub-goal navigator comparisons (README "The sub-goal navigator, fourth session"): train
 # world seeds 20-39 of rooms and maze, 2 run seeds a world (the seed noise: README). Tune here only.
 #   fuzzynav bench benchmarks/subgoal/trainB.yaml --rulebase rulebases/navigator_deliberate.yaml --out runs/B
 #   python benchmarks/bench_compare.py runs/BASE runs/NEW

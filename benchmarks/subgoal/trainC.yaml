@@ -1,4 +1,4 @@
-# Paired sub-goal navigator comparisons (README "The sub-goal choice, fourth session"): train
+# Paired sub-goal navigator comparisons (README "The sub-goal navigator, fourth session"): train
 # world seeds 40-59 of rooms and maze, 2 run seeds a world (the seed noise: README). Tune here only.
 #   fuzzynav bench benchmarks/subgoal/trainC.yaml --rulebase rulebases/navigator_deliberate.yaml --out runs/C
 #   python benchmarks/bench_compare.py runs/BASE runs/NEW

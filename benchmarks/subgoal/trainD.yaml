@@ -1,0 +1,9 @@
+# Paired sub-goal navigator comparisons (README "The sub-goal navigator, fourth session"): train
+# world seeds 60-79 of rooms and maze, 2 run seeds a world (the seed noise: README). Tune here only.
+#   fuzzynav bench benchmarks/subgoal/trainD.yaml --rulebase rulebases/navigator_deliberate.yaml --out runs/D
+#   python benchmarks/bench_compare.py runs/BASE runs/NEW
+name: trainD
+seeds: 2
+families:
+  rooms: {count: 20, seed_start: 60}
+  maze: {count: 20, seed_start: 60}
