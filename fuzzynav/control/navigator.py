@@ -63,7 +63,7 @@ import numpy as np
 
 from fuzzynav.control.deliberate import Deliberation
 from fuzzynav.control.localmap import SharpArcs
-from fuzzynav.control.protocol import ControllerSettings
+from fuzzynav.control.protocol import ControllerSettings, navigator_geometry
 from fuzzynav.control.sensed import (
     EchoMemory,
     Progress,
@@ -103,6 +103,7 @@ _DETOURS_RAD = (*(math.radians(s * a) for a in (20, 40, 60, 90, 120, 150) for s 
                 math.pi)
 
 
+
 class Navigator:
     """A loop `Controller` driving the platform from sonar readings through a rule base.
 
@@ -122,11 +123,10 @@ class Navigator:
                      settings: ControllerSettings) -> Navigator:
         """A navigator with the run's sonar and footprint geometry (a `RunConfig`): the one
         construction every runner shares, so each sees the same ``travel_range``."""
-        sonar = settings.sonar
-        return cls(engine, goal_xy, n_transducers=sonar.n_transducers,
-                   ring_radius_m=sonar.ring_radius_m, half_cone_deg=sonar.beam_width_deg / 2.0,
-                   footprint_radius_m=settings.footprint_radius_m,
-                   max_range_m=sonar.max_range_m)
+        g = navigator_geometry(settings)
+        return cls(engine, goal_xy, n_transducers=settings.sonar.n_transducers,
+                   ring_radius_m=g["ring_radius_m"], half_cone_deg=g["half_cone_deg"],
+                   footprint_radius_m=g["footprint_radius_m"], max_range_m=g["max_range_m"])
 
     def __init__(self, engine: Engine, goal_xy: tuple[float, float], *,
                  n_transducers: int = 24,

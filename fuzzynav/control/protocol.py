@@ -34,8 +34,14 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
-__all__ = ["Controller", "ControllerFactory", "ControllerSettings", "PlatformLimits",
-           "SonarGeometry"]
+__all__ = [
+    "Controller",
+    "ControllerFactory",
+    "ControllerSettings",
+    "PlatformLimits",
+    "SonarGeometry",
+    "navigator_geometry",
+]
 
 
 class SonarGeometry(Protocol):
@@ -96,3 +102,11 @@ class ControllerFactory(Protocol):
 
     def __call__(self, goal_xy: tuple[float, float], config: ControllerSettings,
                  rng: np.random.Generator, /) -> Controller: ...
+
+
+def navigator_geometry(settings: ControllerSettings) -> dict[str, float]:
+    """The ring and footprint a navigator is built with for a run's settings (a run keeps
+    them in its trace, so that `fuzzynav.replay` builds the same navigator)."""
+    sonar = settings.sonar
+    return {"ring_radius_m": sonar.ring_radius_m, "half_cone_deg": sonar.beam_width_deg / 2.0,
+            "footprint_radius_m": settings.footprint_radius_m, "max_range_m": sonar.max_range_m}

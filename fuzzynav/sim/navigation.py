@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 
 from fuzzynav.control.navigator import Navigator
+from fuzzynav.control.protocol import navigator_geometry
 from fuzzynav.errors import ControllerError, ParameterError
 from fuzzynav.fuzzy.engine import Engine
 from fuzzynav.fuzzy.model import RuleBase
@@ -214,14 +215,6 @@ def prepared_simulation(world: World, controller: SensingController, config: Run
     trace.metadata.update(goal=None if goal is None else [goal[0], goal[1]],
                           start=list(start), geometry=navigator_geometry(cfg))
     return sim, recorder
-
-
-def navigator_geometry(config: RunConfig) -> dict[str, float]:
-    """The ring and footprint a navigator of this run is built with (`Navigator.for_settings`),
-    kept in the trace so that `fuzzynav.replay` builds the same one."""
-    sonar = config.sonar
-    return {"ring_radius_m": sonar.ring_radius_m, "half_cone_deg": sonar.beam_width_deg / 2.0,
-            "footprint_radius_m": config.footprint_radius_m, "max_range_m": sonar.max_range_m}
 
 
 def finished_result(sim: NavigationSimulation, outcome: Outcome, config: RunConfig, *,

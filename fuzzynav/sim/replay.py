@@ -126,9 +126,9 @@ def replay(log: str | Path, rulebase: str | Path | RuleBase | None = None, *,
 
 
 def _geometry(record: RunRecord | None) -> dict[str, Any]:
-    """The run's ring and footprint (`navigator_geometry`, in the trace's metadata), so a
-    run with its own sonar or footprint replays with them; {} (the defaults) for a robot
-    log or a trace written before they were kept."""
+    """The run's ring and footprint (`navigator_geometry`, in the trace's metadata), so
+    a run with its own sonar or footprint replays with them; {} (the defaults) for a
+    robot log or a trace written before they were kept."""
     kept = record.metadata.get("geometry") if record is not None else None
     if not isinstance(kept, dict):
         return {}
