@@ -73,3 +73,20 @@ def logged_finish(result: Any) -> Any:
     with open(log, "a", encoding="utf-8") as handle:
         handle.write(f"{result.summary['seed']}\n")
     return result
+
+
+class BatchSpy:
+    """Counts the robots of each lockstep batch that steps (`batches._stepped`), from its
+    making on (in the process that makes it: ``workers=1``)."""
+
+    def __init__(self, monkeypatch: Any) -> None:
+        from fuzzynav.batch import batches as batches_module
+
+        self.sizes: list[int] = []
+        real = batches_module._stepped
+
+        def spy(batch: Any, *args: Any) -> Any:
+            self.sizes.append(len(batch.robots))
+            return real(batch, *args)
+
+        monkeypatch.setattr(batches_module, "_stepped", spy)

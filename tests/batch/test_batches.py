@@ -13,13 +13,12 @@ import pandas as pd
 import pytest
 
 from fuzzynav.batch import LocalPool, expand, load_sweep, run_sweep
-from fuzzynav.batch import batches as batches_module
 from fuzzynav.batch.batches import DEFAULT_BATCH_SIZE, Lockstep, batches
 from fuzzynav.batch.runner import run_specs
 from fuzzynav.errors import ControllerError, ParameterError
 from fuzzynav.sim.lockstep import NavigationBatch
 from fuzzynav.sim.navsim import NavigationSimulation
-from tests.batch.fakes import FakeResult, fake_run, logged_finish
+from tests.batch.fakes import BatchSpy, FakeResult, fake_run, logged_finish
 
 ROOT = Path(__file__).resolve().parents[2]
 # goal_seek for 20 s: collisions at two different steps (corridor, u_trap), a goal
@@ -50,25 +49,11 @@ def _same(a: pd.DataFrame, b: pd.DataFrame) -> None:
     pd.testing.assert_frame_equal(a, b, check_exact=True)
 
 
-class _Spy:
-    """Counts the robots of each lockstep batch that steps (`_stepped`)."""
-
-    def __init__(self, monkeypatch: pytest.MonkeyPatch) -> None:
-        self.sizes: list[int] = []
-        real = batches_module._stepped
-
-        def spy(batch: NavigationBatch, *args: Any) -> Any:
-            self.sizes.append(len(batch.robots))
-            return real(batch, *args)
-
-        monkeypatch.setattr(batches_module, "_stepped", spy)
-
-
 def test_a_batched_sweep_gives_the_rows_of_single_runs(tmp_path: Path,
                                                        monkeypatch: pytest.MonkeyPatch) -> None:
     sweep = _mixed(tmp_path)
     run_sweep(sweep, tmp_path / "one", workers=1, batch_size=1)
-    spy = _Spy(monkeypatch)
+    spy = BatchSpy(monkeypatch)
     report = run_sweep(sweep, tmp_path / "three", workers=1, batch_size=3)
     assert (report.ran, report.failed) == (20, 0)
     # 10 runs a mode (5 worlds x 2 seeds) in batches of 3, worlds mixed in a batch; the
@@ -117,7 +102,7 @@ def test_a_controller_and_a_run_function_of_ones_own_run_one_at_a_time(
     sweep = _sweep(tmp_path, [f"{ROOT}/worlds/{n}.yaml" for n in ("doorway", "corridor")],
                    modes="[board]", extra="controllers: [fuzzynav.control.vfh:make_vfh]\n")
     run_sweep(sweep, tmp_path / "one", workers=1, batch_size=1)
-    spy = _Spy(monkeypatch)
+    spy = BatchSpy(monkeypatch)
     run_sweep(sweep, tmp_path / "four", workers=1, batch_size=4)
     assert spy.sizes == [4]  # the rule base's four runs; the controller's alone
     _same(_rows(tmp_path / "one"), _rows(tmp_path / "four"))
@@ -140,7 +125,7 @@ def test_a_run_that_cannot_start_does_not_sink_its_batch(tmp_path: Path,
               f"{ROOT}/worlds/corridor.yaml"]
     sweep = _sweep(tmp_path, worlds, modes="[board]")
     run_sweep(sweep, tmp_path / "one", workers=1, batch_size=1)
-    spy = _Spy(monkeypatch)
+    spy = BatchSpy(monkeypatch)
     report = run_sweep(sweep, tmp_path / "six", workers=1, batch_size=6)
     assert report.failed == 2 and spy.sizes == [4]  # the other four stepped together
     one, six = _rows(tmp_path / "one"), _rows(tmp_path / "six")

@@ -13,6 +13,7 @@ from click.testing import CliRunner
 from fuzzynav.bench import load_suite, run_bench
 from fuzzynav.cli import main
 from fuzzynav.control.subgoals import SubGoalNavigator
+from tests.batch.fakes import BatchSpy
 
 WORLDS = Path(__file__).resolve().parents[2] / "worlds"
 
@@ -168,21 +169,12 @@ def test_a_bench_in_batches_gives_the_rows_of_single_runs(
     """Mapless runs step in lockstep batches (worlds of several families in one batch),
     and every row (the thinned path included) is the single run's, value by value;
     map-aided runs go one at a time, with the same rows either way."""
-    from fuzzynav.batch import batches as batches_module
-
     suite = tmp_path / "mixed.yaml"
     suite.write_text(f"name: mixed\nduration: 25\nseeds: 2\nfamilies:\n"
                      f"  trap: {{count: 2, seed_start: 7, options: {{extras: 0}}}}\n"
                      f"  forest: {{count: 1, seed_start: 3}}\n"
                      f"worlds: [{WORLDS / 'empty.yaml'}]\n")
-    sizes: list[int] = []
-    real = batches_module._stepped
-
-    def spy(batch: object, *args: object) -> object:
-        sizes.append(len(batch.robots))  # type: ignore[attr-defined]
-        return real(batch, *args)  # type: ignore[arg-type]
-
-    monkeypatch.setattr(batches_module, "_stepped", spy)
+    sizes = BatchSpy(monkeypatch).sizes
     one = run_bench(suite, tmp_path / "one", workers=1, batch_size=1)
     five = run_bench(suite, tmp_path / "five", workers=1, batch_size=5)
     assert sizes == [5, 3]  # 4 worlds x 2 seeds, one duration: a batch of 5, then of 3

@@ -11,6 +11,7 @@ import pytest
 from click.testing import CliRunner
 
 from fuzzynav.cli import main
+from tests.batch.fakes import BatchSpy
 
 ROOT = Path(__file__).resolve().parents[2]
 SMALL = ROOT / "tests" / "data" / "sweeps" / "small.yaml"
@@ -95,16 +96,7 @@ def test_batch_size_option_of_sweep_bench_and_tune(tmp_path: Path,
                                                    monkeypatch: pytest.MonkeyPatch) -> None:
     """--batch-size reaches the batches (a spy counts them), gives the rows of --batch-size
     1, and a size below 1 is a usage error, the same on sweep, bench and tune."""
-    from fuzzynav.batch import batches as batches_module
-
-    sizes: list[int] = []
-    real = batches_module._stepped
-
-    def spy(batch: object, *args: object) -> object:
-        sizes.append(len(batch.robots))  # type: ignore[attr-defined]
-        return real(batch, *args)  # type: ignore[arg-type]
-
-    monkeypatch.setattr(batches_module, "_stepped", spy)
+    sizes = BatchSpy(monkeypatch).sizes
     for size in ("1", "3"):
         result = _invoke(str(SMALL), "--out", str(tmp_path / size), "--workers", "1",
                          "--batch-size", size)
